@@ -1,0 +1,38 @@
+"""Exceptions a user can see.
+
+A :class:`UserInputError` is a mistake in a case file, CSV or flag: the CLI
+prints its message as one line and exits non-zero, never a traceback.  A
+:class:`ConvergenceError` is a solver that did not converge: it carries its
+diagnostics, and nothing that looks like a complete result is written.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+
+class PorolubeError(Exception):
+    """Base class of porolube's own errors."""
+
+
+class UserInputError(PorolubeError, ValueError):
+    """Bad user input; the message is one line naming the key, line or range."""
+
+
+class ConvergenceError(PorolubeError, RuntimeError):
+    """A solver failed to converge.
+
+    Parameters
+    ----------
+    message : str
+        What failed and why, in one line.
+    diagnostics : dict, optional
+        Iteration counts, residual history and whatever else helps diagnose it.
+    """
+
+    def __init__(self, message: str, diagnostics: dict[str, Any] | None = None):
+        super().__init__(message)
+        self.diagnostics = dict(diagnostics or {})
+
+
+class NoSteadyStateError(ConvergenceError):
+    """No steady state exists (load above capacity, or the film would close)."""
