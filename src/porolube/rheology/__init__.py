@@ -5,9 +5,26 @@ module                 its one job
 =====================  ====================================================
 ``mittag_leffler``     E_{α,β}(z) on pymittagleffler (Garrappa's algorithm)
 ``models``             fractional Kelvin–Voigt element and series chain
+``spectrum``           model-free NNLS retardation spectrum; K', K'', B tables
 =====================  ====================================================
 """
 from porolube.rheology.mittag_leffler import mittag_leffler
 from porolube.rheology.models import Chain, FractionalKelvinVoigt, KelvinVoigt
+from porolube.rheology.spectrum import (
+    RetardationSpectrum,
+    Spectra,
+    default_omega,
+    model_free_impedance,
+    retardation_spectrum,
+    spectra,
+)
 
 __all__ = ["mittag_leffler", "FractionalKelvinVoigt", "KelvinVoigt", "Chain"]
+__all__ += [
+    "RetardationSpectrum",
+    "Spectra",
+    "default_omega",
+    "model_free_impedance",
+    "retardation_spectrum",
+    "spectra",
+]

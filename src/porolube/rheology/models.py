@@ -18,6 +18,7 @@ from typing import Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from porolube.errors import UserInputError
 from porolube.rheology.mittag_leffler import mittag_leffler
 
 
@@ -67,11 +68,11 @@ class FractionalKelvinVoigt(_Views):
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.K_f) and self.K_f > 0):
-            raise ValueError(f"K_f must be positive and finite, got {self.K_f!r}")
+            raise UserInputError(f"K_f must be positive and finite, got {self.K_f!r}")
         if not (np.isfinite(self.nu) and self.nu > 0):
-            raise ValueError(f"nu must be positive and finite, got {self.nu!r}")
+            raise UserInputError(f"nu must be positive and finite, got {self.nu!r}")
         if not (0 < self.alpha <= 1):
-            raise ValueError(f"alpha must lie in (0, 1], got {self.alpha!r}")
+            raise UserInputError(f"alpha must lie in (0, 1], got {self.alpha!r}")
 
     @property
     def static_stiffness(self) -> float:
@@ -82,12 +83,18 @@ class FractionalKelvinVoigt(_Views):
         """Creep compliance C(t) (m/N) at times ``t`` ≥ 0 (s)."""
         t = np.asarray(t, dtype=float)
         if np.any(t < 0):
-            raise ValueError("times must be non-negative")
+            raise UserInputError("times must be non-negative")
         x = (t / self.nu) ** self.alpha
         if self.alpha == 1.0:
             # exact and cheaper: 1 − e^(−x)
             return -np.expm1(-x) / self.K_f
-        return (1.0 - mittag_leffler(-x, self.alpha)) / self.K_f
+        # 1 − E_α(−x) cancels for small x (relative error eps/x); the identity
+        # E_α(z) = 1 + z E_{α,α+1}(z) gives it without cancellation there.
+        small = x < 1.0
+        one_minus_e = np.empty_like(x)
+        one_minus_e[small] = x[small] * mittag_leffler(-x[small], self.alpha, 1.0 + self.alpha)
+        one_minus_e[~small] = 1.0 - mittag_leffler(-x[~small], self.alpha)
+        return one_minus_e / self.K_f
 
     def s_compliance(self, s: ArrayLike) -> np.ndarray:
         """s·C(s), the Laplace transform of C(t) times s (m/N), for complex ``s`` (1/s)."""
@@ -123,7 +130,7 @@ class Chain(_Views):
     def __init__(self, elements: Iterable[FractionalKelvinVoigt]):
         elements = tuple(elements)
         if not elements:
-            raise ValueError("a chain needs at least one element")
+            raise UserInputError("a chain needs at least one element")
         object.__setattr__(self, "elements", elements)
 
     def __len__(self) -> int:
