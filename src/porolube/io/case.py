@@ -285,7 +285,8 @@ class Numerics(_Section):
     t_end: quantity("time", gt=0, optional=True) = Field(
         None, description="end of the creep test; unset = until the compliance settles"
     )
-    time_tol: quantity("dimensionless", gt=0, lt=1) = Field(1e-3, description="relative local time-step error")
+    # 1e-4: the rigid creep fit's τ is then within ~0.1 % of the linear τ (docs/validation.md)
+    time_tol: quantity("dimensionless", gt=0, lt=1) = Field(1e-4, description="relative local time-step error")
     newton_tol: quantity("dimensionless", gt=0, lt=1) = Field(1e-10, description="relative Newton tolerance")
     max_newton: StrictInt = Field(50, ge=1, description="Newton iterations per solve")
     cavitation: Literal["none", "swift_stieber"] = Field("none", description="cavitation model")

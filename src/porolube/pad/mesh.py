@@ -37,7 +37,9 @@ def geometric_spacing(length: float, n: int, first: float) -> np.ndarray:
     def excess(r: float) -> float:
         return first * (r**n - 1.0) / (r - 1.0) - length
 
-    ratio = brentq(excess, 1.0 + 1e-12, 1e3, xtol=1e-14)
+    # the last cell first·r^(n−1) cannot exceed the length, which brackets r without overflow
+    upper = (length / first) ** (1.0 / (n - 1)) * (1.0 + 1e-12)
+    ratio = brentq(excess, 1.0 + 1e-12, upper, xtol=1e-14)
     return first * ratio ** np.arange(n)
 
 
