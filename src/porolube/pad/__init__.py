@@ -4,5 +4,11 @@
 module             its one job
 =================  ==================================================
 ``mesh``           graded structured quadrilateral pad meshes
+``darcy``          rigid porous pad: Q1 Laplace, Dirichlet-to-Neumann
+``prony``          Prony series: moduli, G*(ω), K*(ω), creep J(t), recursion
+``records``        pad material, boundary conditions, state, results
+``poroviscoelastic``  Q2/Q1 Biot + Prony pad; steps, interface operators
+``fields``         vertex fields: displacement, p, effective stress, flux
+``vtu``            fields to VTU (meshio) for ParaView, atomically
 =================  ==================================================
 """

@@ -1,0 +1,581 @@
+"""Mixed finite-element model of the poroviscoelastic pad (SPEC §5).
+
+Plane strain, small strain, Biot coefficient 1, incompressible fluid and grains.
+Displacement is Q2 (vector), pore pressure Q1: the Taylor–Hood pair, inf–sup stable,
+so the undrained, early-time and k = 0 incompressible responses carry no pressure
+oscillations.  Total stress σ = σ'(history) − p I, with a Prony skeleton
+(:mod:`porolube.pad.prony`) whose hereditary integrals are advanced exactly for a
+strain linear in each step.  Time stepping is backward Euler for the pore flow.
+
+The model is linear, so the four stiffness-like operators (deviatoric, volumetric,
+divergence coupling and Darcy Laplacian) are assembled once; each time-step matrix is a
+linear combination of them, and its LU factorisation is cached per distinct step.
+
+Configurations
+--------------
+* saturated, k > 0: Biot with Darcy flow; p Dirichlet where drained.
+* saturated, k = 0: the same mixed system with no flow term; ∇·u = 0 (weakly, against
+  Q1) at all times and p is the Lagrange multiplier fixed by the traction; only the shear
+  Prony terms act.  No pressure Dirichlet condition is applied, and none is needed.
+* dry (``saturated=False``): no pore fluid, compressible skeleton with ν0.  Its volumetric
+  stress is carried by a Q1 solid-pressure multiplier p̂ = −tr σ'/3 (a Herrmann-type
+  mixed form, M p̂/K = −B u in the elastic case), so the same Taylor–Hood system stays
+  locking-free and tends to the k = 0 solution as ν → 0.5.
+
+The internal variables are held as displacement-like fields H_i (one per Prony term):
+H_i(t) = ∫ e^(−(t−s)/τ_i) u̇(s) ds.  Because the material is homogeneous and ε(·) is
+linear, ε(H_i) at every quadrature point *is* the quadrature-point hereditary strain
+integral, so this is the usual quadrature-point recursion, exactly, at the cost of two
+sparse products per step (docs/theory.md).
+
+References
+----------
+SPEC §1, §5; M. A. Biot, J. Appl. Phys. 12 (1941) 155; ABAQUS Theory Manual §4.8
+(Prony series); docs/theory.md, "Pad: poroviscoelastic finite elements".
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+from skfem import Basis, BilinearForm, ElementQuad1, ElementQuad2, ElementVector, FacetBasis, LinearForm, asm
+from skfem.helpers import ddot, div, dot, grad, sym_grad
+
+from porolube.errors import ConvergenceError, UserInputError
+from porolube.pad.mesh import PadMesh
+from porolube.pad.prony import algorithmic_fraction, update_coefficients
+from porolube.pad.records import (
+    InterfaceOperator,
+    PadBoundaryConditions,
+    PadCounters,
+    PadMaterial,
+    PadRunResult,
+    PadState,
+    SurfaceResponse,
+)
+
+__all__ = [
+    "InterfaceOperator", "PadBoundaryConditions", "PadCounters", "PadMaterial", "PadOperators",
+    "PadRunResult", "PadState", "PoroviscoelasticPad", "SurfaceResponse", "assemble_operators",
+    "geometric_steps",
+]
+
+@dataclass(frozen=True)
+class PadOperators:
+    """Matrices assembled once per mesh (unit material coefficients).
+
+    Attributes
+    ----------
+    basis_u, basis_p : skfem Basis — Q2 vector displacement, Q1 pressure (shared quadrature)
+    deviatoric : csr_matrix — ∫ 2 [ε(u):ε(v) − ⅓ ∇·u ∇·v]  (m⁰ per unit modulus)
+    volumetric : csr_matrix — ∫ ∇·u ∇·v
+    coupling : csr_matrix — B = ∫ q ∇·u, shape (n_p, n_u) (m)
+    laplacian : csr_matrix — ∫ ∇p·∇q (unit mobility)
+    mass : csr_matrix — ∫ p q, the Q1 mass matrix (m²)
+    top_load : csr_matrix — (n_u, n_top): load vector per unit nodal pressure, −∫ ψ_j v_y ds (m)
+    top_vertices : ndarray — top vertex indices sorted by x (= their Q1 DOFs)
+    top_uy : ndarray — u_y DOFs at the top vertices
+    nodal_length : ndarray — ∫ ψ_j ds, each top node's share of the surface (m)
+    """
+
+    basis_u: Basis
+    basis_p: Basis
+    deviatoric: sp.csr_matrix
+    volumetric: sp.csr_matrix
+    coupling: sp.csr_matrix
+    laplacian: sp.csr_matrix
+    mass: sp.csr_matrix
+    top_load: sp.csr_matrix
+    top_vertices: np.ndarray
+    top_uy: np.ndarray
+    nodal_length: np.ndarray
+
+
+@BilinearForm
+def _deviatoric_form(u, v, w):
+    # plane strain: ε_zz = 0, so the 3-D deviator gives ε:ε − (tr ε)²/3
+    return 2.0 * (ddot(sym_grad(u), sym_grad(v)) - div(u) * div(v) / 3.0)
+
+
+@BilinearForm
+def _volumetric_form(u, v, w):
+    return div(u) * div(v)
+
+
+@BilinearForm
+def _coupling_form(u, q, w):
+    return q * div(u)
+
+
+@BilinearForm
+def _laplace_form(p, q, w):
+    return dot(grad(p), grad(q))
+
+
+@BilinearForm
+def _mass_form(p, q, w):
+    return p * q
+
+
+@LinearForm
+def _unit_form(q, w):
+    return q
+
+
+@BilinearForm
+def _top_load_form(p, v, w):
+    return -p * v[1]
+
+
+def assemble_operators(pad_mesh: PadMesh, intorder: int = 4) -> PadOperators:
+    """Assemble the mesh's operators once (scikit-fem; no hand-written element loops).
+
+    Parameters
+    ----------
+    pad_mesh : PadMesh — the pad mesh (boundaries top, bottom, left, right)
+    intorder : int — Gauss order (4 is exact for Q2 × Q2 on affine cells)
+
+    Returns
+    -------
+    PadOperators
+    """
+    mesh = pad_mesh.mesh
+    basis_u = Basis(mesh, ElementVector(ElementQuad2()), intorder=intorder)
+    basis_p = basis_u.with_element(ElementQuad1())
+    top_facets = mesh.boundaries["top"]
+    fb_u = FacetBasis(mesh, ElementVector(ElementQuad2()), facets=top_facets, intorder=intorder)
+    fb_p = fb_u.with_element(ElementQuad1())
+    top_vertices = np.unique(mesh.facets[:, top_facets])
+    top_vertices = top_vertices[np.argsort(mesh.p[0, top_vertices])]
+    if not np.allclose(mesh.p[0, top_vertices], pad_mesh.x_nodes, rtol=0, atol=1e-12 * pad_mesh.length):
+        raise ValueError("top vertices do not match PadMesh.x_nodes")
+    load = asm(_top_load_form, fb_p, fb_u).tocsc()[:, top_vertices].tocsr()
+    nodal_length = asm(_unit_form, fb_p)[top_vertices]
+    return PadOperators(
+        basis_u=basis_u,
+        basis_p=basis_p,
+        deviatoric=asm(_deviatoric_form, basis_u).tocsr(),
+        volumetric=asm(_volumetric_form, basis_u).tocsr(),
+        coupling=asm(_coupling_form, basis_u, basis_p).tocsr(),
+        laplacian=asm(_laplace_form, basis_p).tocsr(),
+        mass=asm(_mass_form, basis_p).tocsr(),
+        top_load=load,
+        top_vertices=top_vertices,
+        top_uy=basis_u.nodal_dofs[1, top_vertices].copy(),
+        nodal_length=nodal_length,
+    )
+
+
+@dataclass
+class _Factorised:
+    lu: object                  # SuperLU of the reduced matrix
+    load_red: sp.csr_matrix     # reduced right-hand side per unit nodal P (n_red × n_top)
+    interface: np.ndarray | None = None
+
+
+class PoroviscoelasticPad:
+    """The pad model: operators, boundary conditions and cached factorisations.
+
+    Parameters
+    ----------
+    pad_mesh : PadMesh — graded structured mesh of [0, L] × [−H, 0]
+    material : PadMaterial
+    bcs : PadBoundaryConditions, optional — SPEC §5 by default
+
+    Notes
+    -----
+    The model owns its factorisation cache (keyed by step size) and its work counters; the
+    states and results it returns are frozen records.
+
+    References
+    ----------
+    SPEC §5; docs/theory.md, "Pad: poroviscoelastic finite elements".
+    """
+
+    def __init__(self, pad_mesh: PadMesh, material: PadMaterial, bcs: PadBoundaryConditions | None = None,
+                 operators: PadOperators | None = None):
+        self.pad_mesh = pad_mesh
+        self.material = material
+        self.bcs = bcs or PadBoundaryConditions()
+        self.ops = operators or assemble_operators(pad_mesh)
+        self.n_u = self.ops.basis_u.N
+        self.n_p = self.ops.basis_p.N
+        self.n_top = self.ops.top_vertices.size
+        self._drained = material.saturated and material.mobility > 0
+        self._build_dof_map()
+        self._cache: dict[tuple, _Factorised] = {}
+        self._factorizations = 0
+        self._solves = 0
+
+    # ------------------------------------------------------------------ set-up
+    def _build_dof_map(self) -> None:
+        bu, bp, bc = self.ops.basis_u, self.ops.basis_p, self.bcs
+        fixed_u: list[np.ndarray] = []
+        for side, kind in (("left", bc.left), ("right", bc.right)):
+            if kind == "glued":
+                fixed_u.append(bu.get_dofs(side).all())
+            elif kind == "roller":
+                fixed_u.append(bu.get_dofs(side).all("u^1"))
+        fixed_u.append(bu.get_dofs("bottom").all() if bc.bottom == "glued" else bu.get_dofs("bottom").all("u^2"))
+        fixed = np.unique(np.concatenate(fixed_u))
+        n_full = self.n_u + self.n_p
+        # pressure DOFs prescribed by the film (value P_j) and by drained walls (value 0)
+        self._p_film = np.zeros(0, dtype=int)
+        self._p_film_cols = np.zeros(0, dtype=int)
+        if self._drained:
+            walls = [bp.get_dofs(s).all() for s, d in (("left", bc.left_drained), ("right", bc.right_drained)) if d]
+            wall = np.unique(np.concatenate(walls)) if walls else np.zeros(0, dtype=int)
+            top = self.ops.top_vertices
+            if bc.top_pore_pressure == "film":
+                keep = ~np.isin(top, wall)  # a drained wall wins at a shared corner (P = 0 there anyway)
+                self._p_film, self._p_film_cols = top[keep], np.flatnonzero(keep)
+            elif bc.top_pore_pressure == "zero":
+                wall = np.union1d(wall, top)
+            fixed = np.concatenate([fixed, self.n_u + np.union1d(wall, self._p_film)])
+        self._fixed = np.unique(fixed)
+        # the film-pressure Dirichlet values, per unit nodal P
+        self._dirichlet_P = sp.csr_matrix(
+            (np.ones(self._p_film.size), (self.n_u + self._p_film, self._p_film_cols)), shape=(n_full, self.n_top)
+        )
+        free = np.setdiff1d(np.arange(n_full), self._fixed)
+        rows, cols = list(free), list(range(free.size))
+        n_red = free.size
+        self._plate = bc.top == "rigid_plate"
+        if self._plate:
+            tied = bu.get_dofs("top").all("u^2")
+            if np.isin(tied, self._fixed).any():
+                raise UserInputError("pad boundary 'top' = rigid_plate needs side walls that leave u_y free (roller or free)")
+            keep = ~np.isin(free, tied)
+            rows = list(free[keep]) + list(tied)
+            cols = list(range(int(keep.sum()))) + [int(keep.sum())] * tied.size
+            n_red = int(keep.sum()) + 1
+        # x_full = T z + x_D: T selects free DOFs, ties the plate DOFs to one master and scales
+        # the pressure unknowns by G0/ℓ (ℓ the mean cell size) so that both blocks of the
+        # saddle-point matrix have entries of one size, which keeps LU pivoting accurate
+        cell = np.sqrt(self.pad_mesh.length * self.pad_mesh.height / self.pad_mesh.mesh.nelements)
+        self._p_scale = self.material.shear_modulus / cell
+        values = np.where(np.asarray(rows) >= self.n_u, self._p_scale, 1.0)
+        self._T = sp.csr_matrix((values, (rows, cols)), shape=(n_full, n_red))
+        self._Tt = self._T.T.tocsr()
+        self.n_full, self.n_red = n_full, n_red
+        # outputs: surface u_y rows of x_full
+        self._out_u = sp.csr_matrix(
+            (np.ones(self.n_top), (np.arange(self.n_top), self.ops.top_uy)), shape=(self.n_top, n_full)
+        )
+        if self._plate and self._drained and bc.top_pore_pressure == "film":
+            raise UserInputError("pad boundary 'top' = rigid_plate needs top_pore_pressure 'zero' or 'sealed'")
+
+    def _moduli(self, kind: str, dt: float) -> tuple[float, float]:
+        """(shear, bulk) coefficients multiplying the deviatoric / volumetric operators (Pa)."""
+        m, pr = self.material, self.material.prony
+        if kind == "steady":
+            cg, ck = pr.g_inf, pr.k_inf
+        elif kind == "instantaneous":
+            cg, ck = 1.0, 1.0
+        else:
+            cg, ck = algorithmic_fraction(pr.g, pr.tau, dt), algorithmic_fraction(pr.k, pr.tau, dt)
+        bulk = 0.0 if m.incompressible else m.bulk_modulus * ck  # bulk terms are idle when ∇·u = 0
+        return m.shear_modulus * cg, bulk
+
+    def _system(self, kind: str, dt: float) -> sp.csr_matrix:
+        shear, bulk = self._moduli(kind, dt)
+        B = self.ops.coupling
+        if not self.material.saturated:
+            # Herrmann mixed form of the compressible skeleton: −B u − M p̂/K = (history)
+            return sp.bmat([[shear * self.ops.deviatoric, -B.T], [-B, -self.ops.mass / bulk]], format="csr")
+        K = shear * self.ops.deviatoric + bulk * self.ops.volumetric
+        mob = self.material.mobility
+        if kind == "steady" and self._drained:
+            # drained steady flow: ∇·w = 0 (Laplace for p), then equilibrium with the relaxed skeleton
+            # rows of a homogeneous, decoupled equation: scaled to G0 L after the unknown scaling
+            scale = self.material.shear_modulus / self._p_scale**2
+            return sp.bmat([[K, -B.T], [None, scale * self.ops.laplacian]], format="csr")
+        C = None if (kind != "step" or not self._drained) else -dt * mob * self.ops.laplacian
+        if C is None:
+            C = sp.csr_matrix((self.n_p, self.n_p))
+        return sp.bmat([[K, -B.T], [-B, C]], format="csr")
+
+    def _load_full(self) -> sp.csr_matrix:
+        """Full right-hand side per unit nodal P (traction only; pressure enters via Dirichlet)."""
+        return sp.vstack([self.ops.top_load, sp.csr_matrix((self.n_p, self.n_top))]).tocsr()
+
+    def _factorised(self, kind: str, dt: float) -> _Factorised:
+        key = (kind, float(dt))
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        S = self._system(kind, dt)
+        S_red = (self._Tt @ S @ self._T).tocsc()
+        try:
+            lu = splu(S_red)
+        except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+            raise ConvergenceError(
+                f"pad system matrix is singular ({kind}, dt = {dt:g} s): check the boundary conditions",
+                diagnostics={"kind": kind, "dt_s": dt, "n_unknowns": S_red.shape[0], "superlu": str(exc)},
+            ) from exc
+        self._factorizations += 1
+        load = self._Tt @ (self._load_full() - S @ self._dirichlet_P)
+        entry = _Factorised(lu=lu, load_red=load.tocsr())
+        self._cache[key] = entry
+        return entry
+
+    def _solve(self, entry: _Factorised, rhs_full: np.ndarray, P_top: np.ndarray) -> np.ndarray:
+        rhs = self._Tt @ rhs_full + entry.load_red @ P_top
+        z = entry.lu.solve(rhs)
+        self._solves += 1
+        return self._T @ z + self._dirichlet_P @ P_top
+
+    def _check_pressure(self, P_top) -> np.ndarray:
+        P = np.asarray(P_top, dtype=float).reshape(-1)
+        if P.size != self.n_top or not np.all(np.isfinite(P)):
+            raise UserInputError(f"surface pressure must have {self.n_top} finite nodal values (Pa), got {P.size}")
+        return P
+
+    # ------------------------------------------------------------------ history
+    def _history_rhs(self, state: PadState, dt: float) -> np.ndarray:
+        """−f_hist: the part of the step's internal force fixed by the state (N/m per DOF)."""
+        pr, m = self.material.prony, self.material
+        if pr.n_terms == 0:
+            return np.zeros(self.n_u)
+        a, b = update_coefficients(pr.tau, dt)
+        past = a[:, None] * state.history - b[:, None] * state.u[None, :]
+        f = self.ops.deviatoric @ (m.shear_modulus * (np.asarray(pr.g) @ past))
+        if m.saturated and not m.incompressible:
+            f = f + self.ops.volumetric @ (m.bulk_modulus * (np.asarray(pr.k) @ past))
+        return -f
+
+    def _step_rhs(self, state: PadState, dt: float, kind: str = "step") -> np.ndarray:
+        rhs_u = self._history_rhs(state, dt)
+        if self.material.saturated:
+            return np.concatenate([rhs_u, -(self.ops.coupling @ state.u)])
+        pr = self.material.prony
+        if pr.n_terms == 0:
+            return np.concatenate([rhs_u, np.zeros(self.n_p)])
+        # dry: the bulk hereditary integrals enter the solid-pressure row, M p̂ = −K_alg B u − K0 B Σ k_i(…)
+        a, b = update_coefficients(pr.tau, dt)
+        past = np.asarray(pr.k) @ (a[:, None] * state.history - b[:, None] * state.u[None, :])
+        bulk = self._moduli(kind, dt)[1]
+        return np.concatenate([rhs_u, (self.material.bulk_modulus / bulk) * (self.ops.coupling @ past)])
+
+    # ------------------------------------------------------------------ public API
+    @property
+    def counters(self) -> PadCounters:
+        """LU factorisations and solves done by this model so far."""
+        return PadCounters(self._factorizations, self._solves)
+
+    def forget(self, dt_below: float | None = None) -> int:
+        """Drop cached step factorisations with Δt < ``dt_below`` (s), or all of them if None.
+
+        Each cached LU holds tens of MB at mesh-converged size; a log-time schedule rarely
+        returns to a small step.  The steady and instantaneous ones are kept.  Returns the
+        number dropped.
+        """
+        keys = [k for k in self._cache if k[0] == "step" and (dt_below is None or k[1] < dt_below)]
+        for key in keys:
+            del self._cache[key]
+        return len(keys)
+
+    @property
+    def drained(self) -> bool:
+        """Saturated with k > 0: pore flow is modelled and p has Dirichlet conditions."""
+        return self._drained
+
+    @property
+    def x_top(self) -> np.ndarray:
+        """Film-node coordinates (m): the top mesh vertices."""
+        return self.pad_mesh.x_nodes
+
+    def initial_state(self, t: float = 0.0) -> PadState:
+        """Stress-free, undeformed state with p = 0 and no history (SPEC §5)."""
+        return PadState(np.zeros(self.n_u), np.zeros(self.n_p), np.zeros((self.material.prony.n_terms, self.n_u)), t)
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(u, p) from a full solution vector."""
+        return x[: self.n_u], x[self.n_u:]
+
+    def steady_state(self, P_top, t: float = 0.0) -> tuple[PadState, SurfaceResponse]:
+        """The state held at constant surface pressure forever.
+
+        The skeleton is fully relaxed (G∞, K∞); for k > 0 the pore flow is drained and
+        steady (∇·w = 0); for k = 0 the mixture is undrained and incompressible.  Every
+        hereditary integral of a constant-strain history is zero, so the returned history is
+        zero: each Prony term's viscous strain equals the total strain (docs/theory.md).
+
+        Parameters
+        ----------
+        P_top : array_like — nodal surface pressure at the film nodes (Pa)
+        t : float — time stamp of the state (s)
+        """
+        P = self._check_pressure(P_top)
+        entry = self._factorised("steady", np.inf)
+        x = self._solve(entry, np.zeros(self.n_full), P)
+        u, p = self.split(x)
+        flux = np.zeros(self.n_top)
+        if self._drained:
+            flux = -(self.material.mobility * (self.ops.laplacian @ p))[self.ops.top_vertices]
+        state = PadState(u, p, np.zeros((self.material.prony.n_terms, self.n_u)), t)
+        return state, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], flux, t)
+
+    def step(self, state: PadState, dt: float, P_top) -> tuple[PadState, SurfaceResponse]:
+        """Advance one step of size ``dt`` (s) with nodal surface pressure ``P_top`` (Pa) at its end.
+
+        Backward Euler for the pore flow; exact exponential update of the Prony integrals
+        for a strain linear in the step (unconditionally stable).
+
+        Returns
+        -------
+        (PadState, SurfaceResponse) — the state at t + dt and the surface displacement
+        there, with the consistent nodal flux averaged over the step.
+        """
+        if not (np.isfinite(dt) and dt > 0):
+            raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
+        P = self._check_pressure(P_top)
+        entry = self._factorised("step", dt)
+        x = self._solve(entry, self._step_rhs(state, dt), P)
+        u, p = self.split(x)
+        a, b = update_coefficients(self.material.prony.tau, dt)
+        history = a[:, None] * state.history + b[:, None] * (u - state.u)[None, :]
+        new = PadState(u, p, history, state.t + dt)
+        return new, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], self._step_flux(state, new, dt), new.t)
+
+    def _step_flux(self, old: PadState, new: PadState, dt: float) -> np.ndarray:
+        if not self._drained:
+            return np.zeros(self.n_top)
+        # reaction of the mass balance at the top pressure DOFs: ∮ψ_j w·n = −[B Δu/dt + (k/μ) L p]_j
+        rate = self.ops.coupling @ (new.u - old.u) / dt + self.material.mobility * (self.ops.laplacian @ new.p)
+        return -rate[self.ops.top_vertices]
+
+    def _output_matrix(self, kind: str, dt: float) -> sp.csr_matrix:
+        """Rows of [u_y; flux] in terms of x_full (the u_n part is added separately)."""
+        zero = sp.csr_matrix((self.n_top, self.n_full))
+        if not self._drained:
+            return sp.vstack([self._out_u, zero]).tocsr()
+        sel = sp.csr_matrix((np.ones(self.n_top), (np.arange(self.n_top), self.ops.top_vertices)),
+                            shape=(self.n_top, self.n_p))
+        B, L, mob = self.ops.coupling, self.ops.laplacian, self.material.mobility
+        if kind == "steady":
+            rows = sp.hstack([sp.csr_matrix((self.n_top, self.n_u)), -mob * (sel @ L)])
+        elif kind == "instantaneous":
+            rows = sp.hstack([-(sel @ B), sp.csr_matrix((self.n_top, self.n_p))])
+        else:
+            rows = sp.hstack([-(sel @ B) / dt, -mob * (sel @ L)])
+        return sp.vstack([self._out_u, rows]).tocsr()
+
+    def _interface_matrix(self, kind: str, dt: float) -> np.ndarray:
+        entry = self._factorised(kind, dt)
+        if entry.interface is None:
+            X = self._T @ entry.lu.solve(entry.load_red.toarray()) + self._dirichlet_P.toarray()
+            self._solves += self.n_top
+            entry.interface = np.asarray(self._output_matrix(kind, dt) @ X)
+        return entry.interface
+
+    def interface_operator(self, state: PadState, dt: float) -> InterfaceOperator:
+        """Affine map from the end-of-step surface pressure to the step's surface response.
+
+        ``step(state, dt, P)`` returns exactly ``op.displacement(P)`` and ``op.flux(P)``.
+        The matrix depends on ``dt`` only and is cached with its factorisation; the offset
+        costs one solve.
+
+        Parameters
+        ----------
+        state : PadState — the state at the start of the step
+        dt : float — the step (s), > 0
+        """
+        if not (np.isfinite(dt) and dt > 0):
+            raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
+        A = self._interface_matrix("step", dt)
+        entry = self._factorised("step", dt)
+        x0 = self._solve(entry, self._step_rhs(state, dt), np.zeros(self.n_top))
+        offset = self._output_matrix("step", dt) @ x0
+        if self._drained:
+            sel = self.ops.top_vertices
+            offset[self.n_top:] += (self.ops.coupling @ state.u)[sel] / dt
+        return InterfaceOperator(A, offset, float(dt), "step")
+
+    def steady_operator(self) -> InterfaceOperator:
+        """Linear map P → [u_y; flux] of the steady state (relaxed; drained if k > 0, undrained if k = 0)."""
+        A = self._interface_matrix("steady", np.inf)
+        return InterfaceOperator(A, np.zeros(2 * self.n_top), float("inf"), "steady")
+
+    def instantaneous_operator(self) -> InterfaceOperator:
+        """Linear map ΔP → [Δu_y; ΔV] of an instantaneous (undrained, unrelaxed) jump.
+
+        The second block is the fluid volume exchanged through each node's share of the
+        surface in the jump (m² per unit depth, positive into the film).
+        """
+        A = self._interface_matrix("instantaneous", 0.0)
+        return InterfaceOperator(A, np.zeros(2 * self.n_top), 0.0, "instantaneous")
+
+    def instantaneous_jump(self, state: PadState, P_top) -> tuple[PadState, SurfaceResponse]:
+        """Apply a pressure jump to ``P_top`` with no time passing (G0, K0; no drainage).
+
+        Equivalent to the limit dt → 0 of :meth:`step`; the history integrals take the
+        whole jump (a_i = b_i = 1).  The response's flux is the volume exchanged (m²).
+        """
+        P = self._check_pressure(P_top)
+        entry = self._factorised("instantaneous", 0.0)
+        x = self._solve(entry, self._step_rhs(state, 0.0, "instantaneous"), P)
+        u, p = self.split(x)
+        history = state.history + (u - state.u)[None, :]
+        new = PadState(u, p, history, state.t)
+        volume = np.zeros(self.n_top)
+        if self._drained:
+            volume = -(self.ops.coupling @ (u - state.u))[self.ops.top_vertices]
+        return new, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], volume, state.t)
+
+    def run(self, state: PadState, dts, P_top: np.ndarray | Callable[[float], np.ndarray]) -> PadRunResult:
+        """Step through the sizes ``dts`` (s) under ``P_top`` (Pa; an array, or a function of t).
+
+        Equal steps reuse one factorisation; a geometric schedule with runs of equal steps
+        keeps the number of factorisations small.
+        """
+        dts = np.asarray(dts, dtype=float).reshape(-1)
+        f0, s0 = self._factorizations, self._solves
+        times = [state.t]
+        disp = [np.asarray(state.u[self.ops.top_uy])]
+        fluxes = []
+        for dt in dts:
+            P = P_top(state.t + dt) if callable(P_top) else P_top
+            state, resp = self.step(state, float(dt), P)
+            times.append(state.t)
+            disp.append(resp.displacement)
+            fluxes.append(resp.flux)
+        return PadRunResult(
+            success=True,
+            message=f"{dts.size} steps",
+            times=np.asarray(times),
+            displacement=np.asarray(disp),
+            flux=np.asarray(fluxes).reshape(dts.size, self.n_top),
+            final_state=state,
+            n_steps=int(dts.size),
+            factorizations=self._factorizations - f0,
+            solves=self._solves - s0,
+        )
+
+    # ------------------------------------------------------------------ diagnostics
+    def divergence_residual(self, state: PadState) -> float:
+        """max_q |∫ q ∇·u| over the Q1 basis (m²): zero to solver precision at k = 0."""
+        return float(np.max(np.abs(self.ops.coupling @ state.u)))
+
+
+def geometric_steps(first: float, total: float, per_block: int, ratio: float = 2.0) -> np.ndarray:
+    """Runs of ``per_block`` equal steps, each run ``ratio`` × longer, from ``first`` (s) until ``total`` (s).
+
+    The last run is cut so the steps sum to ``total`` exactly (it adds one extra step size).
+    """
+    if first <= 0 or total <= first or per_block < 1 or ratio <= 1:
+        raise UserInputError("geometric_steps needs 0 < first < total, per_block >= 1 and ratio > 1")
+    steps, t, dt = [], 0.0, first
+    while t < total * (1 - 1e-12):
+        for _ in range(per_block):
+            if t + dt > total:
+                steps.append(total - t)
+                t = total
+                break
+            steps.append(dt)
+            t += dt
+        dt *= ratio
+    return np.asarray(steps)

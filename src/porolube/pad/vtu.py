@@ -1,0 +1,69 @@
+"""VTU output of pad fields for ParaView (meshio), written atomically with provenance.
+
+Point data: ``displacement`` (m, 3 components with z = 0 so ParaView can warp by it),
+``pore_pressure`` (Pa; saturated pads), ``effective_stress`` (Pa; xx, yy, zz, xy),
+``darcy_flux`` (m/s, 3 components).  The provenance record (package version, git
+revision, input hash, date) is embedded as an XML comment after the XML declaration.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from porolube.io.provenance import atomic_write_bytes, provenance
+from porolube.pad.fields import PadFields
+
+
+def _pad3(a: np.ndarray) -> np.ndarray:
+    return np.column_stack([a, np.zeros(a.shape[0])])
+
+
+def write_vtu(path: str | os.PathLike, fields: PadFields, input_hash: str | None = None) -> Path:
+    """Write ``fields`` to a VTU file at ``path`` (atomic: temporary file, then rename).
+
+    Parameters
+    ----------
+    path : path-like — destination, normally ending in ``.vtu``
+    fields : PadFields — vertex fields (see :func:`porolube.pad.fields.pad_fields`)
+    input_hash : str, optional — SHA-256 of the case that produced them
+
+    Returns
+    -------
+    Path — the written file
+    """
+    import meshio
+
+    path = Path(path)
+    point_data = {
+        "displacement": _pad3(fields.displacement),
+        "effective_stress": fields.effective_stress,
+        "darcy_flux": _pad3(fields.darcy_flux),
+    }
+    if fields.pore_pressure is not None:
+        point_data["pore_pressure"] = fields.pore_pressure
+    mesh = meshio.Mesh(_pad3(fields.points), [("quad", fields.cells)], point_data=point_data,
+                       field_data={"time_s": np.array([fields.t])})
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # meshio writes to a named file, so render into a private temporary file first
+    fd, tmp = tempfile.mkstemp(suffix=".vtu", dir=path.parent, prefix=f".{path.name}.")
+    os.close(fd)
+    try:
+        meshio.write(tmp, mesh, file_format="vtu")
+        text = Path(tmp).read_text(encoding="utf-8")
+    finally:
+        os.unlink(tmp)
+    record = json.dumps(provenance(input_hash=input_hash, t_s=fields.t)).replace("--", "- -")
+    head, sep, body = text.partition("?>")
+    text = f"{head}{sep}\n<!-- porolube provenance: {record} -->{body}" if sep else f"<!-- {record} -->\n{text}"
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def read_provenance(path: str | os.PathLike) -> dict:
+    """The provenance record embedded by :func:`write_vtu`."""
+    text = Path(path).read_text(encoding="utf-8")
+    start = text.index("<!-- porolube provenance: ") + len("<!-- porolube provenance: ")
+    return json.loads(text[start: text.index(" -->", start)])
