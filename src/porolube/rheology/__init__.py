@@ -6,10 +6,13 @@ module                 its one job
 ``mittag_leffler``     E_{α,β}(z) on pymittagleffler (Garrappa's algorithm)
 ``models``             fractional Kelvin–Voigt element and series chain
 ``spectrum``           model-free NNLS retardation spectrum; K', K'', B tables
+``fitting``            bounded least-squares chain fits; N chosen by BIC
+``examples``           the bundled example creep curve, from a stated chain
 =====================  ====================================================
 """
 from porolube.rheology.mittag_leffler import mittag_leffler
 from porolube.rheology.models import Chain, FractionalKelvinVoigt, KelvinVoigt
+from porolube.rheology.fitting import ChainFit, Criterion, Parameter, Parameters, chain_params, fit_chain
 from porolube.rheology.spectrum import (
     RetardationSpectrum,
     Spectra,
@@ -28,3 +31,4 @@ __all__ += [
     "retardation_spectrum",
     "spectra",
 ]
+__all__ += ["fit_chain", "chain_params", "ChainFit", "Criterion", "Parameter", "Parameters"]

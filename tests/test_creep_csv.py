@@ -1,0 +1,91 @@
+"""The creep-CSV reader (porolube.io.creep_csv): parsing, units and every rejected defect."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from porolube.errors import UserInputError
+from porolube.io.creep_csv import parse_creep_csv, parse_load_step, read_creep_csv
+from porolube.io.provenance import sha256_bytes
+
+T = np.logspace(-6, 2, 12).tolist()  # Python floats: repr() round-trips exactly
+C = (1e-8 * -np.expm1(-np.array(T) / 0.1)).tolist()
+
+
+def text(header="time_s,compliance_m_per_N", rows=None, comments=("# made by a test",)) -> str:
+    rows = rows if rows is not None else [f"{t!r},{c!r}" for t, c in zip(T, C)]
+    return "\n".join([*comments, header, *rows]) + "\n"
+
+
+def test_reads_compliance_exactly_and_hashes_the_bytes(tmp_path):
+    path = tmp_path / "c.csv"
+    data = text().encode()
+    path.write_bytes(data)
+    creep = read_creep_csv(path)
+    assert np.array_equal(creep.time_s, T) and np.array_equal(creep.compliance_m_per_N, C)
+    assert creep.source_sha256 == sha256_bytes(data) and creep.source == str(path)
+    assert creep.load_step_N_per_m is None and len(creep) == 12
+    with pytest.raises(ValueError):
+        creep.time_s[0] = 1.0  # frozen arrays
+
+
+def test_displacement_with_load_step_gives_compliance():
+    rows = [f"{t!r},{c * 12.0!r},7" for t, c in zip(T, C)]
+    creep = parse_creep_csv(text("time_s,displacement_m,extra", rows).encode(), load_step=12.0)
+    assert np.allclose(creep.compliance_m_per_N, C, rtol=1e-15)
+    assert creep.load_step_N_per_m == 12.0
+
+
+@pytest.mark.parametrize("given, expected", [("12", 12.0), ("12 N/m", 12.0), ("0.012 kN/m", 12.0),
+                                             ("1.2e-2 N/mm", 12.0)])
+def test_load_step_units(given, expected):
+    assert parse_load_step(given) == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("given", ["-3", "0", "12 m", "twelve", "nan"])
+def test_bad_load_step(given):
+    with pytest.raises(UserInputError, match="--load-step"):
+        parse_load_step(given)
+
+
+def rows_with(index: int, row: str) -> list[str]:
+    rows = [f"{t!r},{c!r}" for t, c in zip(T, C)]
+    rows[index] = row
+    return rows
+
+
+# line numbers: one comment line, the header on line 2, data rows from line 3
+BAD = {
+    "non-monotonic": (text(rows=rows_with(5, f"{T[3]!r},{C[5]!r}")), "line 8: time .* is before the time on line 7"),
+    "duplicate": (text(rows=rows_with(5, f"{T[4]!r},{C[5]!r}")), "line 8: time .* duplicates the time on line 7"),
+    "nan": (text(rows=rows_with(2, "nan,1e-9")), "line 5: time_s is nan, not a finite number"),
+    "inf": (text(rows=rows_with(3, "1e-5,inf")), "line 6: compliance_m_per_N is inf, not a finite number"),
+    "negative compliance": (text(rows=rows_with(4, f"{T[4]!r},-1e-12")), "line 7: compliance_m_per_N = .* is negative"),
+    "too few": (text(rows=[f"{t!r},{c!r}" for t, c in zip(T[:7], C[:7])]), "line 2: 7 data rows \\(last on line 9\\)"),
+    "missing column": (text(header="time_s,C"), "line 2: header has no column 'compliance_m_per_N'"),
+    "no time column": (text(header="t,compliance_m_per_N"), "line 2: header has no column 'time_s'"),
+    "empty": ("", "line 1: empty file"),
+    "only comments": ("# nothing\n# here\n", "line 3: empty file"),
+    "unparsable": (text(rows=rows_with(0, "1e-6,abc")), "line 3: cannot read 'abc' in column 'compliance_m_per_N'"),
+    "short row": (text(rows=rows_with(1, "1e-6")), "line 4: 1 fields, the header has 2"),
+    "displacement without load step": (
+        text(header="time_s,displacement_m"), "line 2: column 'displacement_m' needs --load-step"
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_files_name_the_line(case):
+    content, message = BAD[case]
+    with pytest.raises(UserInputError, match=message) as info:
+        parse_creep_csv(content.encode(), source="data.csv")
+    assert "\n" not in str(info.value) and str(info.value).startswith("data.csv: line ")
+
+
+def test_load_step_needs_displacement_and_unreadable_files(tmp_path):
+    with pytest.raises(UserInputError, match="--load-step needs a column 'displacement_m'"):
+        parse_creep_csv(text().encode(), load_step=12.0)
+    with pytest.raises(UserInputError, match="cannot read"):
+        read_creep_csv(tmp_path / "missing.csv")
+    with pytest.raises(UserInputError, match="not a UTF-8"):
+        parse_creep_csv(b"\xff\xfe\x00bad")
