@@ -35,6 +35,10 @@ def run_command(
         "creep", "--method",
         help="creep (creep test + fit), harmonic (direct K*(ω) only) or both (adds fitted-vs-direct comparison)",
     ),
+    load_curve: bool = typer.Option(
+        False, "--load-curve",
+        help="flexible pads: trace h_o(W) from light loads up to the load capacity (continuation past folds)",
+    ),
 ) -> None:
     """Run a case: steady state, creep test, fits and spectra; write results and plots."""
     import math
@@ -46,6 +50,18 @@ def run_command(
 
     case = load_case(case_file, settings or [])
     out_console = Console()
+    if load_curve:  # issue 5
+        from pathlib import Path
+
+        from porolube.coupled.flexible_run import run_load_curve
+
+        if case.pad.kind != "flexible":
+            raise UserInputError(f"--load-curve needs pad.kind = \"flexible\", got {case.pad.kind!r}")
+        curve, files = run_load_curve(case, Path(out if out is not None else case.output.directory))
+        cap = "none found" if curve.capacity is None else f"{curve.capacity:.4g} N/m at h_o = {curve.h_o_at_capacity * 1e6:.4f} µm"
+        out_console.print(f"{case.name}: load capacity {cap}; {curve.message}; {len(files)} files in "
+                          f"{files[-1].parent}", markup=False, highlight=False)
+        return
     # the bar runs over log-time from t_start to ~100 τ, where a rigid pad's creep settles
     with Progress(
         TextColumn("creep"), BarColumn(), TextColumn("t = {task.fields[t]:.3e} s"), TimeElapsedColumn(),

@@ -99,16 +99,6 @@ def test_cli_run_writes_complete_outputs(tmp_path):
             assert (out / f"{stem}.{ext}").stat().st_size > 1000
 
 
-def test_cli_flexible_case_is_a_one_line_user_error(tmp_path, capsys):
-    from porolube.cli import main
-
-    rc = main(["run", str(ROOT / "cases" / "flexible_porous_k1e-14.toml"), "--out", str(tmp_path)])
-    err = capsys.readouterr().err.strip()
-    assert rc == 2
-    assert err.count("\n") == 0 and "flexible pads are not yet supported" in err
-    assert not (tmp_path / "result.json").exists()
-
-
 def test_cli_unsettled_creep_fails_with_a_failure_record(tmp_path):
     from porolube.cli import main
 

@@ -352,7 +352,12 @@ def run_case(
 
             harmonic = run_harmonic(case)
             return harmonic, _write_harmonic_only(harmonic, out)
-        run = run_rigid(case, progress=progress)
+        if case.pad.kind == "flexible":  # issue 5: the coupled flexible pad
+            from porolube.coupled.flexible_run import run_flexible
+
+            run = run_flexible(case, progress=progress)
+        else:
+            run = run_rigid(case, progress=progress)
         if method == "both":
             from porolube.coupled.harmonic import run_harmonic
 
@@ -360,7 +365,12 @@ def run_case(
     except ConvergenceError as exc:
         atomic_write_json(out / "result.json", failure_record(case, exc))
         raise
-    return run, write_outputs(run, out, plots=case.output.plots, vtu=case.output.vtu, harmonic=harmonic)
+    extras = []
+    if case.pad.kind == "flexible":  # film against the rigid pad, pad fields, per-step balances
+        from porolube.coupled.flexible_run import write_flexible_extras
+
+        extras = write_flexible_extras(run, out, plots=case.output.plots, vtu=case.output.vtu)
+    return run, extras + write_outputs(run, out, plots=case.output.plots, vtu=case.output.vtu, harmonic=harmonic)
 
 
 def _write_harmonic_only(harmonic, out: Path) -> list[Path]:
