@@ -10,5 +10,6 @@ module             its one job
 ``poroviscoelastic``  Q2/Q1 Biot + Prony pad; steps, interface operators
 ``fields``         vertex fields: displacement, p, effective stress, flux
 ``vtu``            fields to VTU (meshio) for ParaView, atomically
+``harmonic``       the pad in the s-domain: G*(s), K*(s), Biot; interface A_u, A_f
 =================  ==================================================
 """

@@ -6,6 +6,8 @@ module                 its one job
 ``mittag_leffler``     E_{α,β}(z) on pymittagleffler (Garrappa's algorithm)
 ``models``             fractional Kelvin–Voigt element and series chain
 ``spectrum``           model-free NNLS retardation spectrum; K', K'', B tables
+``laplace``            inverse Laplace transform (fixed Talbot contour)
+``poles``              poles/zeros: AAA of sampled impedances; fitted chains
 ``parameters``         lmfit-style bounded, fixable fit parameters
 ``fitting``            bounded least-squares chain fits; N chosen by BIC
 ``examples``           the bundled example creep curve, from a stated chain

@@ -1,0 +1,76 @@
+"""Verification of the pole reports and the fitted-vs-direct error table (issue 6 §2–3).
+
+* a classical (α = 1) two-element chain: modes −1/ν_n and the impedance pole
+  −(K₁ + K₂)/(K₁ν₁ + K₂ν₂) (closed form), both found by the chain search
+  (relative 1e-10) and by AAA on sC(iω) sampled over 1e-4 … 1e6 rad/s (1e-8);
+* fractional chains: no singularity on the principal sheet, and Re sC(s) > 0 on
+  a grid of the closed right half plane (the passivity argument of poles.py);
+* the error table: zero for the model itself, exactly 1 % for K* scaled by 1.01,
+  one row per decade.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from porolube.coupled.harmonic import HarmonicResult, fit_error_table
+from porolube.rheology import Chain, FractionalKelvinVoigt, default_omega
+from porolube.rheology.poles import chain_singularities, rational_poles
+
+K1, K2, NU1, NU2 = 2e7, 5e6, 1.0, 30.0
+CLASSICAL = Chain([FractionalKelvinVoigt(K1, NU1, 1.0), FractionalKelvinVoigt(K2, NU2, 1.0)])
+POLE = -(K1 + K2) / (K1 * NU1 + K2 * NU2)
+FRACTIONAL = [
+    FractionalKelvinVoigt(2e7, 1e-4, 0.9),
+    Chain([FractionalKelvinVoigt(2e7, 1e-4, 0.9), FractionalKelvinVoigt(5e6, 30.0, 0.6)]),
+    Chain([FractionalKelvinVoigt(2e7, 1e-4, 0.95), FractionalKelvinVoigt(1e7, 0.1, 0.99),
+           FractionalKelvinVoigt(5e6, 30.0, 0.97)]),
+]
+
+
+def test_classical_chain_exact():
+    r = chain_singularities(CLASSICAL)
+    assert np.allclose(r.modes, [-1.0 / NU2, -1.0 / NU1], rtol=1e-12, atol=0)
+    assert r.impedance_poles.size == 1
+    assert r.impedance_poles[0] == pytest.approx(POLE, rel=1e-10)
+    assert not r.branch_point and r.unstable.size == 0
+
+
+def test_classical_chain_by_aaa():
+    w = default_omega()
+    r = rational_poles(w, CLASSICAL.impedance(w))
+    assert r.modes.size == 2 and r.impedance_poles.size == 1
+    assert np.allclose(np.sort(r.modes.real), [-1.0 / NU1, -1.0 / NU2], rtol=1e-8, atol=0)
+    assert np.max(np.abs(r.modes.imag)) <= 1e-8
+    assert r.nearest_impedance_pole.real == pytest.approx(POLE, rel=1e-8)
+    assert r.approximation_error <= 1e-10 and r.unstable.size == 0
+
+
+@pytest.mark.parametrize("model", FRACTIONAL)
+def test_fractional_chain_has_no_principal_sheet_singularity(model):
+    r = chain_singularities(model)
+    assert r.branch_point and r.modes.size == 0 and r.impedance_poles.size == 0
+    radius = np.logspace(-8, 8, 161)
+    angle = np.linspace(-0.5, 0.5, 41) * np.pi
+    s = radius[:, None] * np.exp(1j * angle[None, :])
+    assert np.all(model.s_compliance(s).real > 0)
+    assert np.all(model.storage(default_omega()) > 0)
+
+
+def _direct(model) -> HarmonicResult:
+    w = default_omega()
+    return HarmonicResult(True, "", w, model.impedance(w), w.size)
+
+
+def test_error_table():
+    direct = _direct(CLASSICAL)
+    rows = fit_error_table(CLASSICAL, direct)
+    assert len(rows) == 10 and rows[0].omega_low == pytest.approx(1e-4) and rows[-1].omega_high == pytest.approx(1e6)
+    assert max(r.max_relative_error for r in rows) == 0.0
+
+    class Scaled:
+        def impedance(self, omega):
+            return 1.01 * CLASSICAL.impedance(omega)
+
+    rows = fit_error_table(Scaled(), direct)
+    assert np.allclose([r.max_relative_error for r in rows], 0.01, rtol=1e-10)
