@@ -165,29 +165,57 @@ def _fit_and_write(data, elements: str, out: str) -> None:
 @app.command("fit")
 def fit_command(
     data_file: str = typer.Argument(
-        ..., metavar="DATA.csv", help="columns time_s and compliance_m_per_N (or displacement_m)"
+        None, metavar="DATA.csv", help="columns time_s and compliance_m_per_N (or displacement_m)"
     ),
     elements: str = typer.Option("auto", "--elements", metavar="N|auto", help="number of elements, or choose by BIC"),
     out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
     load_step: str = typer.Option(
         None, "--load-step", metavar="N_PER_M", help="load step ΔW for displacement_m data, e.g. 12 or '12 N/m'"
     ),
+    example: bool = typer.Option(
+        False, "--example", help="fit the bundled example creep curve (a stated two-element chain plus noise)"
+    ),
 ) -> None:
     """Fit a fractional Kelvin–Voigt chain to a creep curve; write fit.json, spectra and plots."""
     from porolube.io.creep_csv import parse_load_step, read_creep_csv
 
+    if example:
+        if data_file is not None or load_step is not None:
+            raise UserInputError("--example takes no DATA.csv and no --load-step")
+        from porolube.rheology.examples import example_creep
+
+        _fit_and_write(example_creep(), elements, out)
+        return
+    if data_file is None:
+        raise UserInputError("give a DATA.csv to fit, or --example for the bundled example curve")
     step = None if load_step is None else parse_load_step(load_step)
     _fit_and_write(read_creep_csv(data_file, load_step=step), elements, out)
 
 
+#: The built-in default bearing of ``porolube demo``: the reference cartilage-like pad.
+DEMO_CASE = "flexible_porous_k1e-15"
+
+
 @app.command("demo")
 def demo_command(
+    case_name: str = typer.Option(
+        DEMO_CASE, "--case", metavar="NAME",
+        help="a reference case: rigid_nonporous, rigid_porous_k1e-14, flexible_nonporous, flexible_porous_k1e-15, ...",
+    ),
     out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
 ) -> None:
-    """Fit the bundled example creep curve (porolube/data/example_creep.csv) and write the results."""
-    from porolube.rheology.examples import example_creep
+    """Run a built-in reference bearing (steady state, creep, fit, spectra) and write the results."""
+    import tempfile
+    from pathlib import Path
 
-    _fit_and_write(example_creep(), "auto", out)
+    from porolube.io.case import reference_case
+
+    case = reference_case(case_name)
+    # run the same path as `porolube run`, from the case written out as TOML
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"{case.name}.toml"
+        path.write_text(case.to_toml_text())
+        run_command(str(path), out=out, settings=[], method="creep", load_curve=False)
 
 
 def main(argv: list[str] | None = None) -> int:

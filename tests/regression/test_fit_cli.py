@@ -1,4 +1,4 @@
-"""``porolube demo`` / ``porolube fit``: the bundled example, the output files and bad input.
+"""``porolube fit`` (and ``--example``): the bundled example, the output files and bad input.
 
 Two checks on the bundled example (porolube/data/example_creep.csv):
 
@@ -43,7 +43,7 @@ def _numbers(record: dict) -> dict:
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory):
     out = tmp_path_factory.mktemp("demo")
-    status = main(["demo", "--out", str(out)])
+    status = main(["fit", "--example", "--out", str(out)])
     return status, out, json.loads((out / "fit.json").read_text())
 
 
