@@ -107,7 +107,7 @@ def test_inverted_compliance_matches_creep(states, name):
     case, bearing, steady, system = states[name]
     n = case.numerics
     response = creep(bearing, steady, SMALL * case.operation.load, t_start=n.t_start,
-                     time_tol=n.time_tol, newton_tol=n.newton_tol)
+                     time_tol=n.time_tolerance("rigid"), newton_tol=n.newton_tol)
     late = response.t > 1e-6
     C = inverted_compliance(system.impedance, response.t[late])
     err = np.max(np.abs(response.C[late] / C - 1.0))
@@ -122,7 +122,7 @@ def test_departure_at_larger_steps_is_nonlinearity(states):
     gaps = []
     for fraction in (2e-3, 2e-2):
         r = creep(bearing, steady, fraction * case.operation.load, t_start=n.t_start,
-                  time_tol=n.time_tol, newton_tol=n.newton_tol)
+                  time_tol=n.time_tolerance("rigid"), newton_tol=n.newton_tol)
         C = inverted_compliance(system.impedance, r.t[-1:])
         gaps.append(abs(r.C[-1] / C[0] - 1.0))
     assert 8.0 <= gaps[1] / gaps[0] <= 12.0, gaps

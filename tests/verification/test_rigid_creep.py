@@ -42,7 +42,7 @@ def states():
 
 def _creep(case, bearing, steady, fraction, **kw):
     n = case.numerics
-    kw.setdefault("time_tol", n.time_tol)
+    kw.setdefault("time_tol", n.time_tolerance("rigid"))
     return creep(bearing, steady, fraction * case.operation.load, t_start=n.t_start,
                  newton_tol=n.newton_tol, **kw)
 

@@ -25,39 +25,21 @@ from porolube.coupled.flexible import (
     solve_flexible_steady,
 )
 from porolube.coupled.flexible_creep import FlexibleCreepResult, flexible_creep
+from porolube.coupled.linear import LinearCoefficients
 from porolube.errors import ConvergenceError
 from porolube.film.reynolds import film_jacobian
 from porolube.pad.poroviscoelastic import PadMaterial
 
 #: expected end of a flexible creep test (s), for the progress bar only
 _PROGRESS_SPAN_S = 1e3
-#: flexible default for numerics.time_tol when the case keeps the rigid default (docs/validation.md)
-FLEXIBLE_TIME_TOL = 1e-3
 
 
-@dataclass(frozen=True)
-class FlexibleLinear:
-    """Small-motion coefficients at the steady state of a flexible bearing.
-
-    Attributes
-    ----------
-    stiffness : float — relaxed static stiffness −dW/dh_o along the steady branch (N/m²)
-    damping : float — squeeze damping of the film on the deformed pad held still (N·s/m²)
-    """
-
-    stiffness: float
-    damping: float
-
-    @property
-    def tau(self) -> float:
-        return self.damping / self.stiffness
-
-    def to_dict(self) -> dict:
-        return {"stiffness_N_per_m": self.stiffness, "damping_Ns_per_m": self.damping, "tau_s": self.tau}
-
-
-def flexible_linear(bearing: FlexibleBearing, steady: FlexibleSteadyResult) -> FlexibleLinear:
+def flexible_linear(bearing: FlexibleBearing, steady: FlexibleSteadyResult) -> LinearCoefficients:
     """K = −dW/dh_o of the relaxed pad (exact Jacobian) and B of the film on the frozen pad.
+
+    For a flexible pad ``stiffness`` is the relaxed static stiffness along the steady
+    branch (N/m²) and ``damping`` the squeeze damping of the film on the deformed pad
+    held still (N·s/m²).
 
     References
     ----------
@@ -77,7 +59,7 @@ def flexible_linear(bearing: FlexibleBearing, steady: FlexibleSteadyResult) -> F
     rhs = bearing.grid.volume[1:-1]  # ∂R/∂ḣ_o with the pad frozen
     film_dP = jac.dP.toarray()
     damping = float(v @ np.linalg.solve(film_dP, rhs))
-    return FlexibleLinear(stiffness=stiffness, damping=damping)
+    return LinearCoefficients(stiffness=stiffness, damping=damping)
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +75,7 @@ class FlexibleRun:
     case: object
     bearing: FlexibleBearing
     steady: FlexibleSteadyResult
-    linear: FlexibleLinear
+    linear: LinearCoefficients
     creep: FlexibleCreepResult
     fit_one: object
     fit: object
@@ -144,7 +126,7 @@ def run_flexible(case, progress: Callable[[float, float], None] | None = None) -
     t2 = clock()
     lin = flexible_linear(bearing, steady)
     t3 = clock()
-    time_tol = FLEXIBLE_TIME_TOL if num.time_tol == 1e-4 else num.time_tol
+    time_tol = num.time_tolerance("flexible")
     response = flexible_creep(
         bearing, steady, case.load_step,
         t_start=num.t_start,

@@ -152,7 +152,7 @@ def run_rigid(case, progress: Callable[[float, float], None] | None = None) -> R
         case.load_step,
         t_start=num.t_start,
         t_end=num.t_end if num.t_end is not None else max(1e4 * lin.tau, 10.0 * num.t_start),
-        time_tol=num.time_tol,
+        time_tol=num.time_tolerance("rigid"),
         newton_tol=num.newton_tol,
         max_newton=num.max_newton,
         progress=None if progress is None else (lambda t: progress(t, expected)),

@@ -253,6 +253,10 @@ class Perturbation(_Section):
 # --------------------------------------------------------------------------- numerics
 
 
+#: Default relative time-step tolerance per pad kind (see :meth:`Numerics.time_tolerance`).
+DEFAULT_TIME_TOL = {"rigid": 1e-4, "flexible": 1e-3}
+
+
 class Numerics(_Section):
     """Discretisation and solver settings.
 
@@ -267,7 +271,8 @@ class Numerics(_Section):
     first_dy : float or None — smallest cell through y, at the surface (m); uniform if None
     t_start : float — first time after the load step (s)
     t_end : float or None — end of the creep test (s); None runs until the compliance settles
-    time_tol : float — relative local error tolerance of adaptive time stepping
+    time_tol : float or None — relative local error tolerance of adaptive time stepping;
+        None takes the configuration's default, :meth:`time_tolerance`
     newton_tol : float — relative tolerance of Newton iterations
     max_newton : int — Newton iterations allowed per solve
     cavitation : {"none", "swift_stieber"} — film cavitation model (SPEC §4)
@@ -285,11 +290,23 @@ class Numerics(_Section):
     t_end: quantity("time", gt=0, optional=True) = Field(
         None, description="end of the creep test; unset = until the compliance settles"
     )
-    # 1e-4: the rigid creep fit's τ is then within ~0.1 % of the linear τ (docs/validation.md)
-    time_tol: quantity("dimensionless", gt=0, lt=1) = Field(1e-4, description="relative local time-step error")
+    time_tol: quantity("dimensionless", gt=0, lt=1, optional=True) = Field(
+        None, description="relative local time-step error; unset = 1e-4 (rigid pad) or 1e-3 (flexible pad)"
+    )
     newton_tol: quantity("dimensionless", gt=0, lt=1) = Field(1e-10, description="relative Newton tolerance")
     max_newton: StrictInt = Field(50, ge=1, description="Newton iterations per solve")
     cavitation: Literal["none", "swift_stieber"] = Field("none", description="cavitation model")
+
+    def time_tolerance(self, pad_kind: str) -> float:
+        """The time-step tolerance in force: ``time_tol`` if set, else the pad kind's default.
+
+        The defaults are measured (docs/validation.md): 1e-4 puts the rigid creep fit's τ
+        within ~0.1 % of the linear τ; 1e-3 costs a flexible pad 0.2–0.4 % in C(1 s) at a
+        fraction of the steps.
+        """
+        if self.time_tol is not None:
+            return float(self.time_tol)
+        return DEFAULT_TIME_TOL[pad_kind]
 
     @model_validator(mode="after")
     def _times_ordered(self) -> "Numerics":
