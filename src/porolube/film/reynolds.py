@@ -33,6 +33,8 @@ SPEC §3 (film thickness), §4 (modified Reynolds equation, slip factors).
 """
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -313,24 +315,33 @@ def film_jacobian(P: np.ndarray, h: np.ndarray, grid: FilmGrid, film: FilmProper
 
     rows = np.arange(n - 2)  # row r is node i = r + 1; cells r + 1 (right) and r (left)
     right, left = rows + 1, rows
-    # R_i = q_i − q_{i−1}: full-node columns i−1, i, i+1
-    dP_full = sp.csr_matrix(
-        (
-            np.concatenate([-inv[left], inv[right] + inv[left], -inv[right]]),
-            (np.tile(rows, 3), np.concatenate([rows, rows + 1, rows + 2])),
-        ),
-        shape=(n - 2, n),
-    )
-    dh = sp.csr_matrix(
-        (
-            np.concatenate([-dq_dl[left], dq_dl[right] - dq_dr[left], dq_dr[right]]),
-            (np.tile(rows, 3), np.concatenate([rows, rows + 1, rows + 2])),
-        ),
-        shape=(n - 2, n),
-    )
-    dhdot = sp.csr_matrix((grid.volume[1:-1], (rows, rows + 1)), shape=(n - 2, n))
-    dleak = sp.csr_matrix((np.ones(n - 2), (rows, rows + 1)), shape=(n - 2, n))
-    return FilmJacobian(dP=dP_full[:, 1:-1].tocsr(), dh=dh, dhdot=dhdot, dleak=dleak)
+    # R_i = q_i − q_{i−1}: full-node columns i−1, i, i+1 (tridiagonal, built straight in CSR:
+    # this runs once per Newton iteration of every creep step)
+    # fresh copies of the cached patterns: a consumer may edit a matrix's indices in place
+    full, inner, one = ([a.copy() for a in pat] for pat in _tridiagonal_pattern(n))
+    dP_bands = np.column_stack([-inv[left], inv[right] + inv[left], -inv[right]]).ravel()
+    dP = sp.csr_matrix((dP_bands[1:-1], *inner), shape=(n - 2, n - 2))  # interior columns only
+    dh = sp.csr_matrix((np.column_stack([-dq_dl[left], dq_dl[right] - dq_dr[left], dq_dr[right]]).ravel(), *full),
+                       shape=(n - 2, n))
+    dhdot = sp.csr_matrix((grid.volume[1:-1].copy(), *one), shape=(n - 2, n))
+    dleak = sp.csr_matrix((np.ones(n - 2), *one), shape=(n - 2, n))
+    return FilmJacobian(dP=dP, dh=dh, dhdot=dhdot, dleak=dleak)
+
+
+@functools.lru_cache(maxsize=8)
+def _tridiagonal_pattern(n: int) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+    """CSR (indices, indptr) of the film's (n−2)-row Jacobian blocks for n nodes.
+
+    * against all n nodes: row r holds columns r, r+1, r+2;
+    * against the n−2 interior nodes: columns r−1, r, r+1, less the two that fall off the ends;
+    * the diagonal selection: column r+1 of row r.
+    """
+    rows = np.arange(n - 2)
+    full = ((rows[:, None] + np.arange(3)).ravel(), 3 * np.arange(n - 1))
+    inner_ptr = np.clip(3 * np.arange(n - 1) - 1, 0, 3 * (n - 2) - 2)
+    inner = ((rows[:, None] + np.arange(-1, 2)).ravel()[1:-1], inner_ptr)
+    one = (rows + 1, np.arange(n - 1))
+    return full, inner, one
 
 
 def film_load(P: np.ndarray, grid: FilmGrid) -> float:
