@@ -1,15 +1,20 @@
 """Benchmark: one whole flexible/porous case (steady state, creep, fits, spectra).
 
-Run:  .venv/bin/python benchmarks/bench_flexible.py [CASE.toml] [KEY=VALUE ...]
+Run:  .venv/bin/python benchmarks/bench_flexible.py [CASE.toml] [KEY=VALUE ...] [--repeat N]
       .venv/bin/python benchmarks/bench_flexible.py --study          (mesh and time-step convergence)
       .venv/bin/python benchmarks/bench_flexible.py --perturbations  (storage and loss against ΔW/W)
 
 Prints the wall-clock time of each part, the per-step cost of the creep test and the
 Newton iteration counts; docs/performance.md ("Flexible bearing") records the numbers.
+With ``--repeat N`` the whole case is run N times in one process (a fresh bearing each time)
+and the median wall time is printed with the load average before and after, because the
+machine is shared and single runs vary by a factor of two.
 Target (issue 5): under 30 s on the 2-core reference machine at converged resolution.
 """
 from __future__ import annotations
 
+import os
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -23,9 +28,27 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def main(argv: list[str]) -> None:
+    repeat = 1
+    if "--repeat" in argv:
+        i = argv.index("--repeat")
+        repeat = int(argv[i + 1])
+        argv = argv[:i] + argv[i + 2:]
     path = argv[0] if argv and not argv[0].startswith("--") else str(ROOT / "cases" / "flexible_porous_k1e-15.toml")
     overrides = [a for a in argv if "=" in a and not a.startswith("--")]
     case = load_case(path, overrides)
+    walls = []
+    for k in range(repeat):
+        load_before = os.getloadavg()[0]
+        walls.append(_one(case))
+        print(f"run {k + 1}/{repeat}: wall {walls[-1]:.2f} s, load average {load_before:.2f} -> {os.getloadavg()[0]:.2f}",
+              flush=True)
+    if repeat > 1:
+        print(f"median wall of {repeat} runs: {statistics.median(walls):.2f} s "
+              f"(min {min(walls):.2f}, max {max(walls):.2f})")
+
+
+def _one(case) -> float:
+    """Run the whole case once, print its parts and counters; returns the wall time (s)."""
     t0, cpu0 = time.perf_counter(), time.process_time()
     run = run_flexible(case)
     wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
@@ -45,6 +68,9 @@ def main(argv: list[str]) -> None:
     print(f"creep balances: max |mass| = {np.max(np.abs(c.mass_imbalance)):.2e}, "
           f"max |load| = {np.max(np.abs(c.load_imbalance)):.2e}")
     print(f"fit: {run.fit.n_elements} elements, {run.fit.message}")
+    print("C(t) at t = " + ", ".join(f"{t:g}" for t in TIMES) + " s: "
+          + ", ".join(f"{v:.6e}" for v in _compliance_at(c)) + " m^2/N")
+    return wall
 
 
 TIMES = (1e-5, 1e-2, 1.0, 100.0)

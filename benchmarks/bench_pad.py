@@ -11,7 +11,9 @@ configuration (porous k = 1e-14 m², nonporous k = 0, dry):
 * one time step after the first at the same dt (median of ``repeat`` × 20 steps),
 * a whole 300-step creep under a fixed parabolic pressure from the state held forever
   under 0.98 of it, in 30 runs of 10 equal steps doubling from 1e-7 s (to ≈ 2e3 s),
-* the dense interface operator for one dt (n_top solves with the cached factorisation).
+* the dense interface operator for one dt (one n_top-column solve with the cached factorisation),
+* one coupled-creep step after that: ``interface_operator`` (one solve for the offset) and
+  ``step`` with the same state and dt, which reuses it (x = x0 + X·P, no solve).
 """
 from __future__ import annotations
 
@@ -58,10 +60,18 @@ def bench(material: PadMaterial, nx: int, ny: int, repeat: int) -> dict:
     t0 = time.perf_counter()
     fresh.interface_operator(run.final_state, 1e-3)
     t_iface = time.perf_counter() - t0
+    coupled, state = [], run.final_state
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(20):
+            fresh.interface_operator(state, 1e-3)
+            state, _ = fresh.step(state, 1e-3, P)
+        coupled.append((time.perf_counter() - t0) / 20)
     return dict(
         n_dofs=pad.n_full, n_top=pad.n_top, setup_s=t_setup, first_step_s=t_first,
         step_ms=1e3 * statistics.median(per_step), creep_s=t_creep, creep_steps=run.n_steps,
         creep_end_s=float(run.times[-1]), creep_factorizations=run.factorizations, interface_s=t_iface,
+        coupled_step_ms=1e3 * statistics.median(coupled),
     )
 
 
@@ -81,7 +91,8 @@ def main() -> None:
         r = bench(mat, args.nx, args.ny, args.repeat)
         print(f"{name:15s} dofs {r['n_dofs']:6d}  setup {r['setup_s']:.2f} s  first step {r['first_step_s']*1e3:.0f} ms  "
               f"step {r['step_ms']:.1f} ms  creep {r['creep_steps']} steps to {r['creep_end_s']:.0f} s: "
-              f"{r['creep_s']:.2f} s ({r['creep_factorizations']} LU)  interface op {r['interface_s']:.2f} s")
+              f"{r['creep_s']:.2f} s ({r['creep_factorizations']} LU)  interface op {r['interface_s']:.2f} s  "
+              f"coupled step {r['coupled_step_ms']:.1f} ms", flush=True)
 
 
 if __name__ == "__main__":

@@ -34,7 +34,11 @@ def test_dry_pad_overshoots(dry_creep):
     assert 1e-4 < c.t[i_max] < 1.0, c.t[i_max]
     assert c.D[-1] < 0.6 * c.D[i_max], (c.D[-1], c.D[i_max])
     # the mass and load balances still hold at every step
-    assert np.max(np.abs(c.mass_imbalance)) < 1e-6
+    # to solver tolerance: 1e-6 of the inlet flow, or the Newton tolerance of the steps so
+    # short (Δt ≪ 1e-7 s, after a rejection) that round-off in the squeeze term floors it
+    bound = np.maximum(1e-6, c.mass_tolerance)
+    assert np.all(np.abs(c.mass_imbalance) <= bound), np.max(np.abs(c.mass_imbalance) / bound)
+    assert np.max(np.abs(c.mass_imbalance[np.diff(c.t) >= 1e-7])) < 1e-6
     assert np.max(np.abs(c.load_imbalance)) < 1e-12
 
 

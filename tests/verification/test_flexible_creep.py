@@ -41,7 +41,11 @@ def test_mass_is_conserved_at_every_step(short_creep):
     _, _, c = short_creep
     assert c.steps > 20
     # (inlet − outlet − leakage − d(film volume)/dt)/inlet
-    assert np.max(np.abs(c.mass_imbalance)) < 1e-6, np.max(np.abs(c.mass_imbalance))
+    # to solver tolerance: 1e-6 of the inlet flow, or the Newton tolerance of the steps so
+    # short (Δt ≪ 1e-7 s, after a rejection) that round-off in the squeeze term floors it
+    bound = np.maximum(1e-6, c.mass_tolerance)
+    assert np.all(np.abs(c.mass_imbalance) <= bound), np.max(np.abs(c.mass_imbalance) / bound)
+    assert np.max(np.abs(c.mass_imbalance[np.diff(c.t) >= 1e-7])) < 1e-6
     # and the squeeze term is not trivially zero: the film really changes
     assert np.max(np.abs(c.film_volume_rate)) > 1e-4 * abs(c.inlet_flow[0])
 

@@ -305,12 +305,12 @@ def coupled_system(
         hdot = (h - h_prev) / dt
     R = film_residual(P, h, hdot, leak, grid, film)
     jac = film_jacobian(P, h, grid, film)
-    dh = jac.dh.toarray()
-    if dt is not None:
-        dh = dh + jac.dhdot.toarray() / dt
+    # kept sparse (banded): a dense dh @ A_u is a threaded BLAS product on this size, whose
+    # idle threads slow the pad solves on a shared machine (docs/performance.md)
+    dh = jac.dh if dt is None else (jac.dh + jac.dhdot / dt).tocsr()
     inner = slice(1, n - 1)
-    dR_dP = jac.dP.toarray() - dh @ A_u[:, inner] - A_f[inner, inner]  # leak = −flux
-    dR_dho = dh.sum(axis=1)
+    dR_dP = jac.dP.toarray() - np.asarray(dh @ A_u[:, inner]) - A_f[inner, inner]  # leak = −flux
+    dR_dho = np.asarray(dh.sum(axis=1)).ravel()
     weights = grid.volume[inner]
     if bearing.cavitation == "swift_stieber":
         psi, da, db = fischer_burmeister(P_int / scales.pressure, R / scales.flux)

@@ -4,7 +4,10 @@ Backward Euler in time for the film's squeeze term, matching the pad's backward-
 flow, so the discrete film balance telescopes exactly: inlet − outlet = leakage + change
 of film volume, to solver tolerance, at every step.  Step sizes are chosen from a
 geometric ladder t_start·r^j (r = 4 by default, so a pad factorisation is made only for a
-new rung) by local-error control on h_o.
+new rung) by local-error control on h_o.  Each attempted step costs one pad solve (the
+offset of the pad's affine map); the accepted step's state update reuses it, and the
+interface operator of a rung is one multi-right-hand-side solve with its factorisation
+(docs/performance.md, "Flexible bearing").
 
 References
 ----------
@@ -27,7 +30,6 @@ from porolube.coupled.flexible import (
 )
 from porolube.errors import UserInputError
 from porolube.film.reynolds import face_flux, film_load
-from porolube.pad.poroviscoelastic import PoroviscoelasticPad
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,6 +53,10 @@ class FlexibleCreepResult:
     inlet_flow, outlet_flow, leakage, film_volume_rate : ndarray — per step (m²/s):
         q through the first and last cells, Σ flow into the pad, d/dt Σ|V_i|h_i (backward Euler)
     mass_imbalance : ndarray — per step, (inlet − outlet − leakage − film_volume_rate)/inlet
+    mass_tolerance : ndarray — per step, the largest mass_imbalance its Newton tolerance
+        admits: (N − 1)·tol·U h_o/inlet, the residual summed over the interior nodes.  tol is
+        the creep's ``newton_tol`` except on steps so short that the squeeze term's
+        round-off (~ε h |V|/Δt) floors it
     load_imbalance : ndarray — per step, (∫P dx − (W + ΔW))/(W + ΔW)
     newton_per_step : ndarray — Newton iterations of each accepted step
     """
@@ -75,6 +81,7 @@ class FlexibleCreepResult:
     leakage: np.ndarray = field(repr=False)
     film_volume_rate: np.ndarray = field(repr=False)
     mass_imbalance: np.ndarray = field(repr=False)
+    mass_tolerance: np.ndarray = field(repr=False)
     load_imbalance: np.ndarray = field(repr=False)
     newton_per_step: np.ndarray = field(repr=False)
 
@@ -97,20 +104,6 @@ class FlexibleCreepResult:
             "max_mass_imbalance": float(np.max(np.abs(self.mass_imbalance))) if self.steps else 0.0,
             "max_load_imbalance": float(np.max(np.abs(self.load_imbalance))) if self.steps else 0.0,
         }
-
-
-def _forget_steps_below(pad: PoroviscoelasticPad, dt_min: float) -> None:
-    """Drop the pad's cached step factorisations for Δt < dt_min (s).
-
-    A log-time schedule rarely comes back to a small step, and each cached sparse LU of
-    the pad holds tens of MB.  The pad model has no public eviction method yet, so this
-    reaches into its cache (a wish for its owner: ``PoroviscoelasticPad.forget(dt)``).
-    """
-    cache = getattr(pad, "_cache", None)
-    if not isinstance(cache, dict):
-        return
-    for key in [k for k in cache if k[0] == "step" and k[1] < dt_min]:
-        del cache[key]
 
 
 def _settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
@@ -203,7 +196,7 @@ def flexible_creep(
     ts, hs = [0.0], [h0]
     P_prev, P_prev2 = steady.P[1:-1].copy(), None
     h_film = steady.h.copy()
-    out = {k: [] for k in ("inlet", "outlet", "leak", "vol", "mass", "load", "newton")}
+    out = {k: [] for k in ("inlet", "outlet", "leak", "vol", "mass", "mass_tol", "load", "newton")}
     rejected, newton_total, lu_total = 0, 0, 0
     rung = 0
     message, settled = "", False
@@ -261,6 +254,7 @@ def flexible_creep(
         out["leak"].append(leak)
         out["vol"].append(vol_rate)
         out["mass"].append((q[0] - q[-1] - leak - vol_rate) / q[0])
+        out["mass_tol"].append(V.size * tol * scales.flux / q[0])
         out["load"].append((film_load(s.P, grid) - load) / load)
         out["newton"].append(rep.iterations)
         P_prev2, P_prev = P_prev, P_new
@@ -278,7 +272,8 @@ def flexible_creep(
             break
         if err < ladder_ratio**-2:  # the LTE of backward Euler grows as Δt²
             rung += 1
-            _forget_steps_below(pad, t_start * ladder_ratio ** (rung - 3))
+            # a log-time schedule rarely comes back three rungs down, and each cached LU is tens of MB
+            pad.forget(t_start * ladder_ratio ** (rung - 3))
     c1 = pad.counters
     t = np.asarray(ts)
     h = np.asarray(hs)
@@ -305,6 +300,7 @@ def flexible_creep(
         leakage=arr["leak"],
         film_volume_rate=arr["vol"],
         mass_imbalance=arr["mass"],
+        mass_tolerance=arr["mass_tol"],
         load_imbalance=arr["load"],
         newton_per_step=arr["newton"].astype(int),
     )

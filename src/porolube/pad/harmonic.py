@@ -54,7 +54,7 @@ from numpy.typing import ArrayLike
 from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
-from porolube.pad.poroviscoelastic import PoroviscoelasticPad
+from porolube.pad.poroviscoelastic import SOLVE_BLOCK, PoroviscoelasticPad, solve_columns
 
 
 def complex_moduli(material, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -222,7 +222,6 @@ class FrequencyPad:
 class _Modal:
     """Precomputed pieces of the modal path (module docstring); all dense."""
 
-    V: np.ndarray           # eigenvectors, Vᵀ Λ_n V = I (n_pf, n_pf)
     theta: np.ndarray       # eigenvalues of M V = Λ_n V Θ (n_pf,)
     r0: np.ndarray          # Vᵀ Cᵀ K₀⁻¹ F (n_pf, n_top): the s-free part of the pressure load
     r1: np.ndarray          # Vᵀ G (n_pf, n_top): the film-Dirichlet part, times β
@@ -243,7 +242,37 @@ class _Modal:
         return cached
 
 
+def _banded_lower(A: sp.spmatrix) -> np.ndarray:
+    """The lower band of a symmetric sparse matrix in LAPACK's lower band storage."""
+    A = sp.coo_matrix(A)
+    low = A.row >= A.col
+    r, c, v = A.row[low], A.col[low], A.data[low]
+    ab = np.zeros((int((r - c).max()) + 1, A.shape[0]))
+    ab[r - c, c] = v
+    return ab
+
+
+def _band_solve(cb: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """L⁻¹ B for the banded lower Cholesky factor ``cb`` (LAPACK dtbtrs)."""
+    from scipy.linalg.lapack import dtbtrs
+
+    x, info = dtbtrs(cb, np.asfortranarray(B, dtype=float), uplo="L")
+    if info != 0:
+        raise ConvergenceError("harmonic pad: singular banded Cholesky factor of the pressure Laplacian",
+                               diagnostics={"dtbtrs_info": int(info)})
+    return x
+
+
 def _modal_setup(fp: FrequencyPad) -> _Modal:
+    """The modal pieces, touching only what the interface needs.
+
+    * K₀⁻¹ C is never stored: it is solved :data:`SOLVE_BLOCK` columns at a time and
+      only Cᵀ K₀⁻¹ C (= M) and its top-node rows (E K₀⁻¹ C, S_B K₀⁻¹ C) are kept;
+    * the pencil (M, Λ_n) is reduced to standard form with the banded Cholesky factor
+      Λ_n = L Lᵀ (Λ_n is a Q1 Laplacian, bandwidth ~ n_y) and the eigenvectors of
+      L⁻¹ M L⁻ᵀ = W Θ Wᵀ are never mapped back (V = L⁻ᵀ W): every product with V is
+      taken as a band solve on the n_top-column side.
+    """
     import scipy.linalg as la
 
     pad, ops, m = fp.pad, fp.pad.ops, fp.pad.material
@@ -256,27 +285,43 @@ def _modal_setup(fp: FrequencyPad) -> _Modal:
     Kr = (Tu.T @ K0 @ Tu).tocsc()
     C = (Tu.T @ (-ops.coupling.T) @ Tp).tocsc()          # Ctr
     F = (Tu.T @ (ops.top_load + ops.coupling.T @ DPp)).toarray()
-    Ln = (m.mobility * (Tp.T @ ops.laplacian @ Tp)).toarray()  # −Lr, SPD
+    Ln = (m.mobility * (Tp.T @ ops.laplacian @ Tp)).tocsr()  # −Lr, SPD
     G = (m.mobility * (Tp.T @ ops.laplacian @ DPp)).toarray()  # Gr = −T_pᵀ(−mob Λ) D_P
+    top_u = (sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_uy)), shape=(pad.n_top, n_u))
+             @ Tu).tocsr()
+    SB = (fp._sel @ ops.coupling @ Tu).tocsr()
+    SL = fp._sel @ ops.laplacian
     # K₀ is symmetric positive definite: a symmetric ordering halves the fill
     lu = splu(Kr, permc_spec="MMD_AT_PLUS_A", options=dict(SymmetricMode=True))
     fp.factorizations += 1
-    KF = lu.solve(F)
-    KC = lu.solve(C.toarray())
-    fp.solves += F.shape[1] + C.shape[1]
-    M = C.T @ KC
-    M = 0.5 * (M + M.T)
-    theta, V = la.eigh(M, Ln)
-    top_u = sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_uy)), shape=(pad.n_top, n_u)) @ Tu
-    SB = fp._sel @ ops.coupling @ Tu
-    SL = fp._sel @ ops.laplacian
-    KCV = KC @ V
+    KF = solve_columns(lu, F)
+    n_pf = C.shape[1]
+    M = np.empty((n_pf, n_pf))
+    EKC = np.empty((pad.n_top, n_pf))
+    SKC = np.empty((pad.n_top, n_pf))
+    for j in range(0, n_pf, SOLVE_BLOCK):
+        cols = slice(j, j + SOLVE_BLOCK)
+        X = lu.solve(np.asfortranarray(C[:, cols].toarray()))
+        M[:, cols] = C.T @ X
+        EKC[:, cols] = top_u @ X
+        SKC[:, cols] = SB @ X
+    fp.solves += F.shape[1] + n_pf
+    cb = la.cholesky_banded(_banded_lower(Ln), lower=True, check_finite=False)
+    A = _band_solve(cb, _band_solve(cb, M).T)
+    A = 0.5 * (A + A.T)
+    theta, W = la.eigh(A, driver="evd", check_finite=False)
+
+    def right(X: np.ndarray) -> np.ndarray:
+        """X V = (L⁻¹ Xᵀ)ᵀ W for a few-row X."""
+        return np.ascontiguousarray((W.T @ _band_solve(cb, np.asarray(X).T)).T)
+
     return _Modal(
-        V=V, theta=theta,
-        r0=V.T @ (C.T @ KF), r1=V.T @ G,
-        disp0=np.asarray(top_u @ KF), disp1=np.asarray(top_u @ KCV),
-        div0=np.asarray(SB @ KF), div1=np.asarray(SB @ KCV),
-        lap0=m.mobility * np.asarray((SL @ DPp).toarray()), lap1=m.mobility * np.asarray(SL @ Tp @ V),
+        theta=theta,
+        r0=W.T @ _band_solve(cb, C.T @ KF), r1=W.T @ _band_solve(cb, G),
+        disp0=np.asarray(top_u @ KF), disp1=right(EKC),
+        div0=np.asarray(SB @ KF), div1=right(SKC),
+        lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
+        lap1=right(m.mobility * np.asarray((SL @ Tp).toarray())),
     )
 
 

@@ -169,11 +169,80 @@ def assemble_operators(pad_mesh: PadMesh, intorder: int = 4) -> PadOperators:
     )
 
 
+#: SuperLU settings for the pad matrices, whose sparsity is symmetric: a minimum-degree
+#: ordering of A + Aᵀ with the diagonal pivots preferred halves the fill of the default
+#: COLAMD/partial-pivoting factors (2.6 M against 5.7 M nonzeros at 80 × 24), and with it
+#: the cost of the factorisation and of every solve (docs/performance.md, "Pad").  A pivot
+#: is taken off the diagonal only when the diagonal is below 1e-3 of its column's largest
+#: entry, so the saddle-point (k = 0) matrices still factorise stably.
+_SYMMETRIC_LU = dict(permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=1e-3, options=dict(SymmetricMode=True))
+#: largest forward error of the factorisation check (solution of all ones) before the
+#: factorisation is redone with SuperLU's default ordering and partial pivoting
+_LU_CHECK_TOL = 1e-8
+
+
+def _factorise(S_red: sp.csc_matrix) -> object:
+    """SuperLU of a reduced pad matrix: symmetric ordering, checked; COLAMD as the fallback.
+
+    The check solves S x = S·1 and compares x with 1 (one product and one solve, cheap next
+    to the factorisation): a near-diagonal pivot sequence that lost accuracy is caught here
+    and the matrix is factorised again with the default, more robust pivoting.
+    """
+    ones = np.ones(S_red.shape[0])
+    try:
+        lu = splu(S_red, **_SYMMETRIC_LU)
+        if np.max(np.abs(lu.solve(S_red @ ones) - ones)) <= _LU_CHECK_TOL:
+            return lu
+    except RuntimeError:
+        pass  # singular with diagonal pivoting: the default pivoting decides below
+    return splu(S_red)
+
+
+#: Right-hand sides per SuperLU triangular solve.  Measured on the flexible reference pad
+#: (80 × 24, 17 160 unknowns, nnz(L + U) = 2.6e6) on the 2-core machine, quiet: 13 ms per
+#: column one at a time, 8.2 in pairs, 6.9 in blocks of 4, 7.2 in blocks of 8; an earlier
+#: measurement on the instantaneous skeleton gave 3.5–13 ms per column for blocks of 6 up
+#: to one 1 896-column call (SuperLU's dgstrs sweeps every right-hand side per supernode).
+SOLVE_BLOCK = 4
+
+
+def solve_columns(lu, B: np.ndarray) -> np.ndarray:
+    """lu⁻¹ B for a dense B, in blocks of :data:`SOLVE_BLOCK` columns (see its note)."""
+    B = np.asarray(B)
+    out = np.empty(B.shape, dtype=np.result_type(B.dtype, lu.L.dtype))
+    for j in range(0, B.shape[1], SOLVE_BLOCK):
+        out[:, j:j + SOLVE_BLOCK] = lu.solve(np.asfortranarray(B[:, j:j + SOLVE_BLOCK]))
+    return out
+
+
+def _affine(x0: np.ndarray, columns_t: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """x0 + Xᵀ-stored columns · P, accumulated column by column.
+
+    A dense (n_full × n_top) product would be one BLAS call, but a threaded one whose idle
+    threads then compete with the solver on a shared 2-core machine; n_top vector updates
+    cost about the same (≈ 1 ms at 80 × 24) and stay on one core.
+    """
+    x = x0.copy()
+    for j in range(P.size):
+        x += P[j] * columns_t[j]
+    return x
+
+
+def _weighted(weights, fields: np.ndarray) -> np.ndarray:
+    """Σ_i w_i fields[i] for the few Prony terms, as vector updates (no threaded BLAS call)."""
+    out = weights[0] * fields[0]
+    for w, f in zip(weights[1:], fields[1:]):
+        out += w * f
+    return out
+
+
 @dataclass
 class _Factorised:
     lu: object                  # SuperLU of the reduced matrix
     load_red: sp.csr_matrix     # reduced right-hand side per unit nodal P (n_red × n_top)
     interface: np.ndarray | None = None
+    columns: np.ndarray | None = None   # full-field response per unit nodal P, transposed (n_top × n_full)
+    output: sp.csr_matrix | None = None  # rows of [u_y; flux] in terms of x_full
 
 
 class PoroviscoelasticPad:
@@ -206,7 +275,16 @@ class PoroviscoelasticPad:
         self.n_top = self.ops.top_vertices.size
         self._drained = material.saturated and material.mobility > 0
         self._build_dof_map()
+        pr = material.prony
+        self._same_weights = (pr.n_terms > 0 and material.saturated and not material.incompressible
+                              and np.array_equal(np.asarray(pr.g), np.asarray(pr.k)))
+        # instantaneous skeleton stiffness G0 D + K0 V, for the history force when g_i = k_i
+        self._skeleton = ((material.shear_modulus * self.ops.deviatoric
+                           + material.bulk_modulus * self.ops.volumetric).tocsr() if self._same_weights else None)
         self._cache: dict[tuple, _Factorised] = {}
+        # the last step offset solved by interface_operator: (state, dt, x0), so that the
+        # step that follows with the same state and dt is x0 + X·P and needs no solve
+        self._last_offset: tuple[PadState, float, np.ndarray] | None = None
         self._factorizations = 0
         self._solves = 0
 
@@ -310,7 +388,7 @@ class PoroviscoelasticPad:
         S = self._system(kind, dt)
         S_red = (self._Tt @ S @ self._T).tocsc()
         try:
-            lu = splu(S_red)
+            lu = _factorise(S_red)
         except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
             raise ConvergenceError(
                 f"pad system matrix is singular ({kind}, dt = {dt:g} s): check the boundary conditions",
@@ -342,10 +420,13 @@ class PoroviscoelasticPad:
             return np.zeros(self.n_u)
         a, b = update_coefficients(pr.tau, dt)
         past = a[:, None] * state.history - b[:, None] * state.u[None, :]
-        f = self.ops.deviatoric @ (m.shear_modulus * (np.asarray(pr.g) @ past))
         if m.saturated and not m.incompressible:
-            f = f + self.ops.volumetric @ (m.bulk_modulus * (np.asarray(pr.k) @ past))
-        return -f
+            if self._same_weights:
+                # identical shear and bulk weights (the study's series): one product with G0 D + K0 V
+                return -(self._skeleton @ _weighted(pr.g, past))
+            f = self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, past))
+            return -(f + self.ops.volumetric @ (m.bulk_modulus * _weighted(pr.k, past)))
+        return -(self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, past)))
 
     def _step_rhs(self, state: PadState, dt: float, kind: str = "step") -> np.ndarray:
         rhs_u = self._history_rhs(state, dt)
@@ -356,7 +437,7 @@ class PoroviscoelasticPad:
             return np.concatenate([rhs_u, np.zeros(self.n_p)])
         # dry: the bulk hereditary integrals enter the solid-pressure row, M p̂ = −K_alg B u − K0 B Σ k_i(…)
         a, b = update_coefficients(pr.tau, dt)
-        past = np.asarray(pr.k) @ (a[:, None] * state.history - b[:, None] * state.u[None, :])
+        past = _weighted(pr.k, a[:, None] * state.history - b[:, None] * state.u[None, :])
         bulk = self._moduli(kind, dt)[1]
         return np.concatenate([rhs_u, (self.material.bulk_modulus / bulk) * (self.ops.coupling @ past)])
 
@@ -429,12 +510,24 @@ class PoroviscoelasticPad:
         -------
         (PadState, SurfaceResponse) — the state at t + dt and the surface displacement
         there, with the consistent nodal flux averaged over the step.
+
+        Notes
+        -----
+        Right after :meth:`interface_operator` for the same ``state`` object and ``dt``, the
+        step reuses that call's solve and the operator's full-field columns (the response is
+        affine in P), so it costs no solve; it equals a fresh solve to round-off.
         """
         if not (np.isfinite(dt) and dt > 0):
             raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
         P = self._check_pressure(P_top)
         entry = self._factorised("step", dt)
-        x = self._solve(entry, self._step_rhs(state, dt), P)
+        memo = self._last_offset
+        if memo is not None and memo[0] is state and memo[1] == dt and entry.columns is not None:
+            # the response is affine in P: x = x0 + X·P with both already solved for this
+            # state and step by interface_operator (equal to a fresh solve to round-off)
+            x = _affine(memo[2], entry.columns, P)
+        else:
+            x = self._solve(entry, self._step_rhs(state, dt), P)
         u, p = self.split(x)
         a, b = update_coefficients(self.material.prony.tau, dt)
         history = a[:, None] * state.history + b[:, None] * (u - state.u)[None, :]
@@ -464,12 +557,21 @@ class PoroviscoelasticPad:
             rows = sp.hstack([-(sel @ B) / dt, -mob * (sel @ L)])
         return sp.vstack([self._out_u, rows]).tocsr()
 
+    def _output_rows(self, entry: _Factorised, kind: str, dt: float) -> sp.csr_matrix:
+        if entry.output is None:
+            entry.output = self._output_matrix(kind, dt)
+        return entry.output
+
     def _interface_matrix(self, kind: str, dt: float) -> np.ndarray:
         entry = self._factorised(kind, dt)
         if entry.interface is None:
-            X = self._T @ entry.lu.solve(entry.load_red.toarray()) + self._dirichlet_P.toarray()
+            # in blocks of SOLVE_BLOCK unit pressures: half the cost of one column at a time,
+            # and far less than one n_top-column call (see SOLVE_BLOCK)
+            X = self._T @ solve_columns(entry.lu, entry.load_red.toarray()) + self._dirichlet_P.toarray()
             self._solves += self.n_top
-            entry.interface = np.asarray(self._output_matrix(kind, dt) @ X)
+            entry.interface = np.asarray(self._output_rows(entry, kind, dt) @ X)
+            if kind == "step":
+                entry.columns = np.ascontiguousarray(X.T)  # kept for step(): x = x0 + X·P
         return entry.interface
 
     def interface_operator(self, state: PadState, dt: float) -> InterfaceOperator:
@@ -477,7 +579,7 @@ class PoroviscoelasticPad:
 
         ``step(state, dt, P)`` returns exactly ``op.displacement(P)`` and ``op.flux(P)``.
         The matrix depends on ``dt`` only and is cached with its factorisation; the offset
-        costs one solve.
+        costs one solve, which a following :meth:`step` with the same state and ``dt`` reuses.
 
         Parameters
         ----------
@@ -489,7 +591,8 @@ class PoroviscoelasticPad:
         A = self._interface_matrix("step", dt)
         entry = self._factorised("step", dt)
         x0 = self._solve(entry, self._step_rhs(state, dt), np.zeros(self.n_top))
-        offset = self._output_matrix("step", dt) @ x0
+        self._last_offset = (state, float(dt), x0)
+        offset = self._output_rows(entry, "step", dt) @ x0
         if self._drained:
             sel = self.ops.top_vertices
             offset[self.n_top:] += (self.ops.coupling @ state.u)[sel] / dt
