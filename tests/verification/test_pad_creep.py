@@ -133,15 +133,17 @@ def test_creep_from_state_held_forever(ref_mesh):
     assert np.max(np.abs(res.displacement[-1] - final)) < 1e-6 * np.max(np.abs(final))
 
 
-@pytest.mark.parametrize("material", [
-    PadMaterial.reference(permeability=1e-14),
-    PadMaterial.reference(permeability=0.0),
-    PadMaterial.reference(saturated=False),
+@pytest.mark.parametrize("material, method", [
+    (PadMaterial.reference(permeability=1e-14), "direct"),
+    (PadMaterial.reference(permeability=1e-14), "modal"),
+    (PadMaterial.reference(permeability=0.0), "direct"),
+    (PadMaterial.reference(saturated=False), "direct"),
 ])
-def test_interface_operator_matches_step(ref_mesh, material):
+def test_interface_operator_matches_step(ref_mesh, material, method):
     """A·P + b reproduces step(state, dt, P) to round-off; the steady and instantaneous
     operators reproduce steady_state and instantaneous_jump."""
-    pad = PoroviscoelasticPad(ref_mesh, material)
+    pad = PoroviscoelasticPad(ref_mesh, material, step_method=method)
+    assert pad.step_method == method
     P1 = _parabolic(ref_mesh.x_nodes, ref_mesh.length)
     held, _ = pad.steady_state(P1)
     state, _ = pad.step(held, 0.05, 1.1 * P1)  # a state with non-zero history
@@ -160,6 +162,8 @@ def test_interface_operator_matches_step(ref_mesh, material):
     _, r_j = pad.instantaneous_jump(state, P)
     du = r_j.displacement - state.u[pad.ops.top_uy]
     assert np.max(np.abs(inst.displacement(P - 1.1 * P1) - du)) < 1e-9 * np.max(np.abs(du))
+    if method == "modal":
+        return  # no factorisation per Δt to cache (test_pad_modal.py)
     # the dense operator is cached per dt: a second call costs one solve, no factorisation
     f0 = pad.counters.factorizations
     pad.interface_operator(state, 0.2)

@@ -54,7 +54,8 @@ from numpy.typing import ArrayLike
 from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
-from porolube.pad.poroviscoelastic import SOLVE_BLOCK, PoroviscoelasticPad, solve_columns
+from porolube.pad.modal import modal_interface, same_weights
+from porolube.pad.poroviscoelastic import PoroviscoelasticPad
 
 
 def complex_moduli(material, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
@@ -142,9 +143,8 @@ class FrequencyPad:
     @property
     def method(self) -> str:
         """"scaled", "modal" or "direct" (module docstring)."""
-        pr = self.pad.material.prony
-        same = np.array_equal(np.asarray(pr.g), np.asarray(pr.k))
         m = self.pad.material
+        same = same_weights(m)
         if m.incompressible or (not m.saturated and same):
             return "scaled"
         if self._drained and same:
@@ -166,8 +166,13 @@ class FrequencyPad:
             disp = self._scaled / phi
             return HarmonicInterface(s=s, displacement=disp, flux=np.zeros_like(disp))
         if self._modal is None:
-            self._modal = _modal_setup(self)
-        return _modal_interface(self._modal, s, phi)
+            before = self.pad.counters
+            self._modal = self.pad.modal_pieces()  # shared with the pad's time steps
+            after = self.pad.counters
+            self.factorizations += after.factorizations - before.factorizations
+            self.solves += after.solves - before.solves
+        disp, flux = modal_interface(self._modal, s, phi)
+        return HarmonicInterface(s=s, displacement=disp, flux=flux)
 
     def _instantaneous(self) -> np.ndarray:
         """A_u at φ = 1 (G0, K0), the instantaneous interface, one real LU."""
@@ -216,129 +221,3 @@ class FrequencyPad:
         else:
             flux = np.zeros_like(disp)
         return HarmonicInterface(s=s, displacement=np.asarray(disp), flux=np.asarray(flux))
-
-
-@dataclass(frozen=True, eq=False)
-class _Modal:
-    """Precomputed pieces of the modal path (module docstring); all dense."""
-
-    theta: np.ndarray       # eigenvalues of M V = Λ_n V Θ (n_pf,)
-    r0: np.ndarray          # Vᵀ Cᵀ K₀⁻¹ F (n_pf, n_top): the s-free part of the pressure load
-    r1: np.ndarray          # Vᵀ G (n_pf, n_top): the film-Dirichlet part, times β
-    disp0: np.ndarray       # E K₀⁻¹ F (n_top, n_top)
-    disp1: np.ndarray       # E K₀⁻¹ C V (n_top, n_pf)
-    div0: np.ndarray        # S_B K₀⁻¹ F (n_top, n_top): top rows of B u per unit w
-    div1: np.ndarray        # S_B K₀⁻¹ C V (n_top, n_pf)
-    lap0: np.ndarray        # k/μ · top rows of Λ on the film Dirichlet values (n_top, n_top)
-    lap1: np.ndarray        # k/μ · top rows of Λ T_p V (n_top, n_pf)
-
-    @property
-    def stack(self) -> np.ndarray:
-        """[disp1; div1; lap1] (3 n_top, n_pf), built once."""
-        cached = self.__dict__.get("_stack")
-        if cached is None:
-            cached = np.ascontiguousarray(np.vstack([self.disp1, self.div1, self.lap1]))
-            self.__dict__["_stack"] = cached
-        return cached
-
-
-def _banded_lower(A: sp.spmatrix) -> np.ndarray:
-    """The lower band of a symmetric sparse matrix in LAPACK's lower band storage."""
-    A = sp.coo_matrix(A)
-    low = A.row >= A.col
-    r, c, v = A.row[low], A.col[low], A.data[low]
-    ab = np.zeros((int((r - c).max()) + 1, A.shape[0]))
-    ab[r - c, c] = v
-    return ab
-
-
-def _band_solve(cb: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """L⁻¹ B for the banded lower Cholesky factor ``cb`` (LAPACK dtbtrs)."""
-    from scipy.linalg.lapack import dtbtrs
-
-    x, info = dtbtrs(cb, np.asfortranarray(B, dtype=float), uplo="L")
-    if info != 0:
-        raise ConvergenceError("harmonic pad: singular banded Cholesky factor of the pressure Laplacian",
-                               diagnostics={"dtbtrs_info": int(info)})
-    return x
-
-
-def _modal_setup(fp: FrequencyPad) -> _Modal:
-    """The modal pieces, touching only what the interface needs.
-
-    * K₀⁻¹ C is never stored: it is solved :data:`SOLVE_BLOCK` columns at a time and
-      only Cᵀ K₀⁻¹ C (= M) and its top-node rows (E K₀⁻¹ C, S_B K₀⁻¹ C) are kept;
-    * the pencil (M, Λ_n) is reduced to standard form with the banded Cholesky factor
-      Λ_n = L Lᵀ (Λ_n is a Q1 Laplacian, bandwidth ~ n_y) and the eigenvectors of
-      L⁻¹ M L⁻ᵀ = W Θ Wᵀ are never mapped back (V = L⁻ᵀ W): every product with V is
-      taken as a band solve on the n_top-column side.
-    """
-    import scipy.linalg as la
-
-    pad, ops, m = fp.pad, fp.pad.ops, fp.pad.material
-    T = fp._T.tocsc()
-    n_u = pad.n_u
-    is_u = np.asarray((T[:n_u] != 0).sum(axis=0)).ravel() > 0
-    Tu, Tp = T[:n_u][:, is_u], T[n_u:][:, ~is_u]
-    DPp = fp._DP[n_u:]
-    K0 = m.shear_modulus * ops.deviatoric + m.bulk_modulus * ops.volumetric
-    Kr = (Tu.T @ K0 @ Tu).tocsc()
-    C = (Tu.T @ (-ops.coupling.T) @ Tp).tocsc()          # Ctr
-    F = (Tu.T @ (ops.top_load + ops.coupling.T @ DPp)).toarray()
-    Ln = (m.mobility * (Tp.T @ ops.laplacian @ Tp)).tocsr()  # −Lr, SPD
-    G = (m.mobility * (Tp.T @ ops.laplacian @ DPp)).toarray()  # Gr = −T_pᵀ(−mob Λ) D_P
-    top_u = (sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_uy)), shape=(pad.n_top, n_u))
-             @ Tu).tocsr()
-    SB = (fp._sel @ ops.coupling @ Tu).tocsr()
-    SL = fp._sel @ ops.laplacian
-    # K₀ is symmetric positive definite: a symmetric ordering halves the fill
-    lu = splu(Kr, permc_spec="MMD_AT_PLUS_A", options=dict(SymmetricMode=True))
-    fp.factorizations += 1
-    KF = solve_columns(lu, F)
-    n_pf = C.shape[1]
-    M = np.empty((n_pf, n_pf))
-    EKC = np.empty((pad.n_top, n_pf))
-    SKC = np.empty((pad.n_top, n_pf))
-    for j in range(0, n_pf, SOLVE_BLOCK):
-        cols = slice(j, j + SOLVE_BLOCK)
-        X = lu.solve(np.asfortranarray(C[:, cols].toarray()))
-        M[:, cols] = C.T @ X
-        EKC[:, cols] = top_u @ X
-        SKC[:, cols] = SB @ X
-    fp.solves += F.shape[1] + n_pf
-    cb = la.cholesky_banded(_banded_lower(Ln), lower=True, check_finite=False)
-    A = _band_solve(cb, _band_solve(cb, M).T)
-    A = 0.5 * (A + A.T)
-    theta, W = la.eigh(A, driver="evd", check_finite=False)
-
-    def right(X: np.ndarray) -> np.ndarray:
-        """X V = (L⁻¹ Xᵀ)ᵀ W for a few-row X."""
-        return np.ascontiguousarray((W.T @ _band_solve(cb, np.asarray(X).T)).T)
-
-    return _Modal(
-        theta=theta,
-        r0=W.T @ _band_solve(cb, C.T @ KF), r1=W.T @ _band_solve(cb, G),
-        disp0=np.asarray(top_u @ KF), disp1=right(EKC),
-        div0=np.asarray(SB @ KF), div1=right(SKC),
-        lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
-        lap1=right(m.mobility * np.asarray((SL @ Tp).toarray())),
-    )
-
-
-def _modal_interface(md: _Modal, s: complex, phi: complex) -> HarmonicInterface:
-    """Interface at s from the modal pieces.
-
-    In eigen-coordinates y = Vᵀ Λ_n z_p: (M + βΛ_n) z_p = Cᵀ K₀⁻¹ F P − β G P gives
-    y = (Θ + β)⁻¹ (r0 − β r1) P; then w = K₀⁻¹(F P − C z_p), z_u = w/φ.
-    """
-    beta = phi / s
-    y = (md.r0 - beta * md.r1) / (md.theta + beta)[:, None]
-    n = y.shape[1]
-    # one real product of the stacked output rows with [Re y, Im y] (half the work of complex)
-    out = md.stack @ np.hstack([y.real, y.imag])
-    prod = out[:, :n] + 1j * out[:, n:]
-    n_top = md.disp0.shape[0]
-    disp = (md.disp0 - prod[:n_top]) / phi
-    div_u = (md.div0 - prod[n_top:2 * n_top]) / phi
-    flux = -(s * div_u + md.lap0 + prod[2 * n_top:])
-    return HarmonicInterface(s=s, displacement=disp, flux=flux)

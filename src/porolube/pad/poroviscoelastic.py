@@ -45,6 +45,7 @@ from skfem import Basis, BilinearForm, ElementQuad1, ElementQuad2, ElementVector
 from skfem.helpers import ddot, div, dot, grad, sym_grad
 
 from porolube.errors import ConvergenceError, UserInputError
+from porolube.pad.linalg import solve_columns
 from porolube.pad.mesh import PadMesh
 from porolube.pad.prony import algorithmic_fraction, update_coefficients
 from porolube.pad.records import (
@@ -198,23 +199,6 @@ def _factorise(S_red: sp.csc_matrix) -> object:
     return splu(S_red)
 
 
-#: Right-hand sides per SuperLU triangular solve.  Measured on the flexible reference pad
-#: (80 × 24, 17 160 unknowns, nnz(L + U) = 2.6e6) on the 2-core machine, quiet: 13 ms per
-#: column one at a time, 8.2 in pairs, 6.9 in blocks of 4, 7.2 in blocks of 8; an earlier
-#: measurement on the instantaneous skeleton gave 3.5–13 ms per column for blocks of 6 up
-#: to one 1 896-column call (SuperLU's dgstrs sweeps every right-hand side per supernode).
-SOLVE_BLOCK = 4
-
-
-def solve_columns(lu, B: np.ndarray) -> np.ndarray:
-    """lu⁻¹ B for a dense B, in blocks of :data:`SOLVE_BLOCK` columns (see its note)."""
-    B = np.asarray(B)
-    out = np.empty(B.shape, dtype=np.result_type(B.dtype, lu.L.dtype))
-    for j in range(0, B.shape[1], SOLVE_BLOCK):
-        out[:, j:j + SOLVE_BLOCK] = lu.solve(np.asfortranarray(B[:, j:j + SOLVE_BLOCK]))
-    return out
-
-
 def _affine(x0: np.ndarray, columns_t: np.ndarray, P: np.ndarray) -> np.ndarray:
     """x0 + Xᵀ-stored columns · P, accumulated column by column.
 
@@ -265,7 +249,7 @@ class PoroviscoelasticPad:
     """
 
     def __init__(self, pad_mesh: PadMesh, material: PadMaterial, bcs: PadBoundaryConditions | None = None,
-                 operators: PadOperators | None = None):
+                 operators: PadOperators | None = None, step_method: str = "auto"):
         self.pad_mesh = pad_mesh
         self.material = material
         self.bcs = bcs or PadBoundaryConditions()
@@ -284,7 +268,16 @@ class PoroviscoelasticPad:
         self._cache: dict[tuple, _Factorised] = {}
         # the last step offset solved by interface_operator: (state, dt, x0), so that the
         # step that follows with the same state and dt is x0 + X·P and needs no solve
-        self._last_offset: tuple[PadState, float, np.ndarray] | None = None
+        self._last_offset: tuple[PadState, float, object] | None = None
+        if step_method not in ("auto", "direct", "modal"):
+            raise UserInputError(f"pad step_method must be 'auto', 'direct' or 'modal', got {step_method!r}")
+        modal_ok = (self._drained and self._same_weights and self.bcs.top != "rigid_plate")
+        if step_method == "modal" and not modal_ok:
+            raise UserInputError("pad step_method 'modal' needs a drained saturated pad (k > 0) with equal shear "
+                                 "and bulk Prony weights and no rigid plate")
+        self._step_method = "modal" if (modal_ok and step_method != "direct") else "direct"
+        self._modal = None      # ModalPieces, built on first use
+        self._stepper = None    # ModalStepper over them
         self._factorizations = 0
         self._solves = 0
 
@@ -423,10 +416,18 @@ class PoroviscoelasticPad:
         if m.saturated and not m.incompressible:
             if self._same_weights:
                 # identical shear and bulk weights (the study's series): one product with G0 D + K0 V
-                return -(self._skeleton @ _weighted(pr.g, past))
+                return -(self._skeleton @ self._history_displacement(state, dt))
             f = self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, past))
             return -(f + self.ops.volumetric @ (m.bulk_modulus * _weighted(pr.k, past)))
         return -(self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, past)))
+
+    def _history_displacement(self, state: PadState, dt: float) -> np.ndarray:
+        """v = Σ g_i (a_i H_i − b_i u): for g_i = k_i the step's hereditary force is −K₀ v."""
+        pr = self.material.prony
+        if pr.n_terms == 0:
+            return np.zeros(self.n_u)
+        a, b = update_coefficients(pr.tau, dt)
+        return _weighted(pr.g, a[:, None] * state.history - b[:, None] * state.u[None, :])
 
     def _step_rhs(self, state: PadState, dt: float, kind: str = "step") -> np.ndarray:
         rhs_u = self._history_rhs(state, dt)
@@ -457,7 +458,39 @@ class PoroviscoelasticPad:
         keys = [k for k in self._cache if k[0] == "step" and (dt_below is None or k[1] < dt_below)]
         for key in keys:
             del self._cache[key]
+        if self._stepper is not None:
+            self._stepper.forget(dt_below)
         return len(keys)
+
+    @property
+    def step_method(self) -> str:
+        """How steps are solved: "modal" (drained, g_i = k_i: one eigendecomposition, no LU per Δt;
+        :mod:`porolube.pad.modal`) or "direct" (a sparse LU of the step matrix per distinct Δt)."""
+        return self._step_method
+
+    def modal_pieces(self):
+        """The modal reduction of this pad (:func:`porolube.pad.modal.modal_pieces`), built once.
+
+        Shared by the time steps and by :class:`porolube.pad.harmonic.FrequencyPad`.
+        Raises UserInputError for a pad it does not apply to (not drained, or g_i ≠ k_i).
+        """
+        if self._modal is None:
+            if not (self._drained and self._same_weights and self.bcs.top != "rigid_plate"):
+                raise UserInputError("the modal reduction needs a drained saturated pad (k > 0) with equal shear "
+                                     "and bulk Prony weights and no rigid plate")
+            from porolube.pad.modal import modal_pieces
+
+            self._modal = modal_pieces(self)
+            self._factorizations += 1
+            self._solves += self._modal.solves
+        return self._modal
+
+    def _modal_stepper(self):
+        if self._stepper is None:
+            from porolube.pad.modal import ModalStepper
+
+            self._stepper = ModalStepper(self, self.modal_pieces())
+        return self._stepper
 
     @property
     def drained(self) -> bool:
@@ -520,14 +553,25 @@ class PoroviscoelasticPad:
         if not (np.isfinite(dt) and dt > 0):
             raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
         P = self._check_pressure(P_top)
-        entry = self._factorised("step", dt)
         memo = self._last_offset
-        if memo is not None and memo[0] is state and memo[1] == dt and entry.columns is not None:
+        reuse = memo is not None and memo[0] is state and memo[1] == dt
+        if self._step_method == "modal":
+            stepper = self._modal_stepper()
+            pieces = memo[2] if reuse else stepper.offset(state, dt, self._history_displacement(state, dt))[1]
+            x = stepper.advance(dt, P, pieces)
+            self._solves += 1
+            return self._finish_step(state, dt, x)
+        entry = self._factorised("step", dt)
+        if reuse and entry.columns is not None:
             # the response is affine in P: x = x0 + X·P with both already solved for this
             # state and step by interface_operator (equal to a fresh solve to round-off)
             x = _affine(memo[2], entry.columns, P)
         else:
             x = self._solve(entry, self._step_rhs(state, dt), P)
+        return self._finish_step(state, dt, x)
+
+    def _finish_step(self, state: PadState, dt: float, x: np.ndarray) -> tuple[PadState, SurfaceResponse]:
+        """The new state (with the Prony history update) and its surface response from x = [u; p]."""
         u, p = self.split(x)
         a, b = update_coefficients(self.material.prony.tau, dt)
         history = a[:, None] * state.history + b[:, None] * (u - state.u)[None, :]
@@ -588,6 +632,12 @@ class PoroviscoelasticPad:
         """
         if not (np.isfinite(dt) and dt > 0):
             raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
+        if self._step_method == "modal":
+            stepper = self._modal_stepper()
+            A = stepper.matrix(float(dt))[0]
+            offset, pieces = stepper.offset(state, float(dt), self._history_displacement(state, dt))
+            self._last_offset = (state, float(dt), pieces)
+            return InterfaceOperator(A, offset, float(dt), "step")
         A = self._interface_matrix("step", dt)
         entry = self._factorised("step", dt)
         x0 = self._solve(entry, self._step_rhs(state, dt), np.zeros(self.n_top))

@@ -1,0 +1,257 @@
+"""Modal reduction of the drained poroviscoelastic pad, exact in s and in the step size.
+
+When the shear and bulk Prony fractions are equal (g_i = k_i, as in the reference
+study) the skeleton's stiffness at any s, or in any backward-Euler step, is one scalar
+φ times the instantaneous one K₀.  In the pad's reduced coordinates (free DOFs, scaled
+pressure; the film pressure P enters as Dirichlet data) the system is
+
+    [[φ K_r, C], [Cᵀ, −Δ Λ_n]] [z_u; z_p] = [f + F P; g + Δ G P]
+
+with Δ = 1/s in the frequency domain and Δ = Δt in a time step, Λ_n the mobility-weighted
+pressure Laplacian, C the divergence coupling, F the top load (traction and the film
+Dirichlet pressure) and G the Dirichlet part of the Laplacian.  Eliminating
+w = φ z_u = K_r⁻¹(f + F P − C z_p) leaves, with M = Cᵀ K_r⁻¹ C and β = φ Δ,
+
+    (M + β Λ_n) z_p = Cᵀ K_r⁻¹ (f + F P) − φ g − β G P.
+
+One generalised symmetric eigendecomposition M V = Λ_n V Θ (Vᵀ Λ_n V = I) diagonalises
+it: z_p = V (Θ + β)⁻¹ Vᵀ(…).  So every s, and every step size, costs a few dense products
+of size n_p × n_top, with no new sparse factorisation:
+
+* frequency domain (:func:`modal_interface`): the interface matrices at complex s;
+* time domain (:class:`ModalStepper`): the step's interface matrix per Δt, its offset
+  from the state, and the state update (one solve with the fixed factor of K_r).  The
+  hereditary force of a same-weight Prony skeleton is f = −K₀ v with v = Σ g_i(a_i H_i −
+  b_i u), so K_r⁻¹ f = −v on the free DOFs and the offset needs no sparse solve at all.
+
+The eigenvectors are kept as W of the standard problem L⁻¹ M L⁻ᵀ = W Θ Wᵀ, with the banded
+Cholesky factor Λ_n = L Lᵀ (a Q1 Laplacian has bandwidth ~ n_y), so V = L⁻ᵀ W is applied
+by a band solve and never formed.
+
+References
+----------
+SPEC §5; docs/theory.md, "Pad: poroviscoelastic finite elements"; M. A. Biot, J. Appl.
+Phys. 12 (1941) 155.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+
+from porolube.pad.linalg import BandedCholesky, band_solve, banded_lower
+from porolube.pad.prony import algorithmic_fraction
+
+
+def same_weights(material) -> bool:
+    """True when the Prony shear and bulk fractions are equal (g_i = k_i), so K(s) = φ(s) K₀."""
+    pr = material.prony
+    return bool(np.array_equal(np.asarray(pr.g), np.asarray(pr.k)))
+
+
+@dataclass(eq=False)
+class ModalPieces:
+    """Precomputed pieces of the modal reduction (module docstring).
+
+    Dense (n_top × n_top, n_top × n_pf, n_pf × n_top): the interface blocks; dense
+    (n_pf × n_pf): W; sparse: the reduced operators; ``chol``: the banded Cholesky of K_r.
+    """
+
+    theta: np.ndarray       # eigenvalues Θ (n_pf,)
+    W: np.ndarray           # eigenvectors of L⁻¹ M L⁻ᵀ (n_pf, n_pf); V = L⁻ᵀ W
+    cb: np.ndarray          # banded lower Cholesky factor of Λ_n
+    r0: np.ndarray          # Vᵀ Cᵀ K_r⁻¹ F (n_pf, n_top)
+    r1: np.ndarray          # Vᵀ G (n_pf, n_top)
+    disp0: np.ndarray       # E K_r⁻¹ F (n_top, n_top): top u_y per unit w
+    disp1: np.ndarray       # E K_r⁻¹ C V (n_top, n_pf)
+    div0: np.ndarray        # S_B K_r⁻¹ F (n_top, n_top): top rows of B u per unit w
+    div1: np.ndarray        # S_B K_r⁻¹ C V (n_top, n_pf)
+    lap0: np.ndarray        # k/μ · top rows of Λ on the film Dirichlet values (n_top, n_top)
+    lap1: np.ndarray        # k/μ · top rows of Λ T_p V (n_top, n_pf)
+    chol: BandedCholesky    # factor of K_r
+    C: sp.csr_matrix        # reduced coupling (n_ur, n_pf)
+    F: np.ndarray           # reduced top load (n_ur, n_top)
+    Tu: sp.csr_matrix       # full u ← reduced u (n_u, n_ur), a selection
+    Tp: sp.csr_matrix       # full p ← reduced p (n_p, n_pf), selection times the pressure scale
+    DPp: sp.csr_matrix      # full p ← film pressure (n_p, n_top)
+    SB: sp.csr_matrix       # top rows of B Tu (n_top, n_ur)
+    top_u: sp.csr_matrix    # top u_y rows of Tu (n_top, n_ur)
+    solves: int
+    _stack: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def stack(self) -> np.ndarray:
+        """[disp1; div1; lap1] (3 n_top, n_pf), built once."""
+        if self._stack is None:
+            self._stack = np.ascontiguousarray(np.vstack([self.disp1, self.div1, self.lap1]))
+        return self._stack
+
+    def to_modal(self, x: np.ndarray) -> np.ndarray:
+        """Vᵀ x = Wᵀ L⁻¹ x."""
+        return self.W.T @ band_solve(self.cb, x)
+
+    def from_modal(self, y: np.ndarray) -> np.ndarray:
+        """V y = L⁻ᵀ W y."""
+        return band_solve(self.cb, self.W @ y, transpose=True)
+
+
+def modal_pieces(pad) -> ModalPieces:
+    """Set up the modal reduction of a drained, same-weight :class:`PoroviscoelasticPad`.
+
+    One banded Cholesky of K_r, n_pf + n_top solves with it (blocked; K_r⁻¹ C itself is never
+    stored, only M and its top-node rows), a banded Cholesky of Λ_n and a dense symmetric
+    eigendecomposition of order n_pf.
+    """
+    ops, m = pad.ops, pad.material
+    T = pad._T.tocsc()
+    n_u = pad.n_u
+    is_u = np.asarray((T[:n_u] != 0).sum(axis=0)).ravel() > 0
+    Tu, Tp = T[:n_u][:, is_u].tocsr(), T[n_u:][:, ~is_u].tocsr()
+    DPp = pad._dirichlet_P[n_u:].tocsr()
+    sel = sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_vertices)), shape=(pad.n_top, pad.n_p))
+    K0 = m.shear_modulus * ops.deviatoric + m.bulk_modulus * ops.volumetric
+    Kr = (Tu.T @ K0 @ Tu).tocsc()
+    C = (Tu.T @ (-ops.coupling.T) @ Tp).tocsc()
+    F = (Tu.T @ (ops.top_load + ops.coupling.T @ DPp)).toarray()
+    Ln = (m.mobility * (Tp.T @ ops.laplacian @ Tp)).tocsr()  # SPD
+    G = (m.mobility * (Tp.T @ ops.laplacian @ DPp)).toarray()
+    top_u = (sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_uy)), shape=(pad.n_top, n_u))
+             @ Tu).tocsr()
+    SB = (sel @ ops.coupling @ Tu).tocsr()
+    SL = sel @ ops.laplacian
+    # K_r is symmetric positive definite and, with its DOFs sorted by x then y on the
+    # structured mesh, banded (width ~ 4 n_y + 2): a banded Cholesky with blocked BLAS-3
+    # solves does the n_pf + n_top right-hand sides 3–4× faster than SuperLU
+    rows, cols = Tu.nonzero()
+    xy = np.empty((2, Kr.shape[0]))
+    xy[:, cols] = ops.basis_u.doflocs[:, rows]
+    chol = BandedCholesky(Kr, np.lexsort((np.arange(Kr.shape[0]), xy[1], xy[0])))
+    KF = chol.solve(F)
+    n_pf = C.shape[1]
+    # products with K_r⁻¹ C taken in the banded ordering: (C[perm])ᵀ (P K_r Pᵀ)⁻¹ C[perm]
+    Cp, top_p, SB_p = C.tocsr()[chol.perm].tocsc(), top_u[:, chol.perm], SB[:, chol.perm]
+    M = np.empty((n_pf, n_pf))
+    EKC = np.empty((pad.n_top, n_pf))
+    SKC = np.empty((pad.n_top, n_pf))
+    for j in range(0, n_pf, BandedCholesky.CHUNK):
+        cols_j = slice(j, j + BandedCholesky.CHUNK)
+        X = chol.permuted_solve(Cp[:, cols_j].toarray())
+        M[:, cols_j] = Cp.T @ X
+        EKC[:, cols_j] = top_p @ X
+        SKC[:, cols_j] = SB_p @ X
+    cb = la.cholesky_banded(banded_lower(Ln), lower=True, check_finite=False)
+    A = band_solve(cb, band_solve(cb, M).T)
+    A = 0.5 * (A + A.T)
+    theta, W = la.eigh(A, driver="evd", check_finite=False)
+
+    def right(X: np.ndarray) -> np.ndarray:
+        """X V = (L⁻¹ Xᵀ)ᵀ W for a few-row X."""
+        return np.ascontiguousarray((W.T @ band_solve(cb, np.asarray(X).T)).T)
+
+    return ModalPieces(
+        theta=theta, W=np.ascontiguousarray(W), cb=cb,
+        r0=W.T @ band_solve(cb, C.T @ KF), r1=W.T @ band_solve(cb, G),
+        disp0=np.asarray(top_u @ KF), disp1=right(EKC),
+        div0=np.asarray(SB @ KF), div1=right(SKC),
+        lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
+        lap1=right(m.mobility * np.asarray((SL @ Tp).toarray())),
+        chol=chol, C=C.tocsr(), F=F, Tu=Tu, Tp=Tp, DPp=DPp, SB=SB, top_u=top_u, solves=F.shape[1] + n_pf,
+    )
+
+
+def modal_interface(md: ModalPieces, s: complex, phi: complex) -> tuple[np.ndarray, np.ndarray]:
+    """(A_u(s), A_f(s)) from the modal pieces, per unit nodal film pressure (m/Pa, m²/(s·Pa)).
+
+    In eigen-coordinates y = Vᵀ Λ_n z_p: y = (Θ + β)⁻¹ (r0 − β r1) P with β = φ/s; then
+    w = K_r⁻¹(F P − C z_p), z_u = w/φ and flux = −[s B u + (k/μ) Λ p]_top.
+    """
+    beta = phi / s
+    y = (md.r0 - beta * md.r1) / (md.theta + beta)[:, None]
+    n = y.shape[1]
+    if np.iscomplexobj(y):
+        # one real product of the stacked output rows with [Re y, Im y] (half the work of complex)
+        out = md.stack @ np.hstack([y.real, y.imag])
+        prod = out[:, :n] + 1j * out[:, n:]
+    else:
+        prod = md.stack @ y
+    n_top = md.disp0.shape[0]
+    disp = (md.disp0 - prod[:n_top]) / phi
+    div_u = (md.div0 - prod[n_top:2 * n_top]) / phi
+    flux = -(s * div_u + md.lap0 + prod[2 * n_top:])
+    return disp, flux
+
+
+class ModalStepper:
+    """Backward-Euler steps of a drained, same-weight pad through its modal reduction.
+
+    Exactly the pad's own step (the same discrete equations; equal to round-off), with no
+    sparse factorisation per step size: the interface matrix of a Δt costs a few dense
+    products, the offset none, and the state update one solve with the fixed factor of K_r.
+
+    Parameters
+    ----------
+    pad : PoroviscoelasticPad — drained, saturated, g_i = k_i, no rigid plate
+    md : ModalPieces — from :func:`modal_pieces` for the same pad
+    """
+
+    def __init__(self, pad, md: ModalPieces):
+        self.pad, self.md = pad, md
+        self._per_dt: dict[float, tuple[np.ndarray, np.ndarray, float]] = {}
+        self.solves = 0
+
+    def phi(self, dt: float) -> float:
+        """Algorithmic modulus fraction of the step: K_step = φ K₀ (g_i = k_i)."""
+        pr = self.pad.material.prony
+        return float(algorithmic_fraction(pr.g, pr.tau, dt)) if pr.n_terms else 1.0
+
+    def matrix(self, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
+        """(interface matrix (2 n_top, n_top), Y = ∂y/∂P (n_pf, n_top), φ) of the step Δt, cached."""
+        hit = self._per_dt.get(dt)
+        if hit is None:
+            phi = self.phi(dt)
+            disp, flux = modal_interface(self.md, 1.0 / dt, phi)
+            beta = phi * dt
+            Y = (self.md.r0 - beta * self.md.r1) / (self.md.theta + beta)[:, None]
+            hit = (np.vstack([disp, flux]), Y, phi)
+            self._per_dt[dt] = hit
+        return hit
+
+    def forget(self, dt_below: float | None = None) -> None:
+        """Drop cached step matrices with Δt < ``dt_below`` (s), or all."""
+        for dt in [d for d in self._per_dt if dt_below is None or d < dt_below]:
+            del self._per_dt[dt]
+
+    def offset(self, state, dt: float, history_displacement: np.ndarray) -> tuple[np.ndarray, tuple]:
+        """The step's response to P = 0 ([u_y; flux], 2 n_top) and the pieces the state update reuses.
+
+        ``history_displacement`` is v = Σ g_i (a_i H_i − b_i u) (full u-vector), so that the
+        step's hereditary force is −K₀ v and K_r⁻¹ f = −v on the free DOFs (no solve).
+        """
+        md = self.md
+        _, _, phi = self.matrix(dt)
+        a = -(md.Tu.T @ history_displacement)
+        g = md.Tp.T @ (-(self.pad.ops.coupling @ state.u))
+        beta = phi * dt
+        y0 = md.to_modal(md.C.T @ a - phi * g) / (md.theta + beta)
+        disp = (md.top_u @ a - md.disp1 @ y0) / phi
+        div_u = (md.SB @ a - md.div1 @ y0) / phi
+        bu_top = (self.pad.ops.coupling @ state.u)[self.pad.ops.top_vertices]
+        flux = -((div_u - bu_top) / dt + md.lap1 @ y0)
+        return np.concatenate([disp, flux]), (a, y0)
+
+    def advance(self, dt: float, P: np.ndarray, pieces: tuple) -> np.ndarray:
+        """The full solution x = [u; p] at the end of the step for film pressure P (Pa)."""
+        md = self.md
+        _, Y, phi = self.matrix(dt)
+        a, y0 = pieces
+        zp = md.from_modal(y0 + Y @ P)
+        w = a + md.chol.solve(md.F @ P - md.C @ zp)
+        self.solves += 1
+        u = md.Tu @ (w / phi)
+        p = md.Tp @ zp + md.DPp @ P
+        return np.concatenate([u, p])
+
+
+__all__ = ["ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "same_weights"]

@@ -1,0 +1,99 @@
+"""The pad's modal path (porolube.pad.modal) against its direct sparse-LU path.
+
+For a drained pad with equal shear and bulk Prony weights the modal reduction solves the
+same discrete equations as the direct path, so the two must agree to round-off for every
+step size — this is the check that the elimination, the eigendecomposition and the
+hereditary-force shortcut (K_r⁻¹ f = −v, no solve) are exact.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from scipy.sparse.linalg import spsolve
+
+from porolube.errors import ConvergenceError, UserInputError
+from porolube.pad.linalg import BandedCholesky
+from porolube.pad.mesh import pad_mesh
+from porolube.pad.poroviscoelastic import PadMaterial, PoroviscoelasticPad
+from porolube.pad.prony import PronySeries
+
+L, H = 25e-3, 6.25e-3
+
+
+@pytest.fixture(scope="module")
+def mesh():
+    return pad_mesh(L, H, 16, 5, first_dx=0.3e-3, first_dy=0.3e-3)
+
+
+def _pressure(x):
+    return 4.0e5 * (x / L) * (1.0 - x / L) * (1.0 + 0.3 * np.sin(7.0 * x / L))
+
+
+def test_modal_steps_equal_direct_steps(mesh):
+    """A log-time sequence of steps, 1e-7 s to 1e3 s, with the pressure changing each step:
+    the interface matrix, its offset, and the new u, p agree to ≤ 1e-11 of their size."""
+    mat = PadMaterial.reference(1e-15)
+    modal = PoroviscoelasticPad(mesh, mat, step_method="modal")
+    direct = PoroviscoelasticPad(mesh, mat, operators=modal.ops, step_method="direct")
+    P = _pressure(modal.x_top)
+    s_m, _ = direct.steady_state(0.97 * P)
+    s_d = s_m
+    n = modal.n_top
+    for k, dt in enumerate(np.geomspace(1e-7, 1e3, 11)):
+        Pk = P * (1.0 + 0.01 * k)
+        om, od = modal.interface_operator(s_m, dt), direct.interface_operator(s_d, dt)
+        for rows in (slice(0, n), slice(n, 2 * n)):
+            assert np.max(np.abs(om.matrix[rows] - od.matrix[rows])) <= 1e-11 * np.max(np.abs(od.matrix[rows]))
+            assert np.max(np.abs(om.offset[rows] - od.offset[rows])) <= 1e-11 * np.max(np.abs(od.offset[rows]))
+        s_m, r_m = modal.step(s_m, dt, Pk)
+        s_d, r_d = direct.step(s_d, dt, Pk)
+        assert np.max(np.abs(s_m.u - s_d.u)) <= 1e-11 * np.max(np.abs(s_d.u))
+        assert np.max(np.abs(s_m.p - s_d.p)) <= 1e-11 * np.max(np.abs(s_d.p))
+        assert np.max(np.abs(s_m.history - s_d.history)) <= 1e-11 * np.max(np.abs(s_d.history))
+        # the modal step is the affine map it announced
+        assert np.max(np.abs(om.displacement(Pk) - r_m.displacement)) <= 1e-12 * np.max(np.abs(r_m.displacement))
+
+
+def test_modal_steps_make_no_factorisation_per_step_size(mesh):
+    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-14))
+    assert pad.step_method == "modal"
+    state, _ = pad.steady_state(_pressure(pad.x_top))
+    f0 = pad.counters.factorizations
+    for dt in np.geomspace(1e-6, 1e2, 9):
+        state, _ = pad.step(state, dt, _pressure(pad.x_top))
+    assert pad.counters.factorizations == f0 + 1  # the modal set-up only
+
+
+def test_step_method_choice_and_errors(mesh):
+    assert PoroviscoelasticPad(mesh, PadMaterial.reference(0.0)).step_method == "direct"          # k = 0
+    assert PoroviscoelasticPad(mesh, PadMaterial.reference(saturated=False)).step_method == "direct"  # dry
+    mat = PadMaterial.reference(1e-15)
+    pr = mat.prony
+    unequal = dataclasses.replace(mat, prony=PronySeries(g=pr.g, k=tuple(0.5 * np.asarray(pr.k)), tau=pr.tau))
+    assert PoroviscoelasticPad(mesh, unequal).step_method == "direct"
+    for bad in (PadMaterial.reference(0.0), unequal):
+        with pytest.raises(UserInputError, match="modal"):
+            PoroviscoelasticPad(mesh, bad, step_method="modal")
+    with pytest.raises(UserInputError, match="step_method"):
+        PoroviscoelasticPad(mesh, mat, step_method="fast")
+
+
+def test_banded_cholesky_solves_like_a_sparse_solver():
+    rng = np.random.default_rng(3)
+    n = 300
+    A = sp.diags([-1.0, -1.0, 4.0, -1.0, -1.0], [-7, -1, 0, 1, 7], shape=(n, n)).tocsr()
+    A = A + sp.diags(rng.uniform(0.1, 1.0, n))
+    perm = rng.permutation(n)
+    B = A[perm][:, perm]          # the banded ordering of B is argsort(perm)
+    chol = BandedCholesky(B, np.argsort(perm))
+    assert chol.bandwidth == 7
+    b = rng.standard_normal(n)
+    assert np.max(np.abs(chol.solve(b) - spsolve(B.tocsc(), b))) < 1e-12 * np.max(np.abs(spsolve(B.tocsc(), b)))
+    R = rng.standard_normal((n, 1100))  # more than one chunk of right-hand sides
+    X = chol.solve(R)
+    assert np.max(np.abs(B @ X - R)) < 1e-12 * np.max(np.abs(R))
+    with pytest.raises(ConvergenceError, match="positive definite"):
+        BandedCholesky(-A, np.arange(n))
