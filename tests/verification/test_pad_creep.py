@@ -137,7 +137,9 @@ def test_creep_from_state_held_forever(ref_mesh):
     (PadMaterial.reference(permeability=1e-14), "direct"),
     (PadMaterial.reference(permeability=1e-14), "modal"),
     (PadMaterial.reference(permeability=0.0), "direct"),
+    (PadMaterial.reference(permeability=0.0), "scaled"),
     (PadMaterial.reference(saturated=False), "direct"),
+    (PadMaterial.reference(saturated=False), "scaled"),
 ])
 def test_interface_operator_matches_step(ref_mesh, material, method):
     """A·P + b reproduces step(state, dt, P) to round-off; the steady and instantaneous
@@ -162,7 +164,7 @@ def test_interface_operator_matches_step(ref_mesh, material, method):
     _, r_j = pad.instantaneous_jump(state, P)
     du = r_j.displacement - state.u[pad.ops.top_uy]
     assert np.max(np.abs(inst.displacement(P - 1.1 * P1) - du)) < 1e-9 * np.max(np.abs(du))
-    if method == "modal":
+    if method != "direct":
         return  # no factorisation per Δt to cache (test_pad_modal.py)
     # the dense operator is cached per dt: a second call costs one solve, no factorisation
     f0 = pad.counters.factorizations

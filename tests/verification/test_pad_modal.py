@@ -68,8 +68,8 @@ def test_modal_steps_make_no_factorisation_per_step_size(mesh):
 
 
 def test_step_method_choice_and_errors(mesh):
-    assert PoroviscoelasticPad(mesh, PadMaterial.reference(0.0)).step_method == "direct"          # k = 0
-    assert PoroviscoelasticPad(mesh, PadMaterial.reference(saturated=False)).step_method == "direct"  # dry
+    assert PoroviscoelasticPad(mesh, PadMaterial.reference(0.0)).step_method == "scaled"          # k = 0
+    assert PoroviscoelasticPad(mesh, PadMaterial.reference(saturated=False)).step_method == "scaled"  # dry
     mat = PadMaterial.reference(1e-15)
     pr = mat.prony
     unequal = dataclasses.replace(mat, prony=PronySeries(g=pr.g, k=tuple(0.5 * np.asarray(pr.k)), tau=pr.tau))
@@ -79,6 +79,35 @@ def test_step_method_choice_and_errors(mesh):
             PoroviscoelasticPad(mesh, bad, step_method="modal")
     with pytest.raises(UserInputError, match="step_method"):
         PoroviscoelasticPad(mesh, mat, step_method="fast")
+    dry_unequal = dataclasses.replace(unequal, saturated=False)
+    assert PoroviscoelasticPad(mesh, dry_unequal).step_method == "direct"
+    for bad in (mat, dry_unequal):
+        with pytest.raises(UserInputError, match="scaled"):
+            PoroviscoelasticPad(mesh, bad, step_method="scaled")
+
+
+@pytest.mark.parametrize("material", [PadMaterial.reference(0.0), PadMaterial.reference(saturated=False)],
+                         ids=["nonporous", "dry"])
+def test_scaled_steps_equal_direct_steps(mesh, material):
+    """k = 0 and the dry pad: one instantaneous LU, scaled by φ(Δt), gives the direct steps."""
+    scaled = PoroviscoelasticPad(mesh, material)
+    direct = PoroviscoelasticPad(mesh, material, operators=scaled.ops, step_method="direct")
+    assert scaled.step_method == "scaled"
+    P = _pressure(scaled.x_top)
+    s_s, _ = direct.steady_state(0.97 * P)
+    s_d = s_s
+    f0 = scaled.counters.factorizations
+    for k, dt in enumerate(np.geomspace(1e-7, 1e3, 11)):
+        Pk = P * (1.0 + 0.01 * k)
+        os_, od = scaled.interface_operator(s_s, dt), direct.interface_operator(s_d, dt)
+        assert np.max(np.abs(os_.matrix - od.matrix)) <= 1e-11 * np.max(np.abs(od.matrix))
+        assert np.max(np.abs(os_.offset - od.offset)) <= 1e-11 * np.max(np.abs(od.offset))
+        s_s, r_s = scaled.step(s_s, dt, Pk)
+        s_d, _ = direct.step(s_d, dt, Pk)
+        assert np.max(np.abs(s_s.u - s_d.u)) <= 1e-11 * np.max(np.abs(s_d.u))
+        assert np.max(np.abs(s_s.p - s_d.p)) <= 1e-11 * np.max(np.abs(s_d.p))
+        assert np.max(np.abs(os_.displacement(Pk) - r_s.displacement)) <= 1e-12 * np.max(np.abs(r_s.displacement))
+    assert scaled.counters.factorizations == f0 + 1  # the instantaneous LU only
 
 
 def test_banded_cholesky_solves_like_a_sparse_solver():

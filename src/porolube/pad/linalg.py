@@ -22,10 +22,8 @@ SOLVE_BLOCK = 4
 def solve_columns(lu, B: np.ndarray) -> np.ndarray:
     """lu⁻¹ B for a dense B, in blocks of :data:`SOLVE_BLOCK` columns (see its note)."""
     B = np.asarray(B)
-    out = np.empty(B.shape, dtype=np.result_type(B.dtype, lu.L.dtype))
-    for j in range(0, B.shape[1], SOLVE_BLOCK):
-        out[:, j:j + SOLVE_BLOCK] = lu.solve(np.asfortranarray(B[:, j:j + SOLVE_BLOCK]))
-    return out
+    blocks = [lu.solve(np.asfortranarray(B[:, j:j + SOLVE_BLOCK])) for j in range(0, B.shape[1], SOLVE_BLOCK)]
+    return np.hstack(blocks) if blocks else np.empty(B.shape)
 
 
 def banded_lower(A: sp.spmatrix) -> np.ndarray:

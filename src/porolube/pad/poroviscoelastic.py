@@ -220,6 +220,20 @@ def _weighted(weights, fields: np.ndarray) -> np.ndarray:
     return out
 
 
+class _ScaledSolve:
+    """S(Δt)⁻¹ = diag(I/φ, I) S(∞)⁻¹ diag(I, φ I) in reduced unknowns (``is_p`` marks the pressures)."""
+
+    def __init__(self, lu, phi: float, is_p: np.ndarray):
+        self.lu, self.phi, self.is_p = lu, float(phi), is_p
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        r = np.array(rhs, dtype=float)
+        r[self.is_p] *= self.phi
+        z = self.lu.solve(r)
+        z[~self.is_p] /= self.phi
+        return z
+
+
 @dataclass
 class _Factorised:
     lu: object                  # SuperLU of the reduced matrix
@@ -269,13 +283,24 @@ class PoroviscoelasticPad:
         # the last step offset solved by interface_operator: (state, dt, x0), so that the
         # step that follows with the same state and dt is x0 + X·P and needs no solve
         self._last_offset: tuple[PadState, float, object] | None = None
-        if step_method not in ("auto", "direct", "modal"):
-            raise UserInputError(f"pad step_method must be 'auto', 'direct' or 'modal', got {step_method!r}")
+        if step_method not in ("auto", "direct", "modal", "scaled"):
+            raise UserInputError(f"pad step_method must be 'auto', 'direct', 'modal' or 'scaled', got {step_method!r}")
         modal_ok = (self._drained and self._same_weights and self.bcs.top != "rigid_plate")
+        # one modulus fraction φ(Δt) scales the whole skeleton and there is no flow term:
+        # k = 0 (only the shear terms act) or a dry pad with g_i = k_i
+        pr = material.prony
+        scaled_ok = pr.n_terms > 0 and not self._drained and (
+            (material.saturated and material.incompressible)
+            or (not material.saturated and np.array_equal(np.asarray(pr.g), np.asarray(pr.k))))
         if step_method == "modal" and not modal_ok:
             raise UserInputError("pad step_method 'modal' needs a drained saturated pad (k > 0) with equal shear "
                                  "and bulk Prony weights and no rigid plate")
-        self._step_method = "modal" if (modal_ok and step_method != "direct") else "direct"
+        if step_method == "scaled" and not scaled_ok:
+            raise UserInputError("pad step_method 'scaled' needs k = 0, or a dry pad with equal shear and bulk "
+                                 "Prony weights")
+        if step_method == "auto":
+            step_method = "modal" if modal_ok else ("scaled" if scaled_ok else "direct")
+        self._step_method = step_method
         self._modal = None      # ModalPieces, built on first use
         self._stepper = None    # ModalStepper over them
         self._factorizations = 0
@@ -332,6 +357,8 @@ class PoroviscoelasticPad:
         self._T = sp.csr_matrix((values, (rows, cols)), shape=(n_full, n_red))
         self._Tt = self._T.T.tocsr()
         self.n_full, self.n_red = n_full, n_red
+        # reduced unknowns that are pore (or solid) pressures, for the "scaled" steps
+        self._red_is_p = np.asarray((self._T[self.n_u:] != 0).sum(axis=0)).ravel() > 0
         # outputs: surface u_y rows of x_full
         self._out_u = sp.csr_matrix(
             (np.ones(self.n_top), (np.arange(self.n_top), self.ops.top_uy)), shape=(self.n_top, n_full)
@@ -378,6 +405,12 @@ class PoroviscoelasticPad:
         hit = self._cache.get(key)
         if hit is not None:
             return hit
+        if kind == "step" and self._step_method == "scaled":
+            # S(Δt) = diag(I, I/φ) S(∞) diag(φ I, I): the instantaneous LU serves every step
+            base = self._factorised("instantaneous", 0.0)
+            entry = _Factorised(lu=_ScaledSolve(base.lu, self._phi(dt), self._red_is_p), load_red=base.load_red)
+            self._cache[key] = entry
+            return entry
         S = self._system(kind, dt)
         S_red = (self._Tt @ S @ self._T).tocsc()
         try:
@@ -465,7 +498,9 @@ class PoroviscoelasticPad:
     @property
     def step_method(self) -> str:
         """How steps are solved: "modal" (drained, g_i = k_i: one eigendecomposition, no LU per Δt;
-        :mod:`porolube.pad.modal`) or "direct" (a sparse LU of the step matrix per distinct Δt)."""
+        :mod:`porolube.pad.modal`), "scaled" (k = 0, or dry with g_i = k_i: the step matrix is
+        the instantaneous one scaled by φ(Δt), so one LU serves every Δt) or "direct" (a sparse
+        LU of the step matrix per distinct Δt)."""
         return self._step_method
 
     def modal_pieces(self):
@@ -606,8 +641,25 @@ class PoroviscoelasticPad:
             entry.output = self._output_matrix(kind, dt)
         return entry.output
 
+    def _phi(self, dt: float) -> float:
+        """Algorithmic shear-modulus fraction of a step Δt (= the bulk one when g_i = k_i)."""
+        pr = self.material.prony
+        return float(algorithmic_fraction(pr.g, pr.tau, dt))
+
     def _interface_matrix(self, kind: str, dt: float) -> np.ndarray:
         entry = self._factorised(kind, dt)
+        if entry.interface is None and kind == "step" and self._step_method == "scaled":
+            # x(Δt) = diag(I/φ, I) x(∞) per unit P (the load has no pressure rows): no solve
+            base = self._factorised("instantaneous", 0.0)
+            if base.columns is None:
+                base.columns = np.ascontiguousarray(
+                    (self._T @ solve_columns(base.lu, base.load_red.toarray()) + self._dirichlet_P.toarray()).T)
+                self._solves += self.n_top
+            phi = self._phi(dt)
+            columns = base.columns.copy()
+            columns[:, : self.n_u] /= phi
+            entry.columns = columns
+            entry.interface = np.asarray(self._output_rows(entry, kind, dt) @ columns.T)
         if entry.interface is None:
             # in blocks of SOLVE_BLOCK unit pressures: half the cost of one column at a time,
             # and far less than one n_top-column call (see SOLVE_BLOCK)
