@@ -130,16 +130,26 @@ class BandedCholesky:
         return out
 
     def _solve_blocked(self, B: np.ndarray) -> np.ndarray:
-        from scipy.linalg.blas import dgemm, dtrsm
+        from scipy.linalg.blas import dgemm, dtrmm, dtrsm
 
         Y = [np.asfortranarray(B[s:e]) for s, e in zip(self._starts, self._ends)]
         last = len(Y) - 1
+
+        def minus_sub(i: int, X: np.ndarray, target: np.ndarray, trans: int) -> np.ndarray:
+            # a full-width sub-diagonal block is upper triangular (its band ends on the
+            # diagonal): dtrmm does half the work of dgemm; the short last block takes dgemm
+            U = self._sub[i]
+            if U.shape[0] == U.shape[1]:
+                target -= dtrmm(1.0, U, X, lower=0, trans_a=trans)
+                return target
+            return dgemm(-1.0, U, X, 1.0, target, trans_a=trans, overwrite_c=1)
+
         for i in range(last + 1):  # L Y = B
             if i:
-                Y[i] = dgemm(-1.0, self._sub[i - 1], Y[i - 1], 1.0, Y[i], overwrite_c=1)
+                Y[i] = minus_sub(i - 1, Y[i - 1], Y[i], 0)
             Y[i] = dtrsm(1.0, self._diag[i], Y[i], lower=1, overwrite_b=1)
         for i in range(last, -1, -1):  # Lᵀ X = Y
             if i < last:
-                Y[i] = dgemm(-1.0, self._sub[i], Y[i + 1], 1.0, Y[i], trans_a=1, overwrite_c=1)
+                Y[i] = minus_sub(i, Y[i + 1], Y[i], 1)
             Y[i] = dtrsm(1.0, self._diag[i], Y[i], lower=1, trans_a=1, overwrite_b=1)
         return np.vstack(Y)
