@@ -31,6 +31,7 @@ state), §7 (creep test); docs/theory.md, "Coupled flexible pad".
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -226,11 +227,17 @@ class CoupledSystem:
     """
 
     F: np.ndarray
-    J: np.ndarray
     h: np.ndarray
     P: np.ndarray
     u_y: np.ndarray
     leak: np.ndarray
+    jacobian: Callable[[], np.ndarray] = field(repr=False, compare=False)
+
+    @functools.cached_property
+    def J(self) -> np.ndarray:
+        """∂F/∂[P/P_s; h_o/h_s], built on first use: a line-search trial or a converged
+        state never needs it."""
+        return self.jacobian()
 
 
 @dataclass(frozen=True)
@@ -304,6 +311,23 @@ def coupled_system(
     else:
         hdot = (h - h_prev) / dt
     R = film_residual(P, h, hdot, leak, grid, film)
+    weights = grid.volume[1:n - 1]
+    if bearing.cavitation == "swift_stieber":
+        F_R = fischer_burmeister(P_int / scales.pressure, R / scales.flux)[0]
+    else:
+        F_R = R / scales.flux
+    F = np.concatenate([F_R, [(weights @ P_int - load) / scales.load]])
+
+    def jacobian() -> np.ndarray:
+        return _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, P_int, R)
+
+    return CoupledSystem(F=F, h=h, P=P, u_y=u_y, leak=leak, jacobian=jacobian)
+
+
+def _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, P_int, R) -> np.ndarray:
+    """The exact Jacobian of :func:`coupled_system`'s F (module docstring)."""
+    grid, film = bearing.grid, bearing.film
+    n = grid.n_nodes
     jac = film_jacobian(P, h, grid, film)
     # kept sparse (banded): a dense dh @ A_u is a threaded BLAS product on this size, whose
     # idle threads slow the pad solves on a shared machine (docs/performance.md)
@@ -313,16 +337,14 @@ def coupled_system(
     dR_dho = np.asarray(dh.sum(axis=1)).ravel()
     weights = grid.volume[inner]
     if bearing.cavitation == "swift_stieber":
-        psi, da, db = fischer_burmeister(P_int / scales.pressure, R / scales.flux)
+        _, da, db = fischer_burmeister(P_int / scales.pressure, R / scales.flux)
         dR_dP = db[:, None] * dR_dP + np.diag(da * scales.flux / scales.pressure)
         dR_dho = db * dR_dho
-        R = scales.flux * psi
-    F = np.concatenate([R / scales.flux, [(weights @ P_int - load) / scales.load]])
     J = np.zeros((n - 1, n - 1))
     J[:-1, :-1] = dR_dP * (scales.pressure / scales.flux)
     J[:-1, -1] = dR_dho * (scales.height / scales.flux)
     J[-1, :-1] = weights * (scales.pressure / scales.load)
-    return CoupledSystem(F=F, J=J, h=h, P=P, u_y=u_y, leak=leak)
+    return J
 
 
 # --------------------------------------------------------------------------- Newton
