@@ -1,6 +1,6 @@
 """Benchmark of the poroviscoelastic pad (docs/performance.md, "Pad").
 
-    .venv/bin/python benchmarks/bench_pad.py [--nx 64 --ny 16 --repeat 5]
+    .venv/bin/python benchmarks/bench_pad.py [--nx 64 --ny 16 --repeat 5] [--direct]
 
 For the reference pad (SPEC §2) on a mesh-converged grid (64 × 16 Q2/Q1 cells: mid-surface
 deflection within 0.06 % of the 256 × 64 solution, docs/validation.md) it measures, per
@@ -14,6 +14,10 @@ configuration (porous k = 1e-14 m², nonporous k = 0, dry):
 * the dense interface operator for one dt (one n_top-column solve with the cached factorisation),
 * one coupled-creep step after that: ``interface_operator`` (one solve for the offset) and
   ``step`` with the same state and dt, which reuses it (x = x0 + X·P, no solve).
+
+Each configuration runs with the pad's automatic ``step_method`` ("modal" for the porous
+pad, "scaled" for k = 0 and dry: no factorisation per step size); ``--direct`` adds the
+direct path (a sparse LU per step size) in the same run for comparison.
 """
 from __future__ import annotations
 
@@ -31,11 +35,11 @@ def _parabolic(x, L, W=600.0):
     return 1.5 * W / L * 4.0 * x * (L - x) / L**2
 
 
-def bench(material: PadMaterial, nx: int, ny: int, repeat: int) -> dict:
+def bench(material: PadMaterial, nx: int, ny: int, repeat: int, method: str = "auto") -> dict:
     t0 = time.perf_counter()
     mesh = pad_mesh(25e-3, 6.25e-3, nx, ny)
     ops = assemble_operators(mesh)
-    pad = PoroviscoelasticPad(mesh, material, operators=ops)
+    pad = PoroviscoelasticPad(mesh, material, operators=ops, step_method=method)
     t_setup = time.perf_counter() - t0
     P = _parabolic(mesh.x_nodes, mesh.length)
     held, _ = pad.steady_state(0.98 * P)
@@ -51,7 +55,7 @@ def bench(material: PadMaterial, nx: int, ny: int, repeat: int) -> dict:
         per_step.append((time.perf_counter() - t0) / 20)
 
     dts = geometric_steps(1e-7, 1e-7 * 10 * (2**30 - 1), 10)[:300]
-    fresh = PoroviscoelasticPad(mesh, material, operators=ops)
+    fresh = PoroviscoelasticPad(mesh, material, operators=ops, step_method=method)
     held, _ = fresh.steady_state(0.98 * P)
     t0 = time.perf_counter()
     run = fresh.run(held, dts, P)
@@ -68,7 +72,7 @@ def bench(material: PadMaterial, nx: int, ny: int, repeat: int) -> dict:
             state, _ = fresh.step(state, 1e-3, P)
         coupled.append((time.perf_counter() - t0) / 20)
     return dict(
-        n_dofs=pad.n_full, n_top=pad.n_top, setup_s=t_setup, first_step_s=t_first,
+        method=pad.step_method, n_dofs=pad.n_full, n_top=pad.n_top, setup_s=t_setup, first_step_s=t_first,
         step_ms=1e3 * statistics.median(per_step), creep_s=t_creep, creep_steps=run.n_steps,
         creep_end_s=float(run.times[-1]), creep_factorizations=run.factorizations, interface_s=t_iface,
         coupled_step_ms=1e3 * statistics.median(coupled),
@@ -80,6 +84,8 @@ def main() -> None:
     ap.add_argument("--nx", type=int, default=64)
     ap.add_argument("--ny", type=int, default=16)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--direct", action="store_true",
+                    help="also time the direct path (a sparse LU per step size) for comparison")
     args = ap.parse_args()
     cases = {
         "porous k=1e-14": PadMaterial.reference(permeability=1e-14),
@@ -87,9 +93,9 @@ def main() -> None:
         "dry": PadMaterial.reference(saturated=False),
     }
     print(f"reference pad, {args.nx} x {args.ny} Q2/Q1 cells")
-    for name, mat in cases.items():
-        r = bench(mat, args.nx, args.ny, args.repeat)
-        print(f"{name:15s} dofs {r['n_dofs']:6d}  setup {r['setup_s']:.2f} s  first step {r['first_step_s']*1e3:.0f} ms  "
+    for (name, mat), method in [(c, m) for c in cases.items() for m in (("auto", "direct") if args.direct else ("auto",))]:
+        r = bench(mat, args.nx, args.ny, args.repeat, method)
+        print(f"{name:15s} {r['method']:6s} dofs {r['n_dofs']:6d}  setup {r['setup_s']:.2f} s  first step {r['first_step_s']*1e3:.0f} ms  "
               f"step {r['step_ms']:.1f} ms  creep {r['creep_steps']} steps to {r['creep_end_s']:.0f} s: "
               f"{r['creep_s']:.2f} s ({r['creep_factorizations']} LU)  interface op {r['interface_s']:.2f} s  "
               f"coupled step {r['coupled_step_ms']:.1f} ms", flush=True)
