@@ -81,19 +81,25 @@ class CreepResult:
 
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json)."""
-        return {
-            "success": self.success,
-            "message": self.message,
-            "delta_W_N_per_m": self.delta_W,
-            "load_N_per_m": self.load,
-            "settled": self.settled,
-            "t_end_s": float(self.t[-1]),
-            "final_compliance_m2_per_N": float(self.C[-1]),
-            "steps": self.steps,
-            "rejected_steps": self.rejected_steps,
-            "newton_iterations": self.newton_iterations,
-            "lu_factorizations": self.lu_factorizations,
-        }
+        return creep_summary(self)
+
+
+def creep_summary(result) -> dict:
+    """The result.json scalars every creep record has (rigid or flexible): status, ΔW, W,
+    the end of the record and the work counters."""
+    return {
+        "success": result.success,
+        "message": result.message,
+        "delta_W_N_per_m": result.delta_W,
+        "load_N_per_m": result.load,
+        "settled": result.settled,
+        "t_end_s": float(result.t[-1]),
+        "final_compliance_m2_per_N": float(result.C[-1]),
+        "steps": result.steps,
+        "rejected_steps": result.rejected_steps,
+        "newton_iterations": result.newton_iterations,
+        "lu_factorizations": result.lu_factorizations,
+    }
 
 
 def bdf2_truncation_error(t: np.ndarray, y: np.ndarray) -> float:

@@ -39,7 +39,7 @@ import numpy as np
 import scipy.linalg as la
 
 from porolube.coupled.rigid import CAVITATION_MODELS, rigid_bearing
-from porolube.coupled.steady import solve_steady
+from porolube.coupled.steady import solve_steady, steady_summary
 from porolube.errors import NoSteadyStateError, UserInputError
 from porolube.film.reynolds import (
     FilmGrid,
@@ -518,22 +518,7 @@ class FlexibleSteadyResult:
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json); the rigid keys plus the pad's."""
         return {
-            "success": self.success,
-            "message": self.message,
-            "iterations": self.iterations,
-            "lu_factorizations": self.lu_factorizations,
-            "h_o_m": self.h_o,
-            "load_N_per_m": self.load,
-            "min_film_m": self.min_film,
-            "inlet_film_m": float(self.h[0]),
-            "load_centre_m": self.load_centre,
-            "inlet_flow_m2_per_s": self.inlet_flow,
-            "outlet_flow_m2_per_s": self.outlet_flow,
-            "leakage_m2_per_s": self.leakage,
-            "friction_N_per_m": self.friction,
-            "min_pressure_Pa": self.min_pressure,
-            "subambient_length_m": self.subambient_length,
-            "max_pressure_Pa": float(self.P.max()),
+            **steady_summary(self),
             "strategy": self.strategy,
             "max_deflection_m": float(-self.u_y.min()) if self.u_y.size else 0.0,
         }

@@ -20,6 +20,7 @@ from typing import Callable
 
 import numpy as np
 
+from porolube.coupled.creep import creep_summary
 from porolube.coupled.flexible import (
     FlexibleBearing,
     FlexibleSteadyResult,
@@ -88,17 +89,7 @@ class FlexibleCreepResult:
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json); the rigid keys plus the balances."""
         return {
-            "success": self.success,
-            "message": self.message,
-            "delta_W_N_per_m": self.delta_W,
-            "load_N_per_m": self.load,
-            "settled": self.settled,
-            "t_end_s": float(self.t[-1]),
-            "final_compliance_m2_per_N": float(self.C[-1]),
-            "steps": self.steps,
-            "rejected_steps": self.rejected_steps,
-            "newton_iterations": self.newton_iterations,
-            "lu_factorizations": self.lu_factorizations,
+            **creep_summary(self),
             "pad_factorizations": self.pad_factorizations,
             "pad_solves": self.pad_solves,
             "max_mass_imbalance": float(np.max(np.abs(self.mass_imbalance))) if self.steps else 0.0,

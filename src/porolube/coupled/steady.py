@@ -72,24 +72,29 @@ class SteadyResult:
 
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json)."""
-        return {
-            "success": self.success,
-            "message": self.message,
-            "iterations": self.iterations,
-            "lu_factorizations": self.lu_factorizations,
-            "h_o_m": self.h_o,
-            "load_N_per_m": self.load,
-            "min_film_m": self.min_film,
-            "inlet_film_m": float(self.h[0]),
-            "load_centre_m": self.load_centre,
-            "inlet_flow_m2_per_s": self.inlet_flow,
-            "outlet_flow_m2_per_s": self.outlet_flow,
-            "leakage_m2_per_s": self.leakage,
-            "friction_N_per_m": self.friction,
-            "min_pressure_Pa": self.min_pressure,
-            "subambient_length_m": self.subambient_length,
-            "max_pressure_Pa": float(self.P.max()),
-        }
+        return steady_summary(self)
+
+
+def steady_summary(result) -> dict:
+    """The result.json scalars every steady state has (rigid or flexible pad)."""
+    return {
+        "success": result.success,
+        "message": result.message,
+        "iterations": result.iterations,
+        "lu_factorizations": result.lu_factorizations,
+        "h_o_m": result.h_o,
+        "load_N_per_m": result.load,
+        "min_film_m": result.min_film,
+        "inlet_film_m": float(result.h[0]),
+        "load_centre_m": result.load_centre,
+        "inlet_flow_m2_per_s": result.inlet_flow,
+        "outlet_flow_m2_per_s": result.outlet_flow,
+        "leakage_m2_per_s": result.leakage,
+        "friction_N_per_m": result.friction,
+        "min_pressure_Pa": result.min_pressure,
+        "subambient_length_m": result.subambient_length,
+        "max_pressure_Pa": float(result.P.max()),
+    }
 
 
 @dataclass(frozen=True)
