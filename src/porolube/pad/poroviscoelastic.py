@@ -147,14 +147,27 @@ def assemble_operators(pad_mesh: PadMesh, intorder: int = 4) -> PadOperators:
     basis_u = Basis(mesh, ElementVector(ElementQuad2()), intorder=intorder)
     basis_p = basis_u.with_element(ElementQuad1())
     top_facets = mesh.boundaries["top"]
-    fb_u = FacetBasis(mesh, ElementVector(ElementQuad2()), facets=top_facets, intorder=intorder)
-    fb_p = fb_u.with_element(ElementQuad1())
     top_vertices = np.unique(mesh.facets[:, top_facets])
     top_vertices = top_vertices[np.argsort(mesh.p[0, top_vertices])]
     if not np.allclose(mesh.p[0, top_vertices], pad_mesh.x_nodes, rtol=0, atol=1e-12 * pad_mesh.length):
         raise ValueError("top vertices do not match PadMesh.x_nodes")
-    load = asm(_top_load_form, fb_p, fb_u).tocsc()[:, top_vertices].tocsr()
-    nodal_length = asm(_unit_form, fb_p)[top_vertices]
+    # The facet quadrature points are mapped back to reference coordinates by a Newton
+    # iteration with an absolute tolerance (1e-12); its round-off grows with |x|, so µm
+    # cells at x = L fail where the same cells at x = 0 do not.  Each half of the surface
+    # is therefore assembled on a copy of the mesh translated to put its wall at x = 0
+    # (the forms do not depend on x, so the operators are the same).
+    mid = 0.5 * pad_mesh.length
+    x_facet = mesh.p[0, mesh.facets[:, top_facets]].mean(axis=0)
+    load, nodal = None, None
+    for facets, shift in ((top_facets[x_facet < mid], 0.0), (top_facets[x_facet >= mid], -pad_mesh.length)):
+        fb_u = FacetBasis(mesh.translated((shift, 0.0)) if shift else mesh, ElementVector(ElementQuad2()),
+                          facets=facets, intorder=intorder)
+        fb_p = fb_u.with_element(ElementQuad1())
+        part, length = asm(_top_load_form, fb_p, fb_u), asm(_unit_form, fb_p)
+        load = part if load is None else load + part
+        nodal = length if nodal is None else nodal + length
+    load = load.tocsc()[:, top_vertices].tocsr()
+    nodal_length = nodal[top_vertices]
     return PadOperators(
         basis_u=basis_u,
         basis_p=basis_p,
