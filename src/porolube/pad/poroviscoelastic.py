@@ -47,6 +47,7 @@ from skfem.helpers import ddot, div, dot, grad, sym_grad
 from porolube.errors import ConvergenceError, UserInputError
 from porolube.pad.linalg import solve_columns
 from porolube.pad.mesh import PadMesh
+from porolube.pad.modal import same_weights
 from porolube.pad.prony import algorithmic_fraction, update_coefficients
 from porolube.pad.records import (
     InterfaceOperator,
@@ -287,8 +288,8 @@ class PoroviscoelasticPad:
         self._drained = material.saturated and material.mobility > 0
         self._build_dof_map()
         pr = material.prony
-        self._same_weights = (pr.n_terms > 0 and material.saturated and not material.incompressible
-                              and np.array_equal(np.asarray(pr.g), np.asarray(pr.k)))
+        equal = same_weights(material)
+        self._same_weights = pr.n_terms > 0 and material.saturated and not material.incompressible and equal
         # instantaneous skeleton stiffness G0 D + K0 V, for the history force when g_i = k_i
         self._skeleton = ((material.shear_modulus * self.ops.deviatoric
                            + material.bulk_modulus * self.ops.volumetric).tocsr() if self._same_weights else None)
@@ -301,10 +302,8 @@ class PoroviscoelasticPad:
         modal_ok = (self._drained and self._same_weights and self.bcs.top != "rigid_plate")
         # one modulus fraction φ(Δt) scales the whole skeleton and there is no flow term:
         # k = 0 (only the shear terms act) or a dry pad with g_i = k_i
-        pr = material.prony
         scaled_ok = pr.n_terms > 0 and not self._drained and (
-            (material.saturated and material.incompressible)
-            or (not material.saturated and np.array_equal(np.asarray(pr.g), np.asarray(pr.k))))
+            (material.saturated and material.incompressible) or (not material.saturated and equal))
         if step_method == "modal" and not modal_ok:
             raise UserInputError("pad step_method 'modal' needs a drained saturated pad (k > 0) with equal shear "
                                  "and bulk Prony weights and no rigid plate")
