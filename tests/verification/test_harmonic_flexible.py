@@ -125,3 +125,17 @@ def test_inverted_compliance_matches_flexible_creep(linearised):
     err = np.max(np.abs(response.C[pick] / C - 1.0))
     assert err <= 1e-2
     assert err <= 4e-3  # measured 2.2e-3 (k = 0), 1.8e-3 (k = 1e-14) over all sampled times
+
+
+def test_film_projection_equals_the_interface_route(linearised):
+    """The modal pad projected on the film's Jacobian rows once gives the same K*(s) as
+    forming A_u(s), A_f(s) at each s (porous pads; the nonporous pad has no projection)."""
+    _, _, system = linearised
+    if system.pad.method != "modal":
+        assert system._projection is None
+        return
+    s = np.concatenate([1j * np.logspace(-4, 6, 25), 0.3 + 2j * np.logspace(-2, 3, 4)])
+    fast = system.impedance(s)
+    plain = dataclasses.replace(system)  # a fresh record: no cached projection
+    plain.__dict__["_projection"] = None  # force the interface route
+    assert np.max(np.abs(fast - plain.impedance(s)) / np.abs(plain.impedance(s))) < 1e-11

@@ -41,6 +41,8 @@ approximation", SIAM J. Sci. Comput. 40 (2018) A1494.
 """
 from __future__ import annotations
 
+import functools
+
 from dataclasses import dataclass
 from typing import Callable
 
@@ -196,12 +198,25 @@ class FlexibleLinearSystem:
         flat = s_arr.ravel()
         out = np.empty(flat.shape, dtype=complex)
         ones = np.ones(self.R_h.shape[1])
+        projection = self._projection
         for j, sj in enumerate(flat):
-            iface = self.pad.interface(sj)
             Rh = self.R_h + sj * self.R_hdot
-            A = self.R_P - Rh @ iface.displacement[:, 1:-1] - self.R_L @ iface.flux[:, 1:-1]
+            if projection is not None:  # the modal pad, projected on the film rows once
+                if sj == 0:
+                    raise UserInputError("harmonic pad: s must be non-zero (s = 0 is the steady state)")
+                A = self.R_P - projection.coupling(sj, self.pad.phi(sj))
+            else:
+                iface = self.pad.interface(sj)
+                A = self.R_P - Rh @ iface.displacement[:, 1:-1] - self.R_L @ iface.flux[:, 1:-1]
             out[j] = self.v @ la.lu_solve(la.lu_factor(A, check_finite=False), Rh @ ones, check_finite=False)
         return out.reshape(s_arr.shape)
+
+    @functools.cached_property
+    def _projection(self):
+        """The pad's modal interface projected on R_h, R_ḣ, R_L (built once), or None."""
+        if getattr(self.pad, "method", None) != "modal":
+            return None
+        return self.pad.film_projection(self.R_h, self.R_hdot, self.R_L, slice(1, -1))
 
 
 def linearise_flexible(bearing, steady) -> FlexibleLinearSystem:

@@ -54,7 +54,7 @@ from numpy.typing import ArrayLike
 from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
-from porolube.pad.modal import modal_interface, same_weights
+from porolube.pad.modal import FilmProjection, modal_interface, same_weights
 from porolube.pad.poroviscoelastic import PoroviscoelasticPad
 
 
@@ -159,20 +159,36 @@ class FrequencyPad:
         method = self.method
         if method == "direct":
             return self.interface_direct(s)
-        phi = complex(complex_moduli(self.pad.material, s)[0]) / self.pad.material.shear_modulus
+        phi = self.phi(s)
         if method == "scaled":
             if self._scaled is None:
                 self._scaled = self._instantaneous()
             disp = self._scaled / phi
             return HarmonicInterface(s=s, displacement=disp, flux=np.zeros_like(disp))
+        disp, flux = modal_interface(self._modal_pieces(), s, phi)
+        return HarmonicInterface(s=s, displacement=disp, flux=flux)
+
+    def _modal_pieces(self):
         if self._modal is None:
             before = self.pad.counters
             self._modal = self.pad.modal_pieces()  # shared with the pad's time steps
             after = self.pad.counters
             self.factorizations += after.factorizations - before.factorizations
             self.solves += after.solves - before.solves
-        disp, flux = modal_interface(self._modal, s, phi)
-        return HarmonicInterface(s=s, displacement=disp, flux=flux)
+        return self._modal
+
+    def phi(self, s: complex) -> complex:
+        """φ(s) = G*(s)/G0 (= K*(s)/K0 when g_i = k_i)."""
+        return complex(complex_moduli(self.pad.material, s)[0]) / self.pad.material.shear_modulus
+
+    def film_projection(self, R_h: np.ndarray, R_hdot: np.ndarray, R_L: np.ndarray, columns) -> FilmProjection:
+        """The modal interface projected on the film's Jacobian rows (:class:`porolube.pad.modal.FilmProjection`).
+
+        Raises UserInputError unless :attr:`method` is "modal".
+        """
+        if self.method != "modal":
+            raise UserInputError(f"harmonic pad: the film projection needs the modal method, not {self.method!r}")
+        return FilmProjection(self._modal_pieces(), R_h, R_hdot, R_L, columns)
 
     def _instantaneous(self) -> np.ndarray:
         """A_u at φ = 1 (G0, K0), the instantaneous interface, one real LU."""

@@ -137,7 +137,7 @@ def modal_pieces(pad) -> ModalPieces:
     SKC = np.empty((pad.n_top, n_pf))
     for j in range(0, n_pf, BandedCholesky.CHUNK):
         cols_j = slice(j, j + BandedCholesky.CHUNK)
-        X = chol.permuted_solve(Cp[:, cols_j].toarray())
+        X = chol.permuted_solve(Cp[:, cols_j].toarray(order="F"))
         M[:, cols_j] = Cp.T @ X
         EKC[:, cols_j] = top_p @ X
         SKC[:, cols_j] = SB_p @ X
@@ -254,4 +254,67 @@ class ModalStepper:
         return np.concatenate([u, p])
 
 
-__all__ = ["ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "same_weights"]
+
+
+class FilmProjection:
+    """R_h(s)·A_u(s) + R_L·A_f(s) on chosen interface columns, without forming A_u or A_f.
+
+    The linearised film needs the pad's interface only through the products with its
+    Jacobian rows, R_h(s) = R_h + s R_ḣ (on the displacement) and R_L (on the flux).
+    Projecting the modal output rows onto them once leaves, per s, one real product of
+    size 3 n_rows × n_pf × 2 n_cols (the same work as :func:`modal_interface`'s, without
+    forming the n_top × n_top interface blocks: measured 7.5 against 9–10 ms per s at 80 × 24):
+
+        C(s) = C₀(s) − Q(s) Y(s),  Q(s) = (q₁ + s q₂₃)/φ + q₄,  Y = (Θ + β)⁻¹ (r₀ − β r₁)
+
+    with q₁ = R_h disp1, q₂₃ = R_ḣ disp1 − R_L div1, q₄ = R_L lap1, and C₀ likewise from the
+    s-free blocks (disp0, div0, lap0).
+
+    Parameters
+    ----------
+    md : ModalPieces
+    R_h, R_hdot, R_L : ndarray (n_rows, n_top) — the film's Jacobian rows (m/s, m, 1)
+    columns : slice or index array — the interface columns (film nodes) wanted
+    """
+
+    def __init__(self, md: ModalPieces, R_h: np.ndarray, R_hdot: np.ndarray, R_L: np.ndarray, columns):
+        c = columns
+        # r₀, r₁ kept transposed (n_cols × n_pf): the per-mode weights then run along the rows
+        self.theta, self.r0t, self.r1t = md.theta, np.ascontiguousarray(md.r0[:, c].T), np.ascontiguousarray(md.r1[:, c].T)
+        self.a1 = R_h @ md.disp0[:, c]
+        self.a23 = R_hdot @ md.disp0[:, c] - R_L @ md.div0[:, c]
+        self.a4 = R_L @ md.lap0[:, c]
+        # [q₁; q₂₃; q₄] stacked for one product per s
+        self.q_stack = np.ascontiguousarray(np.vstack([R_h @ md.disp1, R_hdot @ md.disp1 - R_L @ md.div1,
+                                                       R_L @ md.lap1]))
+
+    def coupling(self, s: complex, phi: complex) -> np.ndarray:
+        """C(s) (n_rows × n_cols, complex) at Laplace variable ``s`` with modulus fraction φ(s).
+
+        All in real arithmetic on preallocated buffers (this runs once per frequency):
+        Yᵀ = r₀ᵀ w − r₁ᵀ (β w) with w = 1/(Θ + β) along the rows, then one real product
+        [q₁; q₂₃; q₄]·[Re Y, Im Y] and the complex scalars 1/φ, s/φ, 1 on its small blocks.
+        """
+        s, phi = complex(s), complex(phi)
+        beta = phi / s
+        w = 1.0 / (self.theta + beta)
+        bw = beta * w
+        n, m = self.a1.shape[0], self.r0t.shape[0]
+        if getattr(self, "_Ybuf", None) is None:
+            self._Ybuf = np.empty((2 * m, self.r0t.shape[1]))   # [Re Yᵀ; Im Yᵀ]
+            self._tmpY = np.empty_like(self.r0t)
+        Yb = self._Ybuf
+        for part, (wp, bp) in enumerate(((w.real, bw.real), (w.imag, bw.imag))):
+            out = Yb[part * m:(part + 1) * m]
+            np.multiply(self.r0t, np.ascontiguousarray(wp), out=out)
+            np.multiply(self.r1t, np.ascontiguousarray(bp), out=self._tmpY)
+            out -= self._tmpY
+        # [q₁; q₂₃; q₄]·[Re Y, Im Y] in one real product, then the s-dependent scalars on the
+        # small n_rows × n_cols blocks (cheaper than forming Q(s) over n_pf columns each time)
+        prod = self.q_stack @ Yb.T
+        blocks = [prod[k * n:(k + 1) * n, :m] + 1j * prod[k * n:(k + 1) * n, m:] for k in range(3)]
+        QY = blocks[0] / phi + (s / phi) * blocks[1] + blocks[2]
+        return (self.a1 + s * self.a23) / phi - self.a4 - QY
+
+
+__all__ = ["FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "same_weights"]
