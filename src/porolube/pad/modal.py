@@ -199,7 +199,6 @@ class ModalStepper:
     def __init__(self, pad, md: ModalPieces):
         self.pad, self.md = pad, md
         self._per_dt: dict[float, tuple[np.ndarray, np.ndarray, float]] = {}
-        self.solves = 0
 
     def phi(self, dt: float) -> float:
         """Algorithmic modulus fraction of the step: K_step = φ K₀ (g_i = k_i)."""
@@ -232,13 +231,13 @@ class ModalStepper:
         md = self.md
         _, _, phi = self.matrix(dt)
         a = -(md.Tu.T @ history_displacement)
-        g = md.Tp.T @ (-(self.pad.ops.coupling @ state.u))
+        Bu = self.pad.ops.coupling @ state.u
+        g = -(md.Tp.T @ Bu)
         beta = phi * dt
         y0 = md.to_modal(md.C.T @ a - phi * g) / (md.theta + beta)
         disp = (md.top_u @ a - md.disp1 @ y0) / phi
         div_u = (md.SB @ a - md.div1 @ y0) / phi
-        bu_top = (self.pad.ops.coupling @ state.u)[self.pad.ops.top_vertices]
-        flux = -((div_u - bu_top) / dt + md.lap1 @ y0)
+        flux = -((div_u - Bu[self.pad.ops.top_vertices]) / dt + md.lap1 @ y0)
         return np.concatenate([disp, flux]), (a, y0)
 
     def advance(self, dt: float, P: np.ndarray, pieces: tuple) -> np.ndarray:
@@ -248,12 +247,9 @@ class ModalStepper:
         a, y0 = pieces
         zp = md.from_modal(y0 + Y @ P)
         w = a + md.chol.solve(md.F @ P - md.C @ zp)
-        self.solves += 1
         u = md.Tu @ (w / phi)
         p = md.Tp @ zp + md.DPp @ P
         return np.concatenate([u, p])
-
-
 
 
 class FilmProjection:
