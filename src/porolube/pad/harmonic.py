@@ -34,8 +34,10 @@ in the reference study) write φ(s) = G*/G0 = K*/K0:
   the instantaneous skeleton) and Λ_n the mobility-weighted Laplacian.  One generalised
   symmetric eigendecomposition M V = Λ_n V Θ (Vᵀ Λ_n V = I) diagonalises it, so that
   (M + βΛ_n)⁻¹ = V (Θ + β)⁻¹ Vᵀ and every further s costs a few dense products of
-  size n_p × n_top.  The set-up is one sparse LU of K₀, n_p + n_top solves and a dense
-  eigendecomposition of order n_p.
+  size n_p × n_top.  The set-up (:mod:`porolube.pad.modal`, shared with the pad's modal
+  time steps) is one banded Cholesky of K₀, n_p + n_top blocked solves and a dense
+  eigendecomposition of order n_p; :class:`porolube.pad.modal.FilmProjection` projects it
+  once on the linearised film's rows.
 
 Otherwise (g_i ≠ k_i) every s takes its own complex sparse LU (``method="direct"``).
 
