@@ -7,8 +7,9 @@ For each case (default: rigid_porous_k1e-14 and flexible_porous_k1e-15, at the c
 default mesh) it times, after the steady state (not counted, reported apart):
 
 * ``setup``: the linearisation and, for a flexible pad, the first frequency, which pays
-  for the modal set-up of the pad (one sparse LU of the instantaneous skeleton, n_p + n_top
-  solves, a dense symmetric eigendecomposition of order n_p; pad/harmonic.py);
+  for the modal set-up of the pad (one banded Cholesky of the instantaneous skeleton,
+  n_p + n_top blocked solves, a dense symmetric eigendecomposition of order n_p, and the
+  projection on the film's rows; pad/modal.py);
 * ``200 frequencies``: K*(iω) on 200 log-spaced ω over 1e-4 … 1e6 rad/s on the prepared
   system (the rigid pads' factors of A are shared by every ω: A does not depend on ω).
 
