@@ -312,20 +312,22 @@ def coupled_system(
         hdot = (h - h_prev) / dt
     R = film_residual(P, h, hdot, leak, grid, film)
     weights = grid.volume[1:n - 1]
+    fb = None
     if bearing.cavitation == "swift_stieber":
-        F_R = fischer_burmeister(P_int / scales.pressure, R / scales.flux)[0]
+        F_R, *fb = fischer_burmeister(P_int / scales.pressure, R / scales.flux)
     else:
         F_R = R / scales.flux
     F = np.concatenate([F_R, [(weights @ P_int - load) / scales.load]])
 
     def jacobian() -> np.ndarray:
-        return _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, P_int, R)
+        return _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, fb)
 
     return CoupledSystem(F=F, h=h, P=P, u_y=u_y, leak=leak, jacobian=jacobian)
 
 
-def _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, P_int, R) -> np.ndarray:
-    """The exact Jacobian of :func:`coupled_system`'s F (module docstring)."""
+def _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, fb) -> np.ndarray:
+    """The exact Jacobian of :func:`coupled_system`'s F (module docstring); ``fb`` holds the
+    Fischer–Burmeister derivatives (∂ψ/∂P̂, ∂ψ/∂R̂) of a Swift–Stieber film, else None."""
     grid, film = bearing.grid, bearing.film
     n = grid.n_nodes
     jac = film_jacobian(P, h, grid, film)
@@ -336,8 +338,8 @@ def _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, P_int, R) -> np.ndarr
     dR_dP = jac.dP.toarray() - np.asarray(dh @ A_u[:, inner]) - A_f[inner, inner]  # leak = −flux
     dR_dho = np.asarray(dh.sum(axis=1)).ravel()
     weights = grid.volume[inner]
-    if bearing.cavitation == "swift_stieber":
-        _, da, db = fischer_burmeister(P_int / scales.pressure, R / scales.flux)
+    if fb is not None:
+        da, db = fb
         dR_dP = db[:, None] * dR_dP + np.diag(da * scales.flux / scales.pressure)
         dR_dho = db * dR_dho
     J = np.zeros((n - 1, n - 1))

@@ -4,10 +4,9 @@ Backward Euler in time for the film's squeeze term, matching the pad's backward-
 flow, so the discrete film balance telescopes exactly: inlet − outlet = leakage + change
 of film volume, to solver tolerance, at every step.  Step sizes are chosen from a
 geometric ladder t_start·r^j (r = 4 by default, so a pad factorisation is made only for a
-new rung) by local-error control on h_o.  Each attempted step costs one pad solve (the
-offset of the pad's affine map); the accepted step's state update reuses it, and the
-interface operator of a rung is one multi-right-hand-side solve with its factorisation
-(docs/performance.md, "Flexible bearing").
+new rung) by local-error control on h_o.  Each attempted step asks the pad for its affine
+map (interface operator and offset) and each accepted one for the state update that reuses
+it; what that costs depends on the pad's ``step_method`` (docs/performance.md, "Pad").
 
 References
 ----------

@@ -161,14 +161,21 @@ def modal_pieces(pad) -> ModalPieces:
     )
 
 
-def modal_interface(md: ModalPieces, s: complex, phi: complex) -> tuple[np.ndarray, np.ndarray]:
+def modal_response(md: ModalPieces, beta: complex) -> np.ndarray:
+    """Y = ∂y/∂P = (Θ + β)⁻¹ (r0 − β r1) (n_pf × n_top), the eigen-coordinates per unit P."""
+    return (md.r0 - beta * md.r1) / (md.theta + beta)[:, None]
+
+
+def modal_interface(md: ModalPieces, s: complex, phi: complex,
+                    y: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(A_u(s), A_f(s)) from the modal pieces, per unit nodal film pressure (m/Pa, m²/(s·Pa)).
 
-    In eigen-coordinates y = Vᵀ Λ_n z_p: y = (Θ + β)⁻¹ (r0 − β r1) P with β = φ/s; then
-    w = K_r⁻¹(F P − C z_p), z_u = w/φ and flux = −[s B u + (k/μ) Λ p]_top.
+    In eigen-coordinates y = Vᵀ Λ_n z_p: y = (Θ + β)⁻¹ (r0 − β r1) P with β = φ/s
+    (:func:`modal_response`, or ``y`` when already computed); then w = K_r⁻¹(F P − C z_p),
+    z_u = w/φ and flux = −[s B u + (k/μ) Λ p]_top.
     """
-    beta = phi / s
-    y = (md.r0 - beta * md.r1) / (md.theta + beta)[:, None]
+    if y is None:
+        y = modal_response(md, phi / s)
     n = y.shape[1]
     if np.iscomplexobj(y):
         # one real product of the stacked output rows with [Re y, Im y] (half the work of complex)
@@ -210,9 +217,8 @@ class ModalStepper:
         hit = self._per_dt.get(dt)
         if hit is None:
             phi = self.phi(dt)
-            disp, flux = modal_interface(self.md, 1.0 / dt, phi)
-            beta = phi * dt
-            Y = (self.md.r0 - beta * self.md.r1) / (self.md.theta + beta)[:, None]
+            Y = modal_response(self.md, phi * dt)
+            disp, flux = modal_interface(self.md, 1.0 / dt, phi, Y)
             hit = (np.vstack([disp, flux]), Y, phi)
             self._per_dt[dt] = hit
         return hit
@@ -313,4 +319,5 @@ class FilmProjection:
         return (self.a1 + s * self.a23) / phi - self.a4 - QY
 
 
-__all__ = ["FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "same_weights"]
+__all__ = ["FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "modal_response",
+           "same_weights"]
