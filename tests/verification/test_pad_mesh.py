@@ -40,3 +40,26 @@ def test_pad_mesh_boundaries_and_surface_refinement():
     assert m.boundaries["top"].size == 16 and m.boundaries["left"].size == 8
     assert np.diff(pm.y_nodes)[-1] == pytest.approx(5e-5, rel=1e-9)  # finest at y = 0
     assert pm.y_nodes[0] == -0.00625
+
+
+@pytest.mark.parametrize("first_dx", [5e-6, 1e-6, 3e-7])
+def test_top_operators_on_micrometre_wall_cells(first_dx):
+    """The surface operators assemble on µm wall cells at both walls (each half of the
+    surface is mapped with its own wall at x = 0), and are exact: the nodal lengths sum to
+    L, and a uniform pressure's consistent load has resultant −L on u_y, none on u_x, and
+    its centre at L/2."""
+    from porolube.pad.poroviscoelastic import assemble_operators
+
+    L = 25e-3
+    mesh = pad_mesh(L, 6.25e-3, 40, 6, first_dx=first_dx, first_dy=1e-4)
+    ops = assemble_operators(mesh)
+    assert ops.nodal_length.sum() == pytest.approx(L, rel=1e-13)
+    assert ops.nodal_length[0] == pytest.approx(0.5 * mesh.x_nodes[1], rel=1e-12)
+    assert ops.nodal_length[-1] == pytest.approx(0.5 * (L - mesh.x_nodes[-2]), rel=1e-12)
+    uniform = ops.top_load @ np.ones(ops.top_vertices.size)
+    b = ops.basis_u
+    x = b.doflocs[0]
+    ux, y_dofs = ([np.concatenate([b.nodal_dofs[c], b.facet_dofs[c], b.interior_dofs[c]]) for c in (0, 1)])
+    assert uniform[y_dofs].sum() == pytest.approx(-L, rel=1e-13)
+    assert np.max(np.abs(uniform[ux])) < 1e-15 * L
+    assert (x[y_dofs] @ uniform[y_dofs]) == pytest.approx(-0.5 * L * L, rel=1e-12)
