@@ -126,3 +126,34 @@ def test_banded_cholesky_solves_like_a_sparse_solver():
     assert np.max(np.abs(B @ X - R)) < 1e-12 * np.max(np.abs(R))
     with pytest.raises(ConvergenceError, match="positive definite"):
         BandedCholesky(-A, np.arange(n))
+
+
+@pytest.mark.parametrize("block", [None, 20])
+def test_banded_cholesky_congruence_and_half_solves(block):
+    """Sᵀ A⁻¹ S from the chunked, symmetric sweeps equals a sparse solver's, for local columns
+    (the mesh case), scattered ones and an empty one, over several chunks; L⁻¹ and L⁻ᵀ
+    equal LAPACK's banded triangular solves, with blocks of the band's width or wider."""
+    from porolube.pad.linalg import band_solve
+
+    rng = np.random.default_rng(5)
+    n = 1500
+    A = sp.diags([-1.0, -1.0, 4.0, -1.0, -1.0], [-9, -1, 0, 1, 9], shape=(n, n)).tocsr()
+    A = A + sp.diags(rng.uniform(0.1, 1.0, n))
+    perm = rng.permutation(n)
+    B = A[perm][:, perm]
+    chol = BandedCholesky(B, np.argsort(perm), block=block)
+    starts = rng.integers(0, n - 30, 1100)
+    rows = perm[np.concatenate([np.arange(j, j + 30) for j in starts])]  # local in the banded ordering
+    local = sp.csc_matrix((rng.standard_normal(rows.size), (rows, np.repeat(np.arange(starts.size), 30))),
+                          shape=(n, starts.size))
+    S = sp.hstack([local, sp.random(n, 40, density=0.01, random_state=2), sp.csc_matrix((n, 1))]).tocsc()
+    ref = (S.T @ spsolve(B.tocsc(), S)).toarray()
+    got = chol.congruence(S)
+    assert np.max(np.abs(got - ref)) < 1e-12 * np.max(np.abs(ref))
+    assert np.all(got[:, -1] == 0.0)
+    X = rng.standard_normal((n, 700))
+    for transpose in (False, True):
+        want = band_solve(chol.cb, X, transpose=transpose)
+        assert np.max(np.abs(chol.half_solve(X, transpose) - want)) < 1e-12 * np.max(np.abs(want))
+        v = X[:, 0]
+        assert np.max(np.abs(chol.half_solve(v, transpose) - want[:, 0])) < 1e-12 * np.max(np.abs(want[:, 0]))

@@ -199,12 +199,15 @@ class FlexibleLinearSystem:
         out = np.empty(flat.shape, dtype=complex)
         ones = np.ones(self.R_h.shape[1])
         projection = self._projection
+        if projection is not None:  # the modal pad, projected on the film rows once
+            if np.any(flat == 0):
+                raise UserInputError("harmonic pad: s must be non-zero (s = 0 is the steady state)")
+            # every s at once: the modal products run batched (FilmProjection.couplings)
+            couplings = projection.couplings(flat, self.pad.phi(flat))
         for j, sj in enumerate(flat):
             Rh = self.R_h + sj * self.R_hdot
-            if projection is not None:  # the modal pad, projected on the film rows once
-                if sj == 0:
-                    raise UserInputError("harmonic pad: s must be non-zero (s = 0 is the steady state)")
-                A = self.R_P - projection.coupling(sj, self.pad.phi(sj))
+            if projection is not None:
+                A = self.R_P - couplings[j]
             else:
                 iface = self.pad.interface(sj)
                 A = self.R_P - Rh @ iface.displacement[:, 1:-1] - self.R_L @ iface.flux[:, 1:-1]

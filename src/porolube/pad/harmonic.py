@@ -179,9 +179,10 @@ class FrequencyPad:
             self.solves += after.solves - before.solves
         return self._modal
 
-    def phi(self, s: complex) -> complex:
-        """φ(s) = G*(s)/G0 (= K*(s)/K0 when g_i = k_i)."""
-        return complex(complex_moduli(self.pad.material, s)[0]) / self.pad.material.shear_modulus
+    def phi(self, s: ArrayLike) -> complex | np.ndarray:
+        """φ(s) = G*(s)/G0 (= K*(s)/K0 when g_i = k_i): a complex for a scalar s, else an array."""
+        ratio = complex_moduli(self.pad.material, s)[0] / self.pad.material.shear_modulus
+        return complex(ratio) if np.ndim(ratio) == 0 else ratio
 
     def film_projection(self, R_h: np.ndarray, R_hdot: np.ndarray, R_L: np.ndarray, columns) -> FilmProjection:
         """The modal interface projected on the film's Jacobian rows (:class:`porolube.pad.modal.FilmProjection`).

@@ -64,7 +64,9 @@ class BandedCholesky:
     Parameters
     ----------
     A : sparse (n, n) — symmetric positive definite
-    perm : ndarray of int — the banded ordering: row/column ``perm[i]`` of A is row i of the factor
+    perm : ndarray of int, optional — the banded ordering: row/column ``perm[i]`` of A is row i
+        of the factor (default: A's own ordering)
+    block : int, optional — block size of the blocked solves, at least the bandwidth (the default)
 
     Raises
     ------
@@ -74,10 +76,10 @@ class BandedCholesky:
     #: right-hand sides per blocked sweep (bounds the work arrays to ~n × 512 doubles)
     CHUNK = 512
 
-    def __init__(self, A: sp.spmatrix, perm: np.ndarray):
+    def __init__(self, A: sp.spmatrix, perm: np.ndarray | None = None, block: int | None = None):
         import scipy.linalg as la
 
-        self.perm = np.asarray(perm)
+        self.perm = np.arange(A.shape[0]) if perm is None else np.asarray(perm)
         Ap = sp.csr_matrix(A)[self.perm][:, self.perm]
         ab = banded_lower(Ap)
         try:
@@ -86,16 +88,21 @@ class BandedCholesky:
             raise ConvergenceError("banded Cholesky: the matrix is not positive definite",
                                    diagnostics={"n": int(A.shape[0]), "error": str(exc)}) from exc
         self.n, self.bandwidth = A.shape[0], ab.shape[0] - 1
-        nb = max(self.bandwidth, 1)
+        self._where: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
+        self._cb_flat = np.ascontiguousarray(self.cb).ravel()
+        # blocks of the band's own width make the sub-diagonal blocks upper triangular (half
+        # the work in dtrmm); a narrow band takes wider blocks, to keep the BLAS calls big
+        nb = max(self.bandwidth, block or 1, 1)
+        self._triangular_sub = nb == self.bandwidth
         self._starts = list(range(0, self.n, nb))
         ends = [min(s + nb, self.n) for s in self._starts]
         # the diagonal blocks are kept inverted: a triangular multiply runs ≈ 4× faster than a
         # triangular solve at this size (0.67 against 2.71 ms for 197 × 197 by 512 here), and
         # the inverse of a Cholesky block is as accurate (checked against SuperLU to 5e-15)
+        self._ends = ends
         self._diag_inv = [self._inverse(self._block(s, e, s, e)) for s, e in zip(self._starts, ends)]
         self._sub = [self._block(self._starts[i], ends[i], self._starts[i - 1], ends[i - 1])
                      for i in range(1, len(self._starts))]
-        self._ends = ends
 
     @staticmethod
     def _inverse(L: np.ndarray) -> np.ndarray:
@@ -107,12 +114,21 @@ class BandedCholesky:
         return np.asfortranarray(inv)
 
     def _block(self, i0: int, i1: int, j0: int, j1: int) -> np.ndarray:
-        """Dense block L[i0:i1, j0:j1] of the factor (Fortran order)."""
-        d = np.arange(i0, i1)[:, None] - np.arange(j0, j1)[None, :]
-        cols = np.broadcast_to(np.arange(j0, j1)[None, :], d.shape)
-        inside = (d >= 0) & (d <= self.bandwidth)
-        out = np.zeros(d.shape, order="F")
-        out[inside] = self.cb[d[inside], cols[inside]]
+        """Dense block L[i0:i1, j0:j1] of the factor (Fortran order).
+
+        L[i, j] = cb[i − j, j] inside the band; the flat positions in ``cb`` depend on the
+        block only through its offsets, so they are computed once per block shape and shift.
+        """
+        key = (i1 - i0, j1 - j0, i0 - j0)
+        where = self._where.get(key)
+        if where is None:
+            d = np.arange(i0, i1)[:, None] - np.arange(j0, j1)[None, :]
+            inside = (d >= 0) & (d <= self.bandwidth)
+            flat = (d * self.n + np.arange(j1 - j0)[None, :])[inside]
+            where = self._where[key] = (inside, flat)
+        inside, flat = where
+        out = np.zeros(inside.shape, order="F")
+        out[inside] = self._cb_flat[flat + j0]
         return out
 
     def solve(self, B: np.ndarray) -> np.ndarray:
@@ -142,21 +158,126 @@ class BandedCholesky:
             self._solve_blocked(Bp[:, cols], out[:, cols])
         return out
 
+    def congruence(self, S: sp.spmatrix) -> np.ndarray:
+        """Sᵀ A⁻¹ S (dense, symmetric, m × m) for a sparse S (n × m) in A's own ordering.
+
+        A⁻¹ S is never stored whole.  The columns of S are sorted by their first non-zero row
+        in the banded ordering and taken in chunks.  L⁻¹ S is zero above a chunk's first block
+        f, so its forward sweep starts there; and since the result is symmetric, the chunk
+        needs only the rows of columns at or after its own (their supports lie at or after f),
+        so its backward sweep stops at f too.  Each block of the backward sweep is final once
+        computed and is multiplied straight away by the dense pieces of Sᵀ that fall in it (on a
+        mesh, a few columns of S per block).  The rest of the result is its transpose.
+        Everything runs on dense BLAS kernels on Fortran-ordered blocks.
+        """
+        from scipy.linalg.blas import dgemm, dtrmm
+
+        Sp = sp.csr_matrix(S)[self.perm].tocsc()
+        m = Sp.shape[1]
+        # first and last non-zero row of each column (empty columns sort last and stay zero)
+        nnz = np.diff(Sp.indptr)
+        has = nnz > 0
+        first, lastrow = np.full(m, self.n), np.full(m, -1)
+        first[has] = np.minimum.reduceat(Sp.indices, Sp.indptr[:-1][has])
+        lastrow[has] = np.maximum.reduceat(Sp.indices, Sp.indptr[:-1][has])
+        order = np.argsort(first, kind="stable")
+        Ss = Sp[:, order].tocsr()
+        first, lastrow = first[order], lastrow[order]
+        starts, ends, last = self._starts, self._ends, len(self._starts) - 1
+        nb = ends[0] - starts[0]
+        # per block: the (sorted) columns of S with entries in it, and Sᵀ on them, as its
+        # transpose in Fortran order (nb × k): a trailing column range is then contiguous
+        pieces = []
+        for s, e in zip(starts, ends):
+            Si = Ss[s:e].tocsc()
+            cols = np.flatnonzero(np.diff(Si.indptr))
+            pieces.append((cols, Si[:, cols].toarray(order="F")))
+        out = np.zeros((m, m))
+        n_used = int(has.sum())
+        for c0 in range(0, n_used, self.CHUNK):
+            c1 = min(c0 + self.CHUNK, n_used)
+            f = int(first[c0]) // nb
+            g = min(int(lastrow[c0:c1].max()) // nb, last)  # the chunk's last block with entries
+            Bc = Ss[:, c0:c1]
+            Y: list = [None] * (last + 1)
+            for i in range(f, last + 1):  # L Y = S from the chunk's first block
+                if i > g:  # S is zero here: Y_i = −D_i⁻¹ U Y_{i−1}, no gather
+                    Yi = self._neg_sub(i - 1, Y[i - 1], 0)
+                else:
+                    Yi = Bc[starts[i]:ends[i]].toarray(order="F")
+                    if i > f:
+                        Yi = self._minus_sub(i - 1, Y[i - 1], Yi, 0)
+                Y[i] = dtrmm(1.0, self._diag_inv[i], Yi, lower=1, overwrite_b=1)
+            oc = np.zeros((m - c0, c1 - c0))  # rows c0 … m of this chunk's columns
+            for i in range(last, f - 1, -1):  # Lᵀ X = Y down to block f, and Sᵀ X block by block
+                if i < last:
+                    Y[i] = self._minus_sub(i, Y[i + 1], Y[i], 1)
+                    Y[i + 1] = None
+                Y[i] = dtrmm(1.0, self._diag_inv[i], Y[i], lower=1, trans_a=1, overwrite_b=1)
+                cols, Dt = pieces[i]
+                k = int(np.searchsorted(cols, c0))
+                if k < cols.size:  # dgemm: numpy's @ on a C by Fortran pair ran 5–10× slower here
+                    oc[cols[k:] - c0] += dgemm(1.0, Dt[:, k:], Y[i], trans_a=1)
+            out[c0:, c0:c1] = oc
+            out[c0:c1, c1:] = oc[c1 - c0:].T  # the symmetric half
+        back = np.empty_like(out)
+        back[np.ix_(order, order)] = out
+        return back
+
+    def _minus_sub(self, i: int, X: np.ndarray, target: np.ndarray, trans: int) -> np.ndarray:
+        """target − U X (trans 0) or target − Uᵀ X (trans 1), U the i-th sub-diagonal block.
+
+        A full-width sub-diagonal block is upper triangular (its band ends on the diagonal):
+        dtrmm does half the work of dgemm; the short last block takes dgemm.
+        """
+        from scipy.linalg.blas import dgemm, dtrmm
+
+        U = self._sub[i]
+        if self._triangular_sub and U.shape[0] == U.shape[1]:
+            target -= dtrmm(1.0, U, X, lower=0, trans_a=trans)
+            return target
+        return dgemm(-1.0, U, X, 1.0, target, trans_a=trans, overwrite_c=1)
+
+    def _neg_sub(self, i: int, X: np.ndarray, trans: int) -> np.ndarray:
+        """−U X (trans 0) or −Uᵀ X (trans 1), U the i-th sub-diagonal block, as a new array."""
+        from scipy.linalg.blas import dgemm, dtrmm
+
+        U = self._sub[i]
+        if self._triangular_sub and U.shape[0] == U.shape[1]:
+            return dtrmm(-1.0, U, X, lower=0, trans_a=trans)
+        return dgemm(-1.0, U, X, trans_a=trans)
+
+    def half_solve(self, Bp: np.ndarray, transpose: bool = False) -> np.ndarray:
+        """L⁻¹ Bp (or L⁻ᵀ Bp) for the factor P A Pᵀ = L Lᵀ, right-hand sides in the banded ordering.
+
+        Blockwise on BLAS-3, like :meth:`permuted_solve`; a vector or a dense matrix.
+        """
+        from scipy.linalg.blas import dtrmm
+
+        Bp = np.asarray(Bp, dtype=float)
+        B2 = Bp.reshape(Bp.shape[0], -1)
+        out = np.empty(B2.shape, order="F")
+        last = len(self._starts) - 1
+        for j in range(0, B2.shape[1], self.CHUNK):
+            cols = slice(j, j + self.CHUNK)
+            Y = [np.asfortranarray(B2[s:e, cols]) for s, e in zip(self._starts, self._ends)]
+            steps = range(last, -1, -1) if transpose else range(last + 1)
+            prev = None
+            for i in steps:
+                if prev is not None:
+                    Y[i] = self._minus_sub(i if transpose else i - 1, Y[prev], Y[i], int(transpose))
+                Y[i] = dtrmm(1.0, self._diag_inv[i], Y[i], lower=1, trans_a=int(transpose), overwrite_b=1)
+                out[self._starts[i]:self._ends[i], cols] = Y[i]
+                prev = i
+        return out.reshape(Bp.shape)
+
     def _solve_blocked(self, B: np.ndarray, out: np.ndarray) -> None:
         """out = (P A Pᵀ)⁻¹ B, written block by block (B and out: n × m)."""
-        from scipy.linalg.blas import dgemm, dtrmm
+        from scipy.linalg.blas import dtrmm
 
         Y = [np.asfortranarray(B[s:e]) for s, e in zip(self._starts, self._ends)]
         last = len(Y) - 1
-
-        def minus_sub(i: int, X: np.ndarray, target: np.ndarray, trans: int) -> np.ndarray:
-            # a full-width sub-diagonal block is upper triangular (its band ends on the
-            # diagonal): dtrmm does half the work of dgemm; the short last block takes dgemm
-            U = self._sub[i]
-            if U.shape[0] == U.shape[1]:
-                target -= dtrmm(1.0, U, X, lower=0, trans_a=trans)
-                return target
-            return dgemm(-1.0, U, X, 1.0, target, trans_a=trans, overwrite_c=1)
+        minus_sub = self._minus_sub
 
         for i in range(last + 1):  # L Y = B
             if i:

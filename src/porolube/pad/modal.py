@@ -114,7 +114,8 @@ def modal_pieces(pad) -> ModalPieces:
     K0 = m.shear_modulus * ops.deviatoric + m.bulk_modulus * ops.volumetric
     Kr = (Tu.T @ K0 @ Tu).tocsc()
     C = (Tu.T @ (-ops.coupling.T) @ Tp).tocsc()
-    F = (Tu.T @ (ops.top_load + ops.coupling.T @ DPp)).toarray()
+    F_s = (Tu.T @ (ops.top_load + ops.coupling.T @ DPp)).tocsc()
+    F = F_s.toarray()
     Ln = (m.mobility * (Tp.T @ ops.laplacian @ Tp)).tocsr()  # SPD
     G = (m.mobility * (Tp.T @ ops.laplacian @ DPp)).toarray()
     top_u = (sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_uy)), shape=(pad.n_top, n_u))
@@ -128,33 +129,32 @@ def modal_pieces(pad) -> ModalPieces:
     xy = np.empty((2, Kr.shape[0]))
     xy[:, cols] = ops.basis_u.doflocs[:, rows]
     chol = BandedCholesky(Kr, np.lexsort((np.arange(Kr.shape[0]), xy[1], xy[0])))
-    KF = chol.solve(F)
-    n_pf = C.shape[1]
-    # products with K_r⁻¹ C taken in the banded ordering: (C[perm])ᵀ (P K_r Pᵀ)⁻¹ C[perm]
-    Cp, top_p, SB_p = C.tocsr()[chol.perm].tocsc(), top_u[:, chol.perm], SB[:, chol.perm]
-    M = np.empty((n_pf, n_pf))
-    EKC = np.empty((pad.n_top, n_pf))
-    SKC = np.empty((pad.n_top, n_pf))
-    for j in range(0, n_pf, BandedCholesky.CHUNK):
-        cols_j = slice(j, j + BandedCholesky.CHUNK)
-        X = chol.permuted_solve(Cp[:, cols_j].toarray(order="F"))
-        M[:, cols_j] = Cp.T @ X
-        EKC[:, cols_j] = top_p @ X
-        SKC[:, cols_j] = SB_p @ X
-    cb = la.cholesky_banded(banded_lower(Ln), lower=True, check_finite=False)
-    A = band_solve(cb, band_solve(cb, M).T)
+    # one symmetric product gives every product with K_r⁻¹ (the solution itself is never
+    # stored): Sᵀ K_r⁻¹ S with S = [C, F, Eᵀ, S_Bᵀ]
+    n_pf, n_top = C.shape[1], pad.n_top
+    P = chol.congruence(sp.hstack([C, F_s, top_u.T, SB.T]))
+    iC, iF, iE, iS = (slice(0, n_pf), slice(n_pf, n_pf + n_top), slice(n_pf + n_top, n_pf + 2 * n_top),
+                      slice(n_pf + 2 * n_top, n_pf + 3 * n_top))
+    M, CKF = P[iC, iC], P[iC, iF]
+    EKC, disp0 = P[iE, iC], P[iE, iF]
+    SKC, div0 = P[iS, iC], P[iS, iF]
+    # Λ_n is banded in its own ordering (width ~ n_y + 2); its blocked solves take wider
+    # blocks than the band (measured: 1896 right-hand sides in 0.06 against 0.19 s with dtbtrs)
+    lam = BandedCholesky(Ln, block=64)
+    cb = lam.cb
+    A = lam.half_solve(np.ascontiguousarray(lam.half_solve(M).T))
     A = 0.5 * (A + A.T)
     theta, W = la.eigh(A, driver="evd", check_finite=False)
 
     def right(X: np.ndarray) -> np.ndarray:
         """X V = (L⁻¹ Xᵀ)ᵀ W for a few-row X."""
-        return np.ascontiguousarray((W.T @ band_solve(cb, np.asarray(X).T)).T)
+        return np.ascontiguousarray((W.T @ lam.half_solve(np.asarray(X).T)).T)
 
     return ModalPieces(
         theta=theta, W=np.ascontiguousarray(W), cb=cb,
-        r0=W.T @ band_solve(cb, C.T @ KF), r1=W.T @ band_solve(cb, G),
-        disp0=np.asarray(top_u @ KF), disp1=right(EKC),
-        div0=np.asarray(SB @ KF), div1=right(SKC),
+        r0=W.T @ lam.half_solve(CKF), r1=W.T @ lam.half_solve(G),
+        disp0=np.ascontiguousarray(disp0), disp1=right(EKC),
+        div0=np.ascontiguousarray(div0), div1=right(SKC),
         lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
         lap1=right(m.mobility * np.asarray((SL @ Tp).toarray())),
         chol=chol, C=C.tocsr(), F=F, Tu=Tu, Tp=Tp, DPp=DPp, SB=SB, top_u=top_u, solves=F.shape[1] + n_pf,
@@ -281,42 +281,59 @@ class FilmProjection:
 
     def __init__(self, md: ModalPieces, R_h: np.ndarray, R_hdot: np.ndarray, R_L: np.ndarray, columns):
         c = columns
-        # r₀, r₁ kept transposed (n_cols × n_pf): the per-mode weights then run along the rows
-        self.theta, self.r0t, self.r1t = md.theta, np.ascontiguousarray(md.r0[:, c].T), np.ascontiguousarray(md.r1[:, c].T)
+        self.theta = md.theta
+        # Y = (Θ + β)⁻¹ (r₀ − β r₁) = (Θ + β)⁻¹ r̃ − r₁ with r̃ = r₀ + Θ r₁: one weighted term
+        # per s, and the s-free −Q r₁ added once.  r̃ is kept transposed (n_cols × n_pf), so
+        # the per-mode weights run along its rows
+        r0, r1 = md.r0[:, c], md.r1[:, c]
+        self.rt = np.ascontiguousarray((r0 + md.theta[:, None] * r1).T)
         self.a1 = R_h @ md.disp0[:, c]
         self.a23 = R_hdot @ md.disp0[:, c] - R_L @ md.div0[:, c]
         self.a4 = R_L @ md.lap0[:, c]
-        # [q₁; q₂₃; q₄] stacked for one product per s
-        self.q_stack = np.ascontiguousarray(np.vstack([R_h @ md.disp1, R_hdot @ md.disp1 - R_L @ md.div1,
-                                                       R_L @ md.lap1]))
+        # [q₁; q₂₃; q₄] stacked for one product per batch of s, kept in Fortran order for dgemm
+        self.q_stack = np.asfortranarray(np.vstack([R_h @ md.disp1, R_hdot @ md.disp1 - R_L @ md.div1,
+                                                    R_L @ md.lap1]))
+        n = self.a1.shape[0]
+        self._q_r1 = (self.q_stack @ r1).reshape(3, n, -1)   # the s-free [q₁; q₂₃; q₄] r₁
+
+    #: frequencies per batched product in :meth:`couplings` (a [Re Y, Im Y] stack of
+    #: 2 · BATCH · n_cols rows: 38 MB at 80 × 24)
+    BATCH = 16
 
     def coupling(self, s: complex, phi: complex) -> np.ndarray:
-        """C(s) (n_rows × n_cols, complex) at Laplace variable ``s`` with modulus fraction φ(s).
+        """C(s) (n_rows × n_cols, complex) at Laplace variable ``s`` with modulus fraction φ(s)."""
+        return self.couplings(np.array([s]), np.array([phi]))[0]
 
-        All in real arithmetic on preallocated buffers (this runs once per frequency):
-        Yᵀ = r₀ᵀ w − r₁ᵀ (β w) with w = 1/(Θ + β) along the rows, then one real product
-        [q₁; q₂₃; q₄]·[Re Y, Im Y] and the complex scalars 1/φ, s/φ, 1 on its small blocks.
+    def couplings(self, s: np.ndarray, phi: np.ndarray) -> np.ndarray:
+        """C(s_k) for every s_k, with φ_k = φ(s_k): complex (len(s), n_rows, n_cols).
+
+        In real arithmetic, :data:`BATCH` frequencies at a time: Yᵀ = r₀ᵀ w − r₁ᵀ (β w) with
+        w = 1/(Θ + β) along the rows, for each s of the batch stacked as [Re Yᵀ; Im Yᵀ]; then
+        one real product of [q₁; q₂₃; q₄] with the whole stack (BLAS runs far nearer its peak
+        on the wide product than on one frequency at a time), and the complex scalars 1/φ,
+        s/φ, 1 on the small n_rows × n_cols blocks (cheaper than forming Q(s) over n_pf columns).
         """
-        s, phi = complex(s), complex(phi)
-        beta = phi / s
-        w = 1.0 / (self.theta + beta)
-        bw = beta * w
-        n, m = self.a1.shape[0], self.r0t.shape[0]
-        if getattr(self, "_Ybuf", None) is None:
-            self._Ybuf = np.empty((2 * m, self.r0t.shape[1]))   # [Re Yᵀ; Im Yᵀ]
-            self._tmpY = np.empty_like(self.r0t)
-        Yb = self._Ybuf
-        for part, (wp, bp) in enumerate(((w.real, bw.real), (w.imag, bw.imag))):
-            out = Yb[part * m:(part + 1) * m]
-            np.multiply(self.r0t, np.ascontiguousarray(wp), out=out)
-            np.multiply(self.r1t, np.ascontiguousarray(bp), out=self._tmpY)
-            out -= self._tmpY
-        # [q₁; q₂₃; q₄]·[Re Y, Im Y] in one real product, then the s-dependent scalars on the
-        # small n_rows × n_cols blocks (cheaper than forming Q(s) over n_pf columns each time)
-        prod = self.q_stack @ Yb.T
-        blocks = [prod[k * n:(k + 1) * n, :m] + 1j * prod[k * n:(k + 1) * n, m:] for k in range(3)]
-        QY = blocks[0] / phi + (s / phi) * blocks[1] + blocks[2]
-        return (self.a1 + s * self.a23) / phi - self.a4 - QY
+        from scipy.linalg.blas import dgemm
+
+        s = np.asarray(s, dtype=complex).ravel()
+        phi = np.asarray(phi, dtype=complex).ravel()
+        n, m, n_pf = self.a1.shape[0], self.rt.shape[0], self.rt.shape[1]
+        out = np.empty((s.size, n, m), dtype=complex)
+        stack = np.empty((min(self.BATCH, s.size), 2, m, n_pf))   # [Re Yᵀ; Im Yᵀ] per s, reused
+        for k0 in range(0, s.size, self.BATCH):
+            sb, pb = s[k0:k0 + self.BATCH], phi[k0:k0 + self.BATCH]
+            b = sb.size
+            w = 1.0 / (self.theta[None, :] + (pb / sb)[:, None])   # (b, n_pf)
+            for part, wp in enumerate((np.ascontiguousarray(w.real), np.ascontiguousarray(w.imag))):
+                np.multiply(self.rt[None], wp[:, None, :], out=stack[:b, part])
+            # one wide real product; the stack's transpose is Fortran-ordered, so no copies
+            prod = dgemm(1.0, self.q_stack, stack[:b].reshape(-1, n_pf).T).reshape(3, n, b, 2, m)
+            blocks = (prod[:, :, :, 0, :] + 1j * prod[:, :, :, 1, :]).transpose(0, 2, 1, 3)  # (3, b, n, m)
+            blocks -= self._q_r1[:, None]
+            inv_phi = (1.0 / pb)[:, None, None]
+            QY = blocks[0] * inv_phi + (sb[:, None, None] * inv_phi) * blocks[1] + blocks[2]
+            out[k0:k0 + b] = (self.a1[None] + sb[:, None, None] * self.a23[None]) * inv_phi - self.a4[None] - QY
+        return out
 
 
 __all__ = ["FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "modal_response",
