@@ -192,26 +192,28 @@ class FlexibleLinearSystem:
     pad: object
 
     def impedance(self, s: ArrayLike) -> np.ndarray:
-        """K*(s) = vᵀA(s)⁻¹b(s) (N/m²) for complex ``s`` (1/s), any shape; one pad LU and one
-        dense film solve per distinct s (s and s̄ are both solved)."""
+        """K*(s) = vᵀA(s)⁻¹b(s) (N/m²) for complex ``s`` (1/s), any shape: one dense film solve
+        per s, after the pad's interface at that s (the modal pad: all s in batched products;
+        otherwise one pad LU per s)."""
         s_arr = np.asarray(s, dtype=complex)
         flat = s_arr.ravel()
-        out = np.empty(flat.shape, dtype=complex)
         ones = np.ones(self.R_h.shape[1])
+        b0, b1 = self.R_h @ ones, self.R_hdot @ ones  # b(s) = b0 + s b1
         projection = self._projection
         if projection is not None:  # the modal pad, projected on the film rows once
             if np.any(flat == 0):
                 raise UserInputError("harmonic pad: s must be non-zero (s = 0 is the steady state)")
-            # every s at once: the modal products run batched (FilmProjection.couplings)
-            couplings = projection.couplings(flat, self.pad.phi(flat))
+            # every s at once: the modal products run batched (FilmProjection.couplings), and
+            # the film systems are solved as one stack
+            A = self.R_P[None] - projection.couplings(flat, self.pad.phi(flat))
+            x = np.linalg.solve(A, (b0[None] + flat[:, None] * b1[None])[..., None])[..., 0]
+            return (x @ self.v).reshape(s_arr.shape)
+        out = np.empty(flat.shape, dtype=complex)
         for j, sj in enumerate(flat):
+            iface = self.pad.interface(sj)
             Rh = self.R_h + sj * self.R_hdot
-            if projection is not None:
-                A = self.R_P - couplings[j]
-            else:
-                iface = self.pad.interface(sj)
-                A = self.R_P - Rh @ iface.displacement[:, 1:-1] - self.R_L @ iface.flux[:, 1:-1]
-            out[j] = self.v @ la.lu_solve(la.lu_factor(A, check_finite=False), Rh @ ones, check_finite=False)
+            A = self.R_P - Rh @ iface.displacement[:, 1:-1] - self.R_L @ iface.flux[:, 1:-1]
+            out[j] = self.v @ la.lu_solve(la.lu_factor(A, check_finite=False), b0 + sj * b1, check_finite=False)
         return out.reshape(s_arr.shape)
 
     @functools.cached_property

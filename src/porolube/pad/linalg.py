@@ -88,8 +88,6 @@ class BandedCholesky:
             raise ConvergenceError("banded Cholesky: the matrix is not positive definite",
                                    diagnostics={"n": int(A.shape[0]), "error": str(exc)}) from exc
         self.n, self.bandwidth = A.shape[0], ab.shape[0] - 1
-        self._where: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
-        self._cb_flat = np.ascontiguousarray(self.cb).ravel()
         # blocks of the band's own width make the sub-diagonal blocks upper triangular (half
         # the work in dtrmm); a narrow band takes wider blocks, to keep the BLAS calls big
         nb = max(self.bandwidth, block or 1, 1)
@@ -100,9 +98,13 @@ class BandedCholesky:
         # triangular solve at this size (0.67 against 2.71 ms for 197 × 197 by 512 here), and
         # the inverse of a Cholesky block is as accurate (checked against SuperLU to 5e-15)
         self._ends = ends
-        self._diag_inv = [self._inverse(self._block(s, e, s, e)) for s, e in zip(self._starts, ends)]
-        self._sub = [self._block(self._starts[i], ends[i], self._starts[i - 1], ends[i - 1])
-                     for i in range(1, len(self._starts))]
+        self._diag_inv, self._sub = [], []
+        for i, (s, e) in enumerate(zip(self._starts, ends)):
+            below = ends[i + 1] - e if i + 1 < len(ends) else 0
+            diag, sub = self._panel(s, e, below)
+            self._diag_inv.append(self._inverse(diag))
+            if below:
+                self._sub.append(sub)
 
     @staticmethod
     def _inverse(L: np.ndarray) -> np.ndarray:
@@ -113,23 +115,22 @@ class BandedCholesky:
             raise ConvergenceError("banded Cholesky: a singular diagonal block", diagnostics={"dtrtri_info": int(info)})
         return np.asfortranarray(inv)
 
-    def _block(self, i0: int, i1: int, j0: int, j1: int) -> np.ndarray:
-        """Dense block L[i0:i1, j0:j1] of the factor (Fortran order).
+    def _panel(self, j0: int, j1: int, below: int) -> tuple[np.ndarray, np.ndarray]:
+        """The dense blocks L[j0:j1, j0:j1] and L[j1:j1 + below, j0:j1] of the factor (Fortran order).
 
-        L[i, j] = cb[i − j, j] inside the band; the flat positions in ``cb`` depend on the
-        block only through its offsets, so they are computed once per block shape and shift.
+        Column j of the band storage is L[j:j + w + 1, j] (w the bandwidth): written through a
+        strided view whose step runs one row down and one column right, it lands on the
+        diagonals of the dense panel in one copy.
         """
-        key = (i1 - i0, j1 - j0, i0 - j0)
-        where = self._where.get(key)
-        if where is None:
-            d = np.arange(i0, i1)[:, None] - np.arange(j0, j1)[None, :]
-            inside = (d >= 0) & (d <= self.bandwidth)
-            flat = (d * self.n + np.arange(j1 - j0)[None, :])[inside]
-            where = self._where[key] = (inside, flat)
-        inside, flat = where
-        out = np.zeros(inside.shape, order="F")
-        out[inside] = self._cb_flat[flat + j0]
-        return out
+        cols, w = j1 - j0, self.bandwidth
+        rows = cols + max(below, w + 1)
+        panel = np.zeros((rows, cols), order="F")
+        step = panel.itemsize
+        diag_view = np.lib.stride_tricks.as_strided(panel, shape=(w + 1, cols), strides=(step, step * (rows + 1)))
+        diag_view[:] = self.cb[:, j0:j1]
+        # band entries past the matrix's last row are padding: keep them out of the blocks
+        panel[self.n - j0:] = 0.0
+        return np.asfortranarray(panel[:cols]), np.asfortranarray(panel[cols:cols + below])
 
     def solve(self, B: np.ndarray) -> np.ndarray:
         """A⁻¹ B for a vector or a dense matrix B."""
