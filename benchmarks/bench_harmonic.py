@@ -8,10 +8,11 @@ default mesh) it times, after the steady state (not counted, reported apart):
 
 * ``setup``: the linearisation and, for a flexible pad, the first frequency, which pays
   for the modal set-up of the pad (one banded Cholesky of the instantaneous skeleton,
-  n_p + n_top blocked solves, a dense symmetric eigendecomposition of order n_p, and the
-  projection on the film's rows; pad/modal.py);
+  the symmetric product Sᵀ K⁻¹ S of its chunked sweeps, a dense symmetric
+  eigendecomposition of order n_p, and the projection on the film's rows; pad/modal.py);
 * ``200 frequencies``: K*(iω) on 200 log-spaced ω over 1e-4 … 1e6 rad/s on the prepared
-  system (the rigid pads' factors of A are shared by every ω: A does not depend on ω).
+  system (a flexible modal pad: 16 frequencies per batched product; the rigid pads'
+  factors of A are shared by every ω: A does not depend on ω).
 
 It prints the median, min and max over the repeats (set-up and steady state are redone
 each repeat).

@@ -78,7 +78,7 @@ class ModalPieces:
     DPp: sp.csr_matrix      # full p ← film pressure (n_p, n_top)
     SB: sp.csr_matrix       # top rows of B Tu (n_top, n_ur)
     top_u: sp.csr_matrix    # top u_y rows of Tu (n_top, n_ur)
-    solves: int
+    solves: int             # right-hand sides through K_r's factor (the columns of S)
     _stack: np.ndarray | None = field(default=None, repr=False)
 
     @property
@@ -100,9 +100,9 @@ class ModalPieces:
 def modal_pieces(pad) -> ModalPieces:
     """Set up the modal reduction of a drained, same-weight :class:`PoroviscoelasticPad`.
 
-    One banded Cholesky of K_r, n_pf + n_top solves with it (blocked; K_r⁻¹ C itself is never
-    stored, only M and its top-node rows), a banded Cholesky of Λ_n and a dense symmetric
-    eigendecomposition of order n_pf.
+    One banded Cholesky of K_r and one symmetric product Sᵀ K_r⁻¹ S with S = [C, F, Eᵀ, S_Bᵀ]
+    (:meth:`BandedCholesky.congruence`: K_r⁻¹ C itself is never stored), a banded Cholesky of
+    Λ_n and a dense symmetric eigendecomposition of order n_pf.
     """
     ops, m = pad.ops, pad.material
     T = pad._T.tocsc()
@@ -124,7 +124,7 @@ def modal_pieces(pad) -> ModalPieces:
     SL = sel @ ops.laplacian
     # K_r is symmetric positive definite and, with its DOFs sorted by x then y on the
     # structured mesh, banded (width ~ 4 n_y + 2): a banded Cholesky with blocked BLAS-3
-    # solves does the n_pf + n_top right-hand sides 3–4× faster than SuperLU
+    # sweeps does the products with K_r⁻¹ several times faster than SuperLU's solves
     rows, cols = Tu.nonzero()
     xy = np.empty((2, Kr.shape[0]))
     xy[:, cols] = ops.basis_u.doflocs[:, rows]
@@ -157,7 +157,7 @@ def modal_pieces(pad) -> ModalPieces:
         div0=np.ascontiguousarray(div0), div1=right(SKC),
         lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
         lap1=right(m.mobility * np.asarray((SL @ Tp).toarray())),
-        chol=chol, C=C.tocsr(), F=F, Tu=Tu, Tp=Tp, DPp=DPp, SB=SB, top_u=top_u, solves=F.shape[1] + n_pf,
+        chol=chol, C=C.tocsr(), F=F, Tu=Tu, Tp=Tp, DPp=DPp, SB=SB, top_u=top_u, solves=n_pf + 3 * n_top,
     )
 
 
@@ -263,9 +263,10 @@ class FilmProjection:
 
     The linearised film needs the pad's interface only through the products with its
     Jacobian rows, R_h(s) = R_h + s R_ḣ (on the displacement) and R_L (on the flux).
-    Projecting the modal output rows onto them once leaves, per s, one real product of
-    size 3 n_rows × n_pf × 2 n_cols (the same work as :func:`modal_interface`'s, without
-    forming the n_top × n_top interface blocks: measured 7.5 against 9–10 ms per s at 80 × 24):
+    Projecting the modal output rows onto them once leaves, per s, a real product of size
+    3 n_rows × n_pf × 2 n_cols, without forming the n_top × n_top interface blocks; the
+    products of :data:`BATCH` frequencies run as one (:meth:`couplings`; at 80 × 24 about
+    4.5 ms per s, against 7.5 one s at a time and 9–10 through :func:`modal_interface`):
 
         C(s) = C₀(s) − Q(s) Y(s),  Q(s) = (q₁ + s q₂₃)/φ + q₄,  Y = (Θ + β)⁻¹ (r₀ − β r₁)
 
