@@ -43,6 +43,7 @@ def test_mass_is_conserved_at_every_step(short_creep):
     # (inlet − outlet − leakage − d(film volume)/dt)/inlet
     # to solver tolerance: 1e-6 of the inlet flow, or the Newton tolerance of the steps so
     # short (Δt ≪ 1e-7 s, after a rejection) that round-off in the squeeze term floors it
+    assert np.all(c.mass_tolerance > 0)  # a bound, whatever the sign of the inlet flow
     bound = np.maximum(1e-6, c.mass_tolerance)
     assert np.all(np.abs(c.mass_imbalance) <= bound), np.max(np.abs(c.mass_imbalance) / bound)
     assert np.max(np.abs(c.mass_imbalance[np.diff(c.t) >= 1e-7])) < 1e-6

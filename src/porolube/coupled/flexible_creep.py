@@ -244,7 +244,7 @@ def flexible_creep(
         out["leak"].append(leak)
         out["vol"].append(vol_rate)
         out["mass"].append((q[0] - q[-1] - leak - vol_rate) / q[0])
-        out["mass_tol"].append(V.size * tol * scales.flux / q[0])
+        out["mass_tol"].append(V.size * tol * scales.flux / abs(q[0]))  # a magnitude, as the bound it is
         out["load"].append((film_load(s.P, grid) - load) / load)
         out["newton"].append(rep.iterations)
         P_prev2, P_prev = P_prev, P_new
