@@ -57,6 +57,20 @@ def test_modal_steps_equal_direct_steps(mesh):
         assert np.max(np.abs(om.displacement(Pk) - r_m.displacement)) <= 1e-12 * np.max(np.abs(r_m.displacement))
 
 
+def test_dof_map_rebuilds_the_full_solution(mesh):
+    """The public DOF map gives back a step's full solution: x = T z + D P with z = Tᵀ-selected
+    free values (pressures divided by their scale), and D P the film pressure on the top."""
+    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-15))
+    dofs = pad.dof_map
+    assert dofs.T.shape == (pad.n_u + pad.n_p, dofs.Tt.shape[0]) and dofs.n_u == pad.n_u
+    P = _pressure(pad.x_top)
+    state, _ = pad.steady_state(P)
+    x = np.concatenate([state.u, state.p])
+    scale = np.asarray(dofs.T.sum(axis=0)).ravel()  # 1 on u columns, the pressure scale on p ones
+    z = (dofs.Tt @ x) / scale**2
+    assert np.max(np.abs(dofs.T @ z + dofs.dirichlet_P @ P - x)) <= 1e-12 * np.max(np.abs(x))
+
+
 def test_modal_steps_make_no_factorisation_per_step_size(mesh):
     pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-14))
     assert pad.step_method == "modal"

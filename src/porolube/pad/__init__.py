@@ -6,10 +6,12 @@ module             its one job
 ``mesh``           graded structured quadrilateral pad meshes
 ``darcy``          rigid porous pad: Q1 Laplace, Dirichlet-to-Neumann
 ``prony``          Prony series: moduli, G*(ω), K*(ω), creep J(t), recursion
-``records``        pad material, boundary conditions, state, results
+``records``        pad material, boundary conditions, DOF map, state, results
 ``poroviscoelastic``  Q2/Q1 Biot + Prony pad; steps, interface operators
 ``fields``         vertex fields: displacement, p, effective stress, flux
 ``vtu``            fields to VTU (meshio) for ParaView, atomically
 ``harmonic``       the pad in the s-domain: G*(s), K*(s), Biot; interface A_u, A_f
+``modal``          modal reduction of a drained same-weight pad: steps and s, exact
+``linalg``         banded Cholesky with blocked BLAS-3 sweeps; SuperLU column blocks
 =================  ==================================================
 """

@@ -121,7 +121,8 @@ class FrequencyPad:
         self._sel = sp.csr_matrix((np.ones(n_top), (np.arange(n_top), ops.top_vertices)), shape=(n_top, pad.n_p))
         self._load_full = sp.vstack([ops.top_load, sp.csr_matrix((pad.n_p, n_top))]).tocsr()
         # the pad's reduction x_full = T z + D_P P (free DOFs, scaled pressure, film Dirichlet)
-        self._T, self._Tt, self._DP = pad._T, pad._Tt, pad._dirichlet_P
+        dofs = pad.dof_map
+        self._T, self._Tt, self._DP = dofs.T, dofs.Tt, dofs.dirichlet_P
         self._DP_dense = self._DP.toarray()
         self.factorizations = 0
         self.solves = 0

@@ -105,11 +105,12 @@ def modal_pieces(pad) -> ModalPieces:
     Λ_n and a dense symmetric eigendecomposition of order n_pf.
     """
     ops, m = pad.ops, pad.material
-    T = pad._T.tocsc()
-    n_u = pad.n_u
+    dofs = pad.dof_map
+    T = dofs.T.tocsc()
+    n_u = dofs.n_u
     is_u = np.asarray((T[:n_u] != 0).sum(axis=0)).ravel() > 0
     Tu, Tp = T[:n_u][:, is_u].tocsr(), T[n_u:][:, ~is_u].tocsr()
-    DPp = pad._dirichlet_P[n_u:].tocsr()
+    DPp = dofs.dirichlet_P[n_u:].tocsr()
     sel = sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_vertices)), shape=(pad.n_top, pad.n_p))
     K0 = m.shear_modulus * ops.deviatoric + m.bulk_modulus * ops.volumetric
     Kr = (Tu.T @ K0 @ Tu).tocsc()

@@ -50,6 +50,7 @@ from porolube.pad.mesh import PadMesh
 from porolube.pad.modal import same_weights
 from porolube.pad.prony import algorithmic_fraction, update_coefficients
 from porolube.pad.records import (
+    DofMap,
     InterfaceOperator,
     PadBoundaryConditions,
     PadCounters,
@@ -506,6 +507,11 @@ class PoroviscoelasticPad:
         if self._stepper is not None:
             self._stepper.forget(dt_below)
         return len(keys)
+
+    @property
+    def dof_map(self) -> DofMap:
+        """The reduction x = T z + D P of the full unknowns (:class:`porolube.pad.records.DofMap`)."""
+        return DofMap(self._T, self._Tt, self._dirichlet_P, self.n_u)
 
     @property
     def step_method(self) -> str:

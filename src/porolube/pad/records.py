@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from porolube.errors import UserInputError
 from porolube.pad.prony import PronySeries, instantaneous_moduli
@@ -207,6 +208,28 @@ class InterfaceOperator:
     def flux(self, P_top: np.ndarray) -> np.ndarray:
         """Consistent nodal flux (m²/s; m² for the instantaneous kind) for ``P_top`` (Pa)."""
         return self.matrix[self.n_top:] @ P_top + self.offset[self.n_top:]
+
+
+@dataclass(frozen=True, eq=False)
+class DofMap:
+    """How the pad's full unknowns x = [u; p] follow from its reduced ones: x = T z + D P.
+
+    z are the free DOFs, with the pressures scaled so that the saddle-point blocks have
+    entries of one size (and a rigid plate's DOFs tied to one master); P is the nodal film
+    pressure, imposed as Dirichlet data on the top pore pressure.
+
+    Attributes
+    ----------
+    T : sparse (n_full, n_red) — full ← reduced (a selection, times the pressure scale on p rows)
+    Tt : sparse (n_red, n_full) — Tᵀ, kept in CSR
+    dirichlet_P : sparse (n_full, n_top) — full ← film pressure (ones on the film-pressure p DOFs)
+    n_u : int — displacement DOFs: x[:n_u] is u, x[n_u:] is p
+    """
+
+    T: sp.csr_matrix
+    Tt: sp.csr_matrix
+    dirichlet_P: sp.csr_matrix
+    n_u: int
 
 
 @dataclass(frozen=True)
