@@ -152,12 +152,7 @@ class BandedCholesky:
         Products like Cᵀ A⁻¹ C equal (C[perm])ᵀ · permuted_solve(C[perm]), without the two
         row gathers of :meth:`solve`.
         """
-        Bp = np.asarray(Bp, dtype=float)
-        out = np.empty(Bp.shape, order="F")
-        for j in range(0, Bp.shape[1], self.CHUNK):
-            cols = slice(j, j + self.CHUNK)
-            self._solve_blocked(Bp[:, cols], out[:, cols])
-        return out
+        return self.half_solve(self.half_solve(Bp), transpose=True)
 
     def congruence(self, S: sp.spmatrix) -> np.ndarray:
         """Sᵀ A⁻¹ S (dense, symmetric, m × m) for a sparse S (n × m) in A's own ordering.
@@ -251,7 +246,7 @@ class BandedCholesky:
     def half_solve(self, Bp: np.ndarray, transpose: bool = False) -> np.ndarray:
         """L⁻¹ Bp (or L⁻ᵀ Bp) for the factor P A Pᵀ = L Lᵀ, right-hand sides in the banded ordering.
 
-        Blockwise on BLAS-3, like :meth:`permuted_solve`; a vector or a dense matrix.
+        Blockwise on BLAS-3 (the class docstring); a vector or a dense matrix.
         """
         from scipy.linalg.blas import dtrmm
 
@@ -271,21 +266,3 @@ class BandedCholesky:
                 out[self._starts[i]:self._ends[i], cols] = Y[i]
                 prev = i
         return out.reshape(Bp.shape)
-
-    def _solve_blocked(self, B: np.ndarray, out: np.ndarray) -> None:
-        """out = (P A Pᵀ)⁻¹ B, written block by block (B and out: n × m)."""
-        from scipy.linalg.blas import dtrmm
-
-        Y = [np.asfortranarray(B[s:e]) for s, e in zip(self._starts, self._ends)]
-        last = len(Y) - 1
-        minus_sub = self._minus_sub
-
-        for i in range(last + 1):  # L Y = B
-            if i:
-                Y[i] = minus_sub(i - 1, Y[i - 1], Y[i], 0)
-            Y[i] = dtrmm(1.0, self._diag_inv[i], Y[i], lower=1, overwrite_b=1)
-        for i in range(last, -1, -1):  # Lᵀ X = Y
-            if i < last:
-                Y[i] = minus_sub(i, Y[i + 1], Y[i], 1)
-            Y[i] = dtrmm(1.0, self._diag_inv[i], Y[i], lower=1, trans_a=1, overwrite_b=1)
-            out[self._starts[i]:self._ends[i]] = Y[i]
