@@ -41,7 +41,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from porolube.pad.linalg import BandedCholesky, band_solve, banded_lower
+from porolube.pad.linalg import BandedCholesky, band_solve
 from porolube.pad.prony import algorithmic_fraction
 
 
@@ -309,11 +309,12 @@ class FilmProjection:
     def couplings(self, s: np.ndarray, phi: np.ndarray) -> np.ndarray:
         """C(s_k) for every s_k, with φ_k = φ(s_k): complex (len(s), n_rows, n_cols).
 
-        In real arithmetic, :data:`BATCH` frequencies at a time: Yᵀ = r₀ᵀ w − r₁ᵀ (β w) with
-        w = 1/(Θ + β) along the rows, for each s of the batch stacked as [Re Yᵀ; Im Yᵀ]; then
+        In real arithmetic, :data:`BATCH` frequencies at a time: Yᵀ + r₁ᵀ = r̃ᵀ w with
+        w = 1/(Θ + β) along the rows, for each s of the batch stacked as [Re; Im]; then
         one real product of [q₁; q₂₃; q₄] with the whole stack (BLAS runs far nearer its peak
         on the wide product than on one frequency at a time), and the complex scalars 1/φ,
-        s/φ, 1 on the small n_rows × n_cols blocks (cheaper than forming Q(s) over n_pf columns).
+        s/φ, 1 on the small n_rows × n_cols blocks (cheaper than forming Q(s) over n_pf columns),
+        after the s-free product with −r₁ (computed once).
         """
         from scipy.linalg.blas import dgemm
 
