@@ -171,3 +171,22 @@ def test_banded_cholesky_congruence_and_half_solves(block):
         assert np.max(np.abs(chol.half_solve(X, transpose) - want)) < 1e-12 * np.max(np.abs(want))
         v = X[:, 0]
         assert np.max(np.abs(chol.half_solve(v, transpose) - want[:, 0])) < 1e-12 * np.max(np.abs(want[:, 0]))
+
+
+def test_eigen_basis_factored_and_formed_agree():
+    """The factored eigenbasis (dsytrd + dstevd) diagonalises A: Wᵀ W = I, A W = W Θ to
+    round-off; Wᵀ X without W equals the formed W's, and Θ equals LAPACK's dsyevd's."""
+    from porolube.pad.modal import EigenBasis
+
+    rng = np.random.default_rng(7)
+    n = 300
+    B = rng.standard_normal((n, n))
+    A = B @ B.T / n
+    basis = EigenBasis(A)
+    X = rng.standard_normal((n, 7))
+    lazy = basis.wt(X)  # before W is formed
+    W = basis.W
+    assert np.max(np.abs(W.T @ W - np.eye(n))) < 1e-13
+    assert np.max(np.abs(A @ W - W * basis.theta)) < 1e-12 * np.max(np.abs(basis.theta))
+    assert np.max(np.abs(lazy - W.T @ X)) < 1e-13 * np.max(np.abs(X)) * n ** 0.5
+    assert np.max(np.abs(basis.theta - np.linalg.eigvalsh(A))) < 1e-13 * np.max(basis.theta)

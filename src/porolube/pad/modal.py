@@ -38,9 +38,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as la
 import scipy.sparse as sp
 
+from porolube.errors import ConvergenceError
 from porolube.pad.linalg import BandedCholesky, band_solve
 from porolube.pad.prony import algorithmic_fraction
 
@@ -51,16 +51,70 @@ def same_weights(material) -> bool:
     return bool(np.array_equal(np.asarray(pr.g), np.asarray(pr.k)))
 
 
+class EigenBasis:
+    """Eigenvectors W = Q Z of a dense symmetric matrix, kept factored until W itself is needed.
+
+    A = Q T Qᵀ (LAPACK dsytrd: Householder reflectors) and T = Z Θ Zᵀ (dstevd, divide and
+    conquer): the same steps as dsyevd, whose last one forms W = Q Z (2 n³ flops).  The
+    frequency domain needs W only on a few hundred vectors (Wᵀ X = Zᵀ (Qᵀ X)), so W is formed
+    on first use only, by the time steps (measured at order 1 896: 1.2 against 1.4–1.6 s).
+
+    Raises ConvergenceError when LAPACK reports a failure.
+    """
+
+    def __init__(self, A: np.ndarray):
+        from scipy.linalg import lapack
+
+        n = A.shape[0]
+        lwork = int(lapack.dsytrd_lwork(n, lower=1)[0])
+        c, d, e, tau, info = lapack.dsytrd(A, lower=1, lwork=lwork)
+        if info != 0:
+            raise ConvergenceError("modal set-up: tridiagonal reduction failed", diagnostics={"dsytrd_info": int(info)})
+        theta, Z, info = lapack.dstevd(d, e, compute_v=1)
+        if info != 0:
+            raise ConvergenceError("modal set-up: tridiagonal eigensolver failed", diagnostics={"dstevd_info": int(info)})
+        self.theta, self.Z = theta, Z
+        # Q = diag(1, Q'), Q' the QR-form product of the reflectors stored below A's subdiagonal
+        self._reflectors, self._tau = np.asfortranarray(c[1:, :-1]), tau
+        self._W: np.ndarray | None = None
+
+    def _apply_q(self, X: np.ndarray, trans: str) -> np.ndarray:
+        from scipy.linalg import lapack
+
+        X = np.array(X, dtype=float, order="F", copy=True)
+        if X.shape[0] > 1:
+            _, work, _ = lapack.dormqr("L", trans, self._reflectors, self._tau, X[1:], -1)
+            out, _, info = lapack.dormqr("L", trans, self._reflectors, self._tau, X[1:], int(work[0]))
+            if info != 0:
+                raise ConvergenceError("modal set-up: applying the reflectors failed", diagnostics={"dormqr_info": int(info)})
+            X[1:] = out
+        return X
+
+    def wt(self, X: np.ndarray) -> np.ndarray:
+        """Wᵀ X for a matrix X (n × k), without forming W."""
+        if self._W is not None:
+            return self._W.T @ X
+        return self.Z.T @ self._apply_q(X, "T")
+
+    @property
+    def W(self) -> np.ndarray:
+        """W = Q Z (n × n), formed on first use."""
+        if self._W is None:
+            self._W = np.ascontiguousarray(self._apply_q(self.Z, "N"))
+        return self._W
+
+
 @dataclass(eq=False)
 class ModalPieces:
     """Precomputed pieces of the modal reduction (module docstring).
 
     Dense (n_top × n_top, n_top × n_pf, n_pf × n_top): the interface blocks; dense
-    (n_pf × n_pf): W; sparse: the reduced operators; ``chol``: the banded Cholesky of K_r.
+    (n_pf × n_pf): W, formed on first use; sparse: the reduced operators; ``chol``: the banded
+    Cholesky of K_r.
     """
 
     theta: np.ndarray       # eigenvalues Θ (n_pf,)
-    W: np.ndarray           # eigenvectors of L⁻¹ M L⁻ᵀ (n_pf, n_pf); V = L⁻ᵀ W
+    basis: EigenBasis       # eigenvectors W of L⁻¹ M L⁻ᵀ (n_pf, n_pf); V = L⁻ᵀ W
     cb: np.ndarray          # banded lower Cholesky factor of Λ_n
     r0: np.ndarray          # Vᵀ Cᵀ K_r⁻¹ F (n_pf, n_top)
     r1: np.ndarray          # Vᵀ G (n_pf, n_top)
@@ -87,6 +141,11 @@ class ModalPieces:
         if self._stack is None:
             self._stack = np.ascontiguousarray(np.vstack([self.disp1, self.div1, self.lap1]))
         return self._stack
+
+    @property
+    def W(self) -> np.ndarray:
+        """The eigenvectors W (n_pf, n_pf), formed on first use (:class:`EigenBasis`)."""
+        return self.basis.W
 
     def to_modal(self, x: np.ndarray) -> np.ndarray:
         """Vᵀ x = Wᵀ L⁻¹ x."""
@@ -145,15 +204,15 @@ def modal_pieces(pad) -> ModalPieces:
     cb = lam.cb
     A = lam.half_solve(np.ascontiguousarray(lam.half_solve(M).T))
     A = 0.5 * (A + A.T)
-    theta, W = la.eigh(A, driver="evd", check_finite=False)
+    basis = EigenBasis(A)
 
     def right(X: np.ndarray) -> np.ndarray:
         """X V = (L⁻¹ Xᵀ)ᵀ W for a few-row X."""
-        return np.ascontiguousarray((W.T @ lam.half_solve(np.asarray(X).T)).T)
+        return np.ascontiguousarray(basis.wt(lam.half_solve(np.asarray(X).T)).T)
 
     return ModalPieces(
-        theta=theta, W=np.ascontiguousarray(W), cb=cb,
-        r0=W.T @ lam.half_solve(CKF), r1=W.T @ lam.half_solve(G),
+        theta=basis.theta, basis=basis, cb=cb,
+        r0=basis.wt(lam.half_solve(CKF)), r1=basis.wt(lam.half_solve(G)),
         disp0=np.ascontiguousarray(disp0), disp1=right(EKC),
         div0=np.ascontiguousarray(div0), div1=right(SKC),
         lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
@@ -339,5 +398,5 @@ class FilmProjection:
         return out
 
 
-__all__ = ["FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "modal_response",
+__all__ = ["EigenBasis", "FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "modal_response",
            "same_weights"]
