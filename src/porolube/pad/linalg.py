@@ -149,8 +149,8 @@ class BandedCholesky:
     def permuted_solve(self, Bp: np.ndarray) -> np.ndarray:
         """(P A Pᵀ)⁻¹ Bp for right-hand sides already in the banded ordering (rows ``perm``).
 
-        Products like Cᵀ A⁻¹ C equal (C[perm])ᵀ · permuted_solve(C[perm]), without the two
-        row gathers of :meth:`solve`.
+        No row gathers (unlike :meth:`solve`); for a product Sᵀ A⁻¹ S with a sparse S,
+        :meth:`congruence` is faster and never stores A⁻¹ S.
         """
         return self.half_solve(self.half_solve(Bp), transpose=True)
 

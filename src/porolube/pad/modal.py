@@ -361,10 +361,6 @@ class FilmProjection:
     #: 2 · BATCH · n_cols rows: 38 MB at 80 × 24)
     BATCH = 16
 
-    def coupling(self, s: complex, phi: complex) -> np.ndarray:
-        """C(s) (n_rows × n_cols, complex) at Laplace variable ``s`` with modulus fraction φ(s)."""
-        return self.couplings(np.array([s]), np.array([phi]))[0]
-
     def couplings(self, s: np.ndarray, phi: np.ndarray) -> np.ndarray:
         """C(s_k) for every s_k, with φ_k = φ(s_k): complex (len(s), n_rows, n_cols).
 
