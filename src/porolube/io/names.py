@@ -1,0 +1,162 @@
+"""The one table of output names: every JSON key, CSV column and plot label with a unit.
+
+A name is the quantity followed by its SI unit as a suffix (``h_o_m``,
+``storage_N_per_m2``); a label is what a figure axis or a table header shows
+(``"storage K′ (N/m², per unit depth)"``).  Writers, plots and the CLI take both
+from :data:`NAMES`, so a JSON key, a CSV column and an axis can never disagree.
+
+Units per unit depth
+--------------------
+The bearing is infinitely long (SPEC §3), so the load, and everything derived from
+it, is per unit depth of bearing.  Names carry the SI unit of the per-depth quantity
+itself:
+
+=====================  ======================  ==============================
+quantity               suffix                  unit (per unit depth)
+=====================  ======================  ==============================
+load W, ΔW             ``_N_per_m``            N/m
+stiffness K, K′, K″    ``_N_per_m2``           N/m² (N/m of load per m of h_o)
+damping B              ``_Ns_per_m2``          N·s/m²
+compliance C           ``_m2_per_N``           m²/N
+flow (film, leakage)   ``_m2_per_s``           m²/s
+=====================  ======================  ==============================
+
+A creep curve fitted by ``porolube fit`` keeps the unit of its data: a column
+``compliance_m_per_N`` (a specimen, not per depth) gives stiffnesses ``_N_per_m``;
+``compliance_m2_per_N`` (``porolube run``'s ``creep.csv``) gives ``_N_per_m2``
+(:func:`stiffness_suffix`).
+
+References
+----------
+SPEC §3 (long bearing), §7 (C = D/ΔW), §8 (K*, K′, K″, B).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["Name", "NAMES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
+
+
+@dataclass(frozen=True)
+class Name:
+    """One output quantity.
+
+    Attributes
+    ----------
+    key : str — JSON key and CSV column, with the SI unit suffix
+    text : str — words and symbol for labels ("storage K′")
+    unit : str — the SI unit as a label shows it ("N/m²"); "" for a pure number
+    per_depth : bool — the quantity is per unit depth of bearing
+    """
+
+    key: str
+    text: str
+    unit: str = ""
+    per_depth: bool = False
+
+    @property
+    def label(self) -> str:
+        """Axis or column label, e.g. ``"storage K′ (N/m², per unit depth)"``."""
+        if not self.unit:
+            return self.text
+        return f"{self.text} ({self.unit}{', per unit depth' if self.per_depth else ''})"
+
+
+def _table(*entries: Name) -> dict[str, Name]:
+    out: dict[str, Name] = {}
+    for e in entries:
+        if e.key in out:  # pragma: no cover - a table defect
+            raise ValueError(f"duplicate name {e.key!r}")
+        out[e.key] = e
+    return out
+
+
+NAMES: dict[str, Name] = _table(
+    # time and frequency
+    Name("time_s", "time t", "s"),
+    Name("omega_rad_s", "angular frequency ω", "rad/s"),
+    Name("frequency_hz", "frequency f", "Hz"),
+    # film profiles and steady scalars
+    Name("x_m", "position x", "m"),
+    Name("y_m", "position y", "m"),
+    Name("h_m", "film thickness h", "m"),
+    Name("P_Pa", "film pressure P", "Pa"),
+    Name("u_y_m", "surface displacement u_y", "m"),
+    Name("h_rigid_m", "film thickness h, rigid pad", "m"),
+    Name("P_rigid_Pa", "film pressure P, rigid pad", "Pa"),
+    Name("h_o_m", "outlet film h_o", "m"),
+    Name("inlet_film_m", "inlet film h(0)", "m"),
+    Name("min_film_m", "minimum film", "m"),
+    Name("max_deflection_m", "largest surface deflection", "m"),
+    Name("load_N_per_m", "load W", "N/m", per_depth=True),
+    Name("delta_W_N_per_m", "load step ΔW", "N/m", per_depth=True),
+    Name("load_centre_m", "load centre", "m"),
+    Name("inlet_flow_m2_per_s", "inlet flow", "m²/s", per_depth=True),
+    Name("outlet_flow_m2_per_s", "outlet flow", "m²/s", per_depth=True),
+    Name("leakage_m2_per_s", "leakage into the pad", "m²/s", per_depth=True),
+    Name("film_volume_rate_m2_per_s", "rate of change of film volume", "m²/s", per_depth=True),
+    Name("friction_N_per_m", "friction force", "N/m", per_depth=True),
+    Name("min_pressure_Pa", "minimum film pressure", "Pa"),
+    Name("max_pressure_Pa", "maximum film pressure", "Pa"),
+    Name("subambient_length_m", "length of sub-ambient film", "m"),
+    Name("capacity_N_per_m", "load capacity", "N/m", per_depth=True),
+    # linear coefficients and spectra
+    Name("stiffness_N_per_m2", "stiffness K = −dW/dh_o", "N/m²", per_depth=True),
+    Name("damping_Ns_per_m2", "damping B", "N·s/m²", per_depth=True),
+    Name("tau_s", "time constant τ = B/K", "s"),
+    Name("storage_N_per_m2", "storage K′", "N/m²", per_depth=True),
+    Name("loss_N_per_m2", "loss K″", "N/m²", per_depth=True),
+    Name("loss_factor", "loss factor K″/K′"),
+    Name("static_stiffness_N_per_m2", "static stiffness K(0)", "N/m²", per_depth=True),
+    # creep
+    Name("displacement_m", "displacement D", "m"),
+    Name("h_o_creep_m", "slider height h_o(t)", "m"),
+    Name("compliance_m2_per_N", "compliance C", "m²/N", per_depth=True),
+    Name("final_compliance_m2_per_N", "compliance at the end of the creep test", "m²/N", per_depth=True),
+    Name("mass_imbalance", "mass imbalance (relative to the inlet flow)"),
+    Name("mass_tolerance", "mass imbalance its Newton tolerance admits"),
+    Name("load_imbalance", "load imbalance (relative to W + ΔW)"),
+    Name("newton_iterations", "Newton iterations"),
+    # fitted chains (per-depth data: porolube run)
+    Name("K_f_N_per_m2", "element stiffness K_f", "N/m²", per_depth=True),
+    Name("nu_s", "element time constant ν", "s"),
+    Name("alpha", "element order α"),
+)
+
+
+def name(key: str) -> Name:
+    """The :class:`Name` of ``key``; a ``KeyError`` names the missing key (a defect, not user input)."""
+    try:
+        return NAMES[key]
+    except KeyError:
+        raise KeyError(f"{key!r} is not in porolube.io.names.NAMES") from None
+
+
+def label(key: str) -> str:
+    """The label of ``key`` (see :attr:`Name.label`)."""
+    return name(key).label
+
+
+def columns(*keys: str) -> list[str]:
+    """The CSV header for ``keys``, each checked against the table."""
+    return [name(k).key for k in keys]
+
+
+#: Compliance columns a creep CSV may have, and the stiffness suffix each implies.
+COMPLIANCE_UNITS: dict[str, str] = {
+    "compliance_m2_per_N": "N_per_m2",  # per unit depth (porolube run)
+    "compliance_m_per_N": "N_per_m",  # a specimen or a lumped element
+    "compliance_1_per_Pa": "Pa",  # a material compliance
+}
+
+
+def stiffness_suffix(compliance_column: str) -> str:
+    """Unit suffix of stiffnesses fitted to data in ``compliance_column``.
+
+    >>> stiffness_suffix("compliance_m2_per_N")
+    'N_per_m2'
+    """
+    try:
+        return COMPLIANCE_UNITS[compliance_column]
+    except KeyError:
+        raise KeyError(f"{compliance_column!r} is not one of {sorted(COMPLIANCE_UNITS)}") from None
