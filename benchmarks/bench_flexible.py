@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from porolube.coupled.flexible_run import run_flexible
+from porolube import run as run_case
 from porolube.io.case import load_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,11 +50,11 @@ def main(argv: list[str]) -> None:
 def _one(case) -> float:
     """Run the whole case once, print its parts and counters; returns the wall time (s)."""
     t0, cpu0 = time.perf_counter(), time.process_time()
-    run = run_flexible(case)
+    run = run_case(case)
     wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
     c, s = run.creep, run.steady
     print(f"case {case.name}: nx = {case.numerics.nx}, ny = {case.numerics.ny}, "
-          f"film nodes = {s.x.size}, pad DOFs = {run.bearing.pad.n_full}")
+          f"film nodes = {s.x.size}, pad DOFs = {run.model.bearing.pad.n_full}")
     for key, value in run.timings.to_dict().items():
         print(f"  {key:10s} {value:8.2f}")
     print(f"  wall       {wall:8.2f}")
@@ -83,8 +83,8 @@ def _compliance_at(c, times=TIMES):
 
 def study(names=("flexible_nonporous", "flexible_porous_k1e-15")) -> None:
     """Mesh convergence (graded family) and time-step convergence of h_o and C(t)."""
-    from porolube.coupled.flexible_run import build_flexible_bearing
-    from porolube.coupled.flexible import solve_flexible_steady
+    from porolube.coupled.flexible import flexible_bearing_from_case
+    from porolube.coupled.flexible_steady import solve_flexible_steady
     from porolube.coupled.flexible_creep import flexible_creep
 
     for name in names:
@@ -92,7 +92,7 @@ def study(names=("flexible_nonporous", "flexible_porous_k1e-15")) -> None:
         print(f"== {name}: mesh (time_tol 1e-3)")
         for nx, ny in ((20, 6), (40, 12), (80, 24)):
             case = load_case(path, [f"numerics.nx={nx}", f"numerics.ny={ny}"])
-            b = build_flexible_bearing(case)
+            b = flexible_bearing_from_case(case)
             t0 = time.perf_counter()
             s = solve_flexible_steady(b, case.operation.load)
             c = flexible_creep(b, s, case.load_step, time_tol=1e-3, t_end=1e6)
@@ -101,7 +101,7 @@ def study(names=("flexible_nonporous", "flexible_porous_k1e-15")) -> None:
                   + f"  C_end = {c.C[-1]:.5e}  steps {c.steps}  {time.perf_counter() - t0:.1f} s", flush=True)
         print(f"== {name}: time_tol (40 x 12)")
         case = load_case(path, ["numerics.nx=40", "numerics.ny=12"])
-        b = build_flexible_bearing(case)
+        b = flexible_bearing_from_case(case)
         s = solve_flexible_steady(b, case.operation.load)
         for tol in (1e-2, 1e-3, 1e-4):
             c = flexible_creep(b, s, case.load_step, time_tol=tol, t_end=1e6)
@@ -111,15 +111,15 @@ def study(names=("flexible_nonporous", "flexible_porous_k1e-15")) -> None:
 
 def perturbations() -> None:
     """Storage and loss at a few frequencies against ΔW/W for each flexible reference case (40 × 12)."""
-    from porolube.coupled.flexible_run import build_flexible_bearing
-    from porolube.coupled.flexible import solve_flexible_steady
+    from porolube.coupled.flexible import flexible_bearing_from_case
+    from porolube.coupled.flexible_steady import solve_flexible_steady
     from porolube.coupled.flexible_creep import flexible_creep
     from porolube.rheology.fitting import fit_chain
 
     omega = np.array([1e-2, 1.0, 1e2, 1e4])
     for name in ("flexible_nonporous", "flexible_porous_k1e-16", "flexible_porous_k1e-15", "flexible_porous_k1e-14"):
         case = load_case(ROOT / "cases" / f"{name}.toml", ["numerics.nx=40", "numerics.ny=12"])
-        b = build_flexible_bearing(case)
+        b = flexible_bearing_from_case(case)
         s = solve_flexible_steady(b, case.operation.load)
         print(f"== {name}: h_o = {s.h_o:.5e} m; K' and K'' (N/m^2) at omega = {omega.tolist()} rad/s")
         for frac in (0.01, 0.02, 0.05, 0.1, 0.2):

@@ -32,23 +32,23 @@ OMEGA = np.logspace(-4.0, 6.0, 200)
 
 def one(case) -> tuple[float, float, float, dict]:
     from porolube.coupled.harmonic import harmonic_impedance, linearise_flexible, linearise_rigid
-    from porolube.coupled.run import build_bearing
+    from porolube.coupled.rigid import rigid_bearing_from_case
     from porolube.coupled.steady import solve_steady
 
     clock = time.perf_counter
     t0 = clock()
     if case.pad.kind == "flexible":
-        from porolube.coupled.flexible import solve_flexible_steady
-        from porolube.coupled.flexible_run import build_flexible_bearing
+        from porolube.coupled.flexible_steady import solve_flexible_steady
+        from porolube.coupled.flexible import flexible_bearing_from_case
 
-        bearing = build_flexible_bearing(case)
+        bearing = flexible_bearing_from_case(case)
         steady = solve_flexible_steady(bearing, case.operation.load)
         t1 = clock()
         system = linearise_flexible(bearing, steady)
         system.impedance(np.array([1j * OMEGA[0]]))
         info = {"method": system.pad.method, "n_u": bearing.pad.n_u, "n_p": bearing.pad.n_p}
     else:
-        bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, case.numerics)
+        bearing = rigid_bearing_from_case(case)
         steady = solve_steady(bearing, case.operation.load)
         t1 = clock()
         system = linearise_rigid(bearing, steady)

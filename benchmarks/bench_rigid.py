@@ -4,7 +4,7 @@
     .venv/bin/python benchmarks/bench_rigid.py --repeats 11 --case rigid_porous_k1e-13
     .venv/bin/python benchmarks/bench_rigid.py --mesh-study    # h_o vs mesh (minutes)
 
-The timing runs :func:`porolube.coupled.run.run_rigid` (pad assembly and
+The timing runs :func:`porolube.run` (pad assembly and
 condensation, steady state, linearisation, creep test, one-element and automatic
 fits, spectra; no file output) at the case's default mesh, which is within 0.1 %
 of the finest mesh in h_o (see ``--mesh-study`` and docs/validation.md), after
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def bench(case_name: str, repeats: int) -> None:
-    from porolube.coupled.run import run_rigid
+    from porolube import run as run_rigid
     from porolube.io.case import load_case
 
     case = load_case(ROOT / "cases" / f"{case_name}.toml")

@@ -24,11 +24,11 @@ FLEXIBLE = ["flexible_nonporous", "flexible_porous_k1e-16", "flexible_porous_k1e
 
 
 def check(name: str, ratio: float) -> None:
-    from porolube.coupled.flexible import solve_flexible_steady
+    from porolube.analysis.harmonic import CREEP_CHECK_AFTER_S, CREEP_CHECK_SAMPLES
+    from porolube.coupled.flexible import flexible_bearing_from_case
     from porolube.coupled.flexible_creep import flexible_creep
-    from porolube.coupled.flexible_run import build_flexible_bearing
-    from porolube.coupled.harmonic import (CREEP_CHECK_AFTER_S, CREEP_CHECK_SAMPLES, inverted_compliance,
-                                           linearise_flexible)
+    from porolube.coupled.flexible_steady import solve_flexible_steady
+    from porolube.coupled.harmonic import inverted_compliance, linearise_flexible
     from porolube.io.case import load_case
 
     t0 = time.perf_counter()
@@ -36,7 +36,7 @@ def check(name: str, ratio: float) -> None:
     if case.pad.kind != "flexible":
         raise SystemExit(f"{name}: a rigid case (the rigid cases are checked by the tests)")
     num, W = case.numerics, case.operation.load
-    bearing = build_flexible_bearing(case)
+    bearing = flexible_bearing_from_case(case)
     steady = solve_flexible_steady(bearing, W, tol=num.newton_tol, max_iter=num.max_newton)
     creep = flexible_creep(bearing, steady, ratio * W, time_tol=num.time_tolerance("flexible"))
     late = np.flatnonzero(creep.t > CREEP_CHECK_AFTER_S)

@@ -38,10 +38,25 @@ def test_atomic_write_failure_keeps_old_file(tmp_path):
     assert os.listdir(tmp_path) == ["result.json"]
 
 
-def test_csv_text_has_preamble_header_and_rows():
-    text = prov.csv_text(["a", "b"], [[1.0, 2.0], [3.0, 4.0]], comment={"version": "1"})
+def test_csv_text_has_its_header_on_line_1_and_rows():
+    """No provenance preamble: pandas.read_csv and numpy.genfromtxt(names=True) read it as is (issue 10)."""
+    import io
+
+    import numpy as np
+
+    text = prov.csv_text(["a", "b"], [[1.0, 2.0], [3.0, 4.0]])
     lines = text.splitlines()
-    assert lines[0] == "# version: 1"
-    assert lines[1] == "a,b"
-    assert [float(v) for v in lines[2].split(",")] == [1.0, 3.0]
-    assert len(lines) == 4
+    assert lines[0] == "a,b"
+    assert [float(v) for v in lines[1].split(",")] == [1.0, 3.0]
+    assert len(lines) == 3
+    table = np.genfromtxt(io.StringIO(text), delimiter=",", names=True)
+    assert table.dtype.names == ("a", "b") and table["b"].tolist() == [3.0, 4.0]
+
+
+def test_written_files_follow_the_umask(tmp_path):
+    old = os.umask(0o027)
+    try:
+        path = prov.atomic_write_text(tmp_path / "x.txt", "hello")
+    finally:
+        os.umask(old)
+    assert (path.stat().st_mode & 0o777) == 0o640

@@ -5,23 +5,32 @@ hydrodynamic film between them.  porolube finds the steady state under load,
 runs a creep test (a step in load), fits fractional Kelvin–Voigt chains to the
 creep compliance and reports storage, loss and damping across frequency.
 
+    import porolube
+    case = porolube.reference_case("flexible_porous_k1e-15")
+    result = porolube.run(case, analyses=("creep", "harmonic"))
+    porolube.write_outputs(result, "run-out")
+
 =====================  ====================================================
-module                 its one job
+module                 its one job (where each equation lives)
 =====================  ====================================================
-``film``               modified Reynolds equation for the film (SPEC §4)
+``film``               modified Reynolds equation, closed forms (SPEC §3–§4)
 ``pad``                pad meshes and finite-element pad models (SPEC §5)
-``coupled``            steady, creep and linearised solvers (SPEC §6–§7)
-``rheology``           Mittag-Leffler, fractional models, fitting, spectra
-``io``                 case files, creep CSV, results, provenance
-``report``             plots (matplotlib, imported lazily)
+``coupled``            solvers: steady, creep, K, B, K*(s) (SPEC §6–§7, §10)
+``rheology``           Mittag-Leffler, fractional chains, fits (SPEC §8)
+``analysis``           ``run()``, ``fit_creep()``: what a user asks for
+``io``                 case files, creep CSV, names table, output folders
+``report``             figures (matplotlib, imported lazily)
 ``errors``             the exceptions a user can see
 ``cli``                the ``porolube`` command line
 =====================  ====================================================
+
+The names below are imported on first use, so ``import porolube`` is cheap.
 
 References
 ----------
 P. A. Smyth and I. Green, ASME J. Tribology 140 (2018) 041703.
 """
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version as _version
 
 try:
@@ -29,4 +38,47 @@ try:
 except PackageNotFoundError:  # running from a source tree without install
     __version__ = "0.0.0+unknown"
 
-__all__ = ["__version__"]
+#: public name → the module that defines it
+_EXPORTS = {
+    "load_case": "porolube.io.case",
+    "reference_case": "porolube.io.case",
+    "Case": "porolube.io.case",
+    "run": "porolube.analysis.run",
+    "RunResult": "porolube.analysis.results",
+    "StepFailure": "porolube.analysis.results",
+    "HarmonicAnalysis": "porolube.analysis.harmonic",
+    "write_outputs": "porolube.io.outputs",
+    "fit_chain": "porolube.rheology.fitting",
+    "ChainFit": "porolube.rheology.fitting",
+    "Chain": "porolube.rheology.models",
+    "FractionalKelvinVoigt": "porolube.rheology.models",
+    "read_creep_csv": "porolube.io.creep_csv",
+    "CreepData": "porolube.io.creep_csv",
+    "MODELS": "porolube.coupled.models",
+    "BearingModel": "porolube.coupled.models",
+    "SteadyResult": "porolube.coupled.records",
+    "CreepResult": "porolube.coupled.records",
+    "LoadCurve": "porolube.coupled.records",
+    "LinearCoefficients": "porolube.coupled.linear",
+    "PorolubeError": "porolube.errors",
+    "UserInputError": "porolube.errors",
+    "ConvergenceError": "porolube.errors",
+    "NoSteadyStateError": "porolube.errors",
+    "RunInterrupted": "porolube.errors",
+}
+
+__all__ = ["__version__", *_EXPORTS]
+
+
+def __getattr__(name: str):
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'porolube' has no attribute {name!r}") from None
+    value = getattr(import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

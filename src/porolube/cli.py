@@ -1,29 +1,122 @@
-"""The ``porolube`` command line.
+"""The ``porolube`` command line: parse → load_case → run → write_outputs → print.
 
-User errors (:class:`porolube.errors.UserInputError`) print one line and exit
-with status 2; solver failures print their diagnostics and exit with status 3.
-No traceback is shown for either.
+Exit status (docs/errors.md):
+
+====  =====================================================================
+code  meaning
+====  =====================================================================
+0     finished, every check passed
+1     finished with a failed check (a fit): everything written and marked
+2     bad input or usage: one line naming the key, line, option or range
+3     a solver found no solution: diagnostics printed, what was computed kept
+4     internal error: one line; the traceback in ``error.log`` (``--debug`` shows it)
+130   interrupted (SIGINT or SIGTERM): what was computed is kept, marked partial
+====  =====================================================================
+
+No traceback reaches the terminal in any case.  Messages are written as whole lines
+(never wrapped to the terminal width), so a script can read them.
 """
 from __future__ import annotations
 
+import signal
 import sys
+import warnings
+from pathlib import Path
 
 import typer
-from rich.console import Console
 
-from porolube.errors import ConvergenceError, UserInputError
+from porolube.errors import ConvergenceError, RunInterrupted, UserInputError
 
 app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
     help="Biomimetic poroviscoelastic thrust bearings: steady state, creep, fits, storage and loss.",
 )
-err_console = Console(stderr=True)
+
+#: the command's output folder once it is known: where error.log goes on an internal error
+_STATE: dict = {"out": None, "debug": False}
+
+EXIT_OK, EXIT_CHECK, EXIT_USAGE, EXIT_SOLVER, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
+
+
+def _say(text: str, err: bool = False) -> None:
+    """One message, as whole lines (no terminal wrapping)."""
+    stream = sys.stderr if err else sys.stdout
+    stream.write(text.rstrip("\n") + "\n")
+    stream.flush()
+
+
+def _version(value: bool) -> None:
+    if value:
+        from porolube.io.provenance import package_version
+
+        _say(f"porolube {package_version()}")
+        raise typer.Exit(0)
 
 
 @app.callback()
-def _root() -> None:
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="print the version"),
+    debug: bool = typer.Option(False, "--debug", help="show the traceback of an internal error"),
+) -> None:
     """porolube: simulate cartilage-like thrust bearings and fit their creep."""
+    _STATE["debug"] = debug
+
+
+class _Progress:
+    """A creep progress bar on a terminal (rich), nothing otherwise."""
+
+    def __init__(self, t_start: float):
+        self.t_start = t_start
+        self.bar = None
+        if sys.stderr.isatty():
+            from rich.console import Console
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self.bar = Progress(TextColumn("creep"), BarColumn(), TextColumn("t = {task.fields[t]:.3e} s"),
+                                TimeElapsedColumn(), console=Console(stderr=True), transient=True)
+
+    def __enter__(self):
+        if self.bar is not None:
+            self.bar.__enter__()
+            self.task = self.bar.add_task("creep", total=1.0, t=0.0)
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.__exit__(*exc)
+        return False
+
+    def __call__(self, t: float, t_expected: float) -> None:
+        if self.bar is None:
+            return
+        import math
+
+        span = math.log(max(t_expected, 10.0 * self.t_start) / self.t_start)
+        self.bar.update(self.task, completed=min(1.0, math.log(max(t, self.t_start) / self.t_start) / span), t=t)
+
+
+def _load_case(case_file: str, settings: list[str]):
+    from porolube.io.case import load_case
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        case = load_case(case_file, settings)
+    for w in caught:
+        if issubclass(w.category, UserWarning):
+            _say(f"warning: {w.message}", err=True)
+    return case
+
+
+def _print_failure(result) -> None:
+    f = result.failure
+    label = {"check": "check failed", "solver": "solver failed", "interrupted": "interrupted"}[f.kind]
+    _say(f"{label}: {f.step}: {f.message}", err=True)
+    for key, value in f.diagnostics.items():
+        if isinstance(value, (int, float, str, bool)) or value is None:
+            _say(f"  {key}: {value}", err=True)
 
 
 @app.command("run")
@@ -32,103 +125,86 @@ def run_command(
     out: str = typer.Option(None, "--out", help="output folder (default: the case's output.directory)"),
     settings: list[str] = typer.Option(None, "--set", help="override a case value, KEY=VALUE (repeatable)"),
     method: str = typer.Option(
-        "creep", "--method",
-        help="creep (creep test + fit), harmonic (direct K*(ω) only) or both (adds fitted-vs-direct comparison)",
+        None, "--method",
+        help="creep (creep test + fit; the default), harmonic (direct K*(ω) only) or both",
     ),
     load_curve: bool = typer.Option(
         False, "--load-curve",
-        help="flexible pads: trace h_o(W) from light loads up to the load capacity (continuation past folds)",
+        help="trace h_o(W) from light loads up to the load capacity (instead of the creep test, unless --method "
+             "is given too)",
     ),
+    no_plots: bool = typer.Option(False, "--no-plots", help="write no figures (batch use)"),
 ) -> None:
     """Run a case: steady state, creep test, fits and spectra; write results and plots."""
-    import math
+    from porolube.analysis.run import METHODS, resolve_analyses
+    from porolube.io.folder import check_output_folder
 
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-    from porolube.coupled.run import run_case
-    from porolube.io.case import load_case
-
-    case = load_case(case_file, settings or [])
-    out_console = Console()
-    if load_curve:  # issue 5
-        from pathlib import Path
-
-        from porolube.coupled.flexible_run import run_load_curve
-
-        if case.pad.kind != "flexible":
-            raise UserInputError(f"--load-curve needs pad.kind = \"flexible\", got {case.pad.kind!r}")
-        curve, files = run_load_curve(case, Path(out if out is not None else case.output.directory))
-        cap = "none found" if curve.capacity is None else f"{curve.capacity:.4g} N/m at h_o = {curve.h_o_at_capacity * 1e6:.4f} µm"
-        out_console.print(f"{case.name}: load capacity {cap}; {curve.message}; {len(files)} files in "
-                          f"{files[-1].parent}", markup=False, highlight=False)
-        return
-    # the bar runs over log-time from t_start to ~100 τ, where a rigid pad's creep settles
-    with Progress(
-        TextColumn("creep"), BarColumn(), TextColumn("t = {task.fields[t]:.3e} s"), TimeElapsedColumn(),
-        console=out_console, transient=True,
-    ) as bar:
-        task = bar.add_task("creep", total=1.0, t=0.0)
-        t_start = case.numerics.t_start
-
-        def on_step(t: float, t_expected: float) -> None:
-            span = math.log(max(t_expected, 10.0 * t_start) / t_start)
-            bar.update(task, completed=min(1.0, math.log(max(t, t_start) / t_start) / span), t=t)
-
-        run, files = run_case(case, out, progress=on_step, method=method)
-    if method == "harmonic":
-        d = run.direct
-        out_console.print(
-            f"{case.name}: h_o = {run.steady.h_o * 1e6:.4f} µm, direct K*(ω) at {d.omega.size} frequencies, "
-            f"K' > 0: {d.storage_positive}; {len(files)} files in {files[-1].parent}",
-            markup=False, highlight=False,
-        )
-        return
-    s, lin, fit = run.steady, run.linear, run.fit
-    out_console.print(
-        f"{case.name}: h_o = {s.h_o * 1e6:.4f} µm, K = {lin.stiffness:.4e} N/m, B = {lin.damping:.4e} N·s/m, "
-        f"fit: {fit.n_elements} element(s); {len(files)} files in {files[-1].parent}",
-        markup=False, highlight=False,
-    )
+    if method is not None and method not in METHODS:
+        raise UserInputError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
+    analyses = list(METHODS[method]) if method is not None else ([] if load_curve else ["creep"])
+    if load_curve:
+        analyses.append("load_curve")
+    analyses = resolve_analyses(analyses)
+    case = _load_case(case_file, settings or [])
+    target = check_output_folder(out if out is not None else case.output.directory,
+                                 "--out" if out is not None else "output.directory")
+    _STATE["out"] = target
+    inputs = {"case_file": str(case_file), "overrides": list(settings or []), "analyses": list(analyses)}
+    _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
 
 
-# --- fit and demo: fractional Kelvin–Voigt fits of a creep CSV (issue 2) --------------
+def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> None:
+    from porolube.analysis.run import run
+    from porolube.io.outputs import write_outputs
+
+    interrupted = False
+    try:
+        with _Progress(case.numerics.t_start) as bar:
+            result = run(case, analyses, progress=bar, inputs=inputs)
+    except RunInterrupted as exc:
+        result, interrupted = exc.partial, True
+    if interrupted and result.steady is None and result.load_curve is None:
+        _say("interrupted before anything was computed; nothing written", err=True)
+        raise typer.Exit(EXIT_INTERRUPTED)
+    files = write_outputs(result, target, plots=plots)
+    _say(f"{result.summary()}; {len(files)} files in {target}")
+    if result.failure is not None:
+        _print_failure(result)
+    raise typer.Exit(result.exit_status)
+
+
+# --- fit: fractional Kelvin–Voigt fits of a creep CSV ---------------------------------
 SPECTRA_COLUMNS = ["omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m"]
 
 
 def _fit_and_write(data, elements: str, out: str) -> None:
     """Fit ``data`` (CreepData), write fit.json, spectra CSVs and plots into ``out``;
     exit 1 (after writing, marked ``success: false``) if the fit fails its checks."""
-    from pathlib import Path
-
     import numpy as np
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
-    from porolube.io.provenance import atomic_write_json, atomic_write_text, csv_text, provenance
-    from porolube.report.rheology_plots import write_fit_figures
+    from porolube.io.folder import check_output_folder, commit_files
+    from porolube.io.provenance import csv_text, provenance
+    from porolube.report.figures import figure_files
+    from porolube.report.rheology_plots import FIGURE_NAMES, fit_figures
     from porolube.rheology.fitting import MAX_ELEMENTS, fit_chain, log_time_weights
     from porolube.rheology.spectrum import default_omega, retardation_spectrum, spectra
 
     if elements == "auto":
         n = "auto"
-    elif elements.isdigit() and 1 <= int(elements) <= MAX_ELEMENTS:
+    elif elements.isascii() and elements.isdigit() and 1 <= int(elements) <= MAX_ELEMENTS:
         n = int(elements)
     else:
         raise UserInputError(f"--elements must be 'auto' or an integer 1-{MAX_ELEMENTS}, got {elements!r}")
-    with Progress(
-        TextColumn("fitting {task.fields[label]}"), BarColumn(), MofNCompleteColumn(), TextColumn("starts"),
-        console=err_console, transient=True,
-    ) as bar:
-        task = bar.add_task("fit", total=None, label="")
-        fit = fit_chain(
-            data.time_s, data.compliance_m_per_N, n,
-            progress=lambda done, total, label: bar.update(task, completed=done, total=total, label=label),
-        )
+    target = check_output_folder(out)
+    _STATE["out"] = target
+    fit = fit_chain(data.time_s, data.compliance_m_per_N, n)
     free = retardation_spectrum(data.time_s, data.compliance_m_per_N, weights=np.sqrt(log_time_weights(data.time_s)))
     omega = default_omega()
     fitted, model_free = spectra(fit.chain, omega), spectra(free, omega)
     t = data.time_s[data.time_s > 0]
     band = (omega >= 1.0 / t[-1]) & (omega <= 1.0 / t[0])  # where the data speak directly
-    prov = provenance(input_hash=data.source_sha256, input_file=data.source, load_step_N_per_m=data.load_step_N_per_m)
+    prov = provenance(input_hash=data.source_sha256, input_kind="creep data", input_file=data.source,
+                      load_step_N_per_m=data.load_step_N_per_m)
     record = fit.to_dict()
     record["model_free"] = {
         "n_tau": len(free),
@@ -138,28 +214,27 @@ def _fit_and_write(data, elements: str, out: str) -> None:
         "loss_max_rel_diff_in_band": float(np.max(np.abs(model_free.loss / fitted.loss - 1)[band])),
     }
     record["provenance"] = prov
-    out_dir = Path(out)
-    comment = {k: prov[k] for k in ("package", "version", "git_revision", "date_utc", "input_sha256")}
+    files = {}
     for name, table in (("spectra.csv", fitted), ("spectra_model_free.csv", model_free)):
         columns = [table.omega, table.storage, table.loss, table.damping]
-        atomic_write_text(out_dir / name, csv_text(SPECTRA_COLUMNS, columns, comment))
-    write_fit_figures(fit, out_dir, model_free=free, omega=omega)
-    atomic_write_json(out_dir / "fit.json", record)
-    out_console = Console()
-    out_console.print(fit.report(), markup=False, highlight=False, soft_wrap=True)
+        files[name] = csv_text(SPECTRA_COLUMNS, columns).encode("utf-8")
+    figures = dict(zip(FIGURE_NAMES, fit_figures(fit, model_free=free, omega=omega)))
+    files |= figure_files(figures, prov)
+    import json
+
+    files["fit.json"] = (json.dumps(record, indent=2, allow_nan=False) + "\n").encode("utf-8")
+    commit_files(target, files, kind="fit")
+    _say(fit.report())
     mf = record["model_free"]
     lo, hi = mf["omega_band_rad_s"]
-    out_console.print(
-        f"model-free spectrum ({free.n_active} of {len(free)} retardation times): within the data band "
-        f"{lo:.3g}-{hi:.3g} rad/s it differs from the fit by at most "
-        f"{100 * mf['storage_max_rel_diff_in_band']:.3g} % in storage, "
-        f"{100 * mf['loss_max_rel_diff_in_band']:.3g} % in loss",
-        markup=False, highlight=False, soft_wrap=True,
-    )
-    out_console.print(f"wrote fit.json, spectra.csv, spectra_model_free.csv and plots in {out_dir}", markup=False)
+    _say(f"model-free spectrum ({free.n_active} of {len(free)} retardation times): within the data band "
+         f"{lo:.3g}-{hi:.3g} rad/s it differs from the fit by at most "
+         f"{100 * mf['storage_max_rel_diff_in_band']:.3g} % in storage, "
+         f"{100 * mf['loss_max_rel_diff_in_band']:.3g} % in loss")
+    _say(f"wrote fit.json, spectra.csv, spectra_model_free.csv and plots in {target}")
     if not fit.success:
-        err_console.print(f"fit failed its checks: {fit.message}", markup=False, highlight=False, soft_wrap=True)
-        raise typer.Exit(code=1)
+        _say(f"check failed: fit: {fit.message}", err=True)
+        raise typer.Exit(EXIT_CHECK)
 
 
 @app.command("fit")
@@ -168,7 +243,7 @@ def fit_command(
         None, metavar="DATA.csv", help="columns time_s and compliance_m_per_N (or displacement_m)"
     ),
     elements: str = typer.Option("auto", "--elements", metavar="N|auto", help="number of elements, or choose by BIC"),
-    out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
+    out: str = typer.Option("porolube-fit-out", "--out", metavar="DIR", help="output folder"),
     load_step: str = typer.Option(
         None, "--load-step", metavar="N_PER_M", help="load step ΔW for displacement_m data, e.g. 12 or '12 N/m'"
     ),
@@ -205,44 +280,87 @@ def demo_command(
     out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
 ) -> None:
     """Run a built-in reference bearing (steady state, creep, fit, spectra) and write the results."""
-    import tempfile
-    from pathlib import Path
-
     from porolube.io.case import reference_case
+    from porolube.io.folder import check_output_folder
 
     case = reference_case(case_name)
-    # run the same path as `porolube run`, from the case written out as TOML
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / f"{case.name}.toml"
-        path.write_text(case.to_toml_text())
-        run_command(str(path), out=out, settings=[], method="creep", load_curve=False)
+    target = check_output_folder(out)
+    _STATE["out"] = target
+    _run_and_write(case, ("creep",), target, {"reference_case": case_name})
+
+
+def _internal_error(exc: BaseException) -> int:
+    import tempfile
+    import traceback
+
+    text = "".join(traceback.format_exception(exc))
+    folder = _STATE.get("out") or Path(tempfile.gettempdir())
+    log = Path(folder) / "error.log"
+    try:
+        log.write_text(text, encoding="utf-8")
+        where = f"the traceback is in {log}"
+    except OSError:
+        where = "the traceback could not be saved"
+    first = str(exc).splitlines()[0] if str(exc) else ""
+    _say(f"internal error (please report): {type(exc).__name__}: {first} ({where})", err=True)
+    if _STATE.get("debug"):
+        _say(text, err=True)
+    return EXIT_INTERNAL
+
+
+def _usage_error(exc: Exception) -> int | None:
+    """A click usage error (typer may vendor click, so duck-typed): one line, its exit code."""
+    if not (hasattr(exc, "exit_code") and hasattr(exc, "format_message")):
+        return None
+    message = " ".join(str(exc.format_message()).split())
+    ctx = getattr(exc, "ctx", None)
+    command = getattr(ctx, "command_path", None) or "porolube"
+    if getattr(exc, "exit_code", 2) == 2 and type(exc).__name__ == "NoArgsIsHelpError":
+        _say(ctx.get_help() if ctx is not None else message, err=True)
+        return EXIT_USAGE
+    _say(f"error: {command}: {message} (see '{command} --help')", err=True)
+    return int(exc.exit_code) if exc.exit_code else EXIT_USAGE
+
+
+def _sigterm(signum, frame):
+    raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``porolube`` script; returns the exit status."""
+    _STATE.update(out=None, debug=False)
+    previous = None
     try:
-        # without standalone mode click returns the code of a raised typer.Exit
-        status = app(args=argv, standalone_mode=False)
+        previous = signal.signal(signal.SIGTERM, _sigterm)
+    except ValueError:  # not the main thread (an embedding application)
+        pass
+    try:
+        with warnings.catch_warnings():
+            # numerical RuntimeWarnings (overflow in a trial step, say) are not the user's business
+            warnings.simplefilter("ignore", RuntimeWarning)
+            status = app(args=argv, standalone_mode=False, prog_name="porolube")
     except UserInputError as exc:
-        err_console.print(f"error: {exc}", markup=False, highlight=False, soft_wrap=True)
-        return 2
+        _say(f"error: {exc}", err=True)
+        return EXIT_USAGE
     except ConvergenceError as exc:
-        err_console.print(f"solver failed: {exc}", markup=False, highlight=False)
+        _say(f"solver failed: {exc}", err=True)
         for key, value in exc.diagnostics.items():
-            err_console.print(f"  {key}: {value}", markup=False, highlight=False)
-        return 3
+            if isinstance(value, (int, float, str, bool)) or value is None:
+                _say(f"  {key}: {value}", err=True)
+        return EXIT_SOLVER
     except typer.Exit as exc:
         return int(exc.exit_code or 0)
-    except typer.Abort:
-        err_console.print("aborted", markup=False)
-        return 130
-    except Exception as exc:  # click usage errors
-        import click
-
-        if isinstance(exc, click.ClickException):
-            exc.show()
-            return exc.exit_code
-        raise
+    except (KeyboardInterrupt, typer.Abort):
+        _say("interrupted", err=True)
+        return EXIT_INTERRUPTED
+    except Exception as exc:
+        code = _usage_error(exc)
+        if code is not None:
+            return code
+        return _internal_error(exc)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return status if isinstance(status, int) else 0
 
 

@@ -36,3 +36,15 @@ class ConvergenceError(PorolubeError, RuntimeError):
 
 class NoSteadyStateError(ConvergenceError):
     """No steady state exists (load above capacity, or the film would close)."""
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM stopped a run; ``partial`` is the :class:`porolube.RunResult` computed so far.
+
+    A KeyboardInterrupt, so code that does not know porolube still stops; the CLI writes
+    ``partial`` (marked ``"status": "partial"``) and exits with 130.
+    """
+
+    def __init__(self, partial):
+        super().__init__("interrupted")
+        self.partial = partial

@@ -84,7 +84,8 @@ def test_demo_writes_the_files_with_provenance(demo):
     expected = {"fit.json", "spectra.csv", "spectra_model_free.csv"} | {
         f"{n}.{s}" for n in ("creep_fit", "storage_loss", "damping") for s in ("png", "pdf")
     }
-    assert expected <= names and not any(n.startswith(".") for n in names)
+    # no temporary file is left behind; the folder's manifest is the one hidden file
+    assert expected <= names and not any(n.startswith(".") and n != ".porolube-manifest.json" for n in names)
     prov = record["provenance"]
     assert len(prov["input_sha256"]) == 64 and prov["version"] and prov["git_revision"]
     for e in record["elements"]:

@@ -26,10 +26,9 @@ CASES = ["rigid_nonporous"] + [f"rigid_porous_k1e-{n}" for n in (16, 15, 14, 13)
 
 
 def _numbers(name: str) -> dict:
-    from porolube.coupled.run import run_rigid
-    from porolube.io.case import load_case
+    from porolube import load_case, run as run_case
 
-    run = run_rigid(load_case(ROOT / "cases" / f"{name}.toml"))
+    run = run_case(load_case(ROOT / "cases" / f"{name}.toml"))
     e = run.fit_one.chain.elements[0]
     return {
         "h_o_m": run.steady.h_o,
@@ -75,39 +74,44 @@ def test_cli_run_writes_complete_outputs(tmp_path):
     assert result["steady"]["load_N_per_m"] == pytest.approx(600.0, rel=1e-12)
     assert result["steady"]["min_film_m"] == pytest.approx(pinned["h_o_m"], rel=SAME_CODE_REL)
     assert result["creep"]["delta_W_N_per_m"] == pytest.approx(12.0, rel=1e-12)
-    assert result["linear"]["stiffness_N_per_m"] == pytest.approx(pinned["stiffness_N_per_m"], rel=SAME_CODE_REL)
-    assert result["linear"]["damping_Ns_per_m"] == pytest.approx(pinned["damping_Ns_per_m"], rel=SAME_CODE_REL)
+    assert result["linear"]["stiffness_N_per_m2"] == pytest.approx(pinned["stiffness_N_per_m"], rel=SAME_CODE_REL)
+    assert result["linear"]["damping_Ns_per_m2"] == pytest.approx(pinned["damping_Ns_per_m"], rel=SAME_CODE_REL)
     assert result["fit"]["n_elements"] == len(result["fit"]["elements"]) == 1
     assert set(result["fit"]["elements"][0]) >= {"K_f_N_per_m", "nu_s", "alpha"}
-    assert len(result["provenance"]["case_hash"]) == 64
+    assert len(result["provenance"]["input_sha256"]) == 64
     for name, header in (
         ("profiles.csv", ["x_m", "h_m", "P_Pa"]),
-        ("creep.csv", ["t_s", "D_m", "C_m_per_N"]),
-        ("spectra.csv", ["omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m"]),
+        ("creep.csv", ["time_s", "displacement_m", "compliance_m2_per_N"]),
+        ("spectra.csv", ["omega_rad_s", "storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_m2", "loss_factor"]),
     ):
-        rows = [r for r in csv.reader((out / name).read_text().splitlines()) if r and not r[0].startswith("#")]
-        assert rows[0] == header
+        rows = list(csv.reader((out / name).read_text().splitlines()))
+        assert rows[0] == header  # the header is on line 1
         assert len(rows) > 10
     # the spectra are those of the fitted element: K'(ω → 0) = K_f
     assert float(rows[1][1]) == pytest.approx(result["fit"]["elements"][0]["K_f_N_per_m"], rel=1e-6)
     import meshio
 
     vtu = meshio.read(out / "pore_pressure.vtu")
-    assert vtu.point_data["pore_pressure_Pa"].max() == pytest.approx(result["steady"]["max_pressure_Pa"], rel=1e-12)
+    assert vtu.point_data["pore_pressure"].max() == pytest.approx(result["steady"]["max_pressure_Pa"], rel=1e-12)
     for stem in ("profiles", "pore_pressure", "creep_fit", "storage_loss", "damping"):
         for ext in ("png", "pdf"):
             assert (out / f"{stem}.{ext}").stat().st_size > 1000
 
 
-def test_cli_unsettled_creep_fails_with_a_failure_record(tmp_path):
+def test_cli_unsettled_creep_keeps_what_was_computed(tmp_path):
+    """A creep test that does not settle is a solver failure (exit 3), but the steady state,
+    the creep curve so far and the direct spectra are kept, marked partial (issue 10)."""
     from porolube.cli import main
 
     rc = main(["run", str(ROOT / "cases" / "rigid_nonporous.toml"), "--out", str(tmp_path),
                "--set", "numerics.t_end=0.01", "--set", "output.plots=false"])
     assert rc == 3
     record = json.loads((tmp_path / "result.json").read_text())
-    assert record["status"] == "failed" and "had not settled" in record["error"]
-    assert "steady" not in record and not (tmp_path / "creep.csv").exists()
+    assert record["status"] == "partial"
+    assert record["failed_step"]["step"] == "creep" and "had not settled" in record["failed_step"]["message"]
+    assert "numerics.t_end" in record["failed_step"]["message"]
+    assert record["steady"]["h_o_m"] > 0 and (tmp_path / "creep.csv").exists()
+    assert record["spectra_route"] == "direct impedance" and (tmp_path / "spectra.csv").exists()
 
 
 def test_profile_plots_draw_the_steady_state():

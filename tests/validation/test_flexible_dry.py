@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible import flexible_bearing, solve_flexible_steady
+from porolube.coupled.flexible import flexible_bearing
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.coupled.flexible_creep import flexible_creep
 from porolube.pad.poroviscoelastic import PadMaterial
 from porolube.rheology.fitting import fit_chain

@@ -9,7 +9,8 @@ from __future__ import annotations
 import pytest
 
 from porolube.coupled.creep import creep
-from porolube.coupled.flexible import flexible_bearing, rigid_counterpart, solve_flexible_steady
+from porolube.coupled.flexible import flexible_bearing, rigid_counterpart
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.coupled.flexible_creep import flexible_creep
 from porolube.coupled.steady import solve_steady
 from porolube.pad.poroviscoelastic import PadMaterial

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from porolube.coupled.continuation import load_curve
-from porolube.coupled.flexible import flexible_bearing, solve_flexible_steady
+from porolube.coupled.flexible import flexible_bearing
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.errors import NoSteadyStateError
 from porolube.pad.poroviscoelastic import PadMaterial
 

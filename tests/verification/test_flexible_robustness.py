@@ -14,7 +14,8 @@ import itertools
 
 import pytest
 
-from porolube.coupled.flexible import flexible_bearing, solve_flexible_steady
+from porolube.coupled.flexible import flexible_bearing
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.errors import NoSteadyStateError
 from porolube.pad.poroviscoelastic import PadMaterial
 

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible import flexible_bearing, solve_flexible_steady
-from porolube.coupled.run import run_case
-from porolube.errors import NoSteadyStateError
+from porolube import run, write_outputs
+from porolube.coupled.flexible import flexible_bearing
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.io.case import load_case
 from porolube.pad.poroviscoelastic import PadMaterial
 
@@ -24,7 +24,8 @@ COARSE = ["numerics.nx=12", "numerics.ny=4", "output.vtu=true"]
 
 def test_flexible_porous_case_writes_the_rigid_outputs_and_more(tmp_path):
     case = load_case(CASES / "flexible_porous_k1e-15.toml", COARSE)
-    run, files = run_case(case, tmp_path)
+    result = run(case)
+    files = write_outputs(result, tmp_path)
     names = {f.name for f in files}
     for name in ("result.json", "profiles.csv", "creep.csv", "spectra.csv", "profiles.png",
                  "profiles_vs_rigid.csv", "creep_balances.csv", "film_vs_rigid.png", "pad_fields.png",
@@ -35,23 +36,25 @@ def test_flexible_porous_case_writes_the_rigid_outputs_and_more(tmp_path):
     assert {"steady", "linear", "creep", "fit", "fit_one_element", "timings", "provenance"} <= set(record)
     st = record["steady"]
     assert st["load_N_per_m"] == pytest.approx(600.0, rel=1e-9)
-    assert st["h_o_m"] < run.comparison.h_o  # the soft pad's film is thinner than the rigid pad's
+    assert st["h_o_m"] < result.companions["rigid_pad"].h_o  # the soft pad's film is thinner than the rigid pad's
     assert record["creep"]["max_mass_imbalance"] < 1e-5
     assert record["creep"]["max_load_imbalance"] < 1e-12
     assert record["creep"]["settled"]
     lines = [ln for ln in (tmp_path / "creep_balances.csv").read_text().splitlines() if not ln.startswith("#")]
-    assert lines[0].startswith("t_s,") and len(lines) - 1 == record["creep"]["steps"]
+    assert lines[0].startswith("time_s,") and len(lines) - 1 == record["creep"]["steps"]
     mass = np.array([float(ln.split(",")[5]) for ln in lines[1:]])
     assert np.max(np.abs(mass)) == pytest.approx(record["creep"]["max_mass_imbalance"], rel=1e-6)
 
 
 def test_case_without_a_steady_state_writes_a_failure_record(tmp_path):
     case = load_case(CASES / "flexible_porous_k1e-13.toml", COARSE)
-    with pytest.raises(NoSteadyStateError, match="film closes"):
-        run_case(case, tmp_path)
+    result = run(case)
+    assert result.status == "failed" and result.failure.step == "steady"
+    assert "film closes" in result.failure.message
+    write_outputs(result, tmp_path)
     record = json.loads((tmp_path / "result.json").read_text())
     assert record["status"] == "failed"
-    assert 400.0 < record["diagnostics"]["capacity_N_per_m"] < 600.0
+    assert 400.0 < record["failed_step"]["diagnostics"]["capacity_N_per_m"] < 600.0
 
 
 def test_swift_stieber_matches_the_plain_film_where_the_pressure_stays_positive():

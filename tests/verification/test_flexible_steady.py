@@ -13,13 +13,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible import (
-    Scales,
-    coupled_system,
-    flexible_bearing,
-    rigid_counterpart,
-    solve_flexible_steady,
-)
+from porolube.coupled.bearing import Scales
+from porolube.coupled.flexible import coupled_system, flexible_bearing, rigid_counterpart
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.coupled.steady import solve_steady
 from porolube.errors import NoSteadyStateError
 from porolube.pad.poroviscoelastic import PadMaterial

@@ -1,6 +1,6 @@
 """``porolube run CASE --method harmonic|both`` (issue 6 §4), checked against closed forms.
 
-* harmonic: ``spectra_direct.csv`` has the columns of ``spectra.csv``, and for the
+* harmonic: ``spectra_direct.csv`` has the columns of ``spectra.csv`` (with the loss factor), and for the
   rigid/porous case its storage is K and its damping B of ``linear_coefficients``
   at every ω (relative 1e-10); result.json's ``harmonic`` block says K' > 0 and gives
   the single mode −K/B (relative 1e-10);
@@ -22,13 +22,13 @@ import pytest
 
 from porolube.cli import main
 from porolube.coupled.linear import linear_coefficients
-from porolube.coupled.run import build_bearing
+from porolube.coupled.rigid import rigid_bearing_from_case
 from porolube.coupled.steady import solve_steady
 from porolube.io.case import reference_case
 
 ROOT = Path(__file__).resolve().parents[2]
 CASE = ROOT / "cases" / "rigid_porous_k1e-14.toml"
-SPECTRA = ["omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m"]
+SPECTRA = ["omega_rad_s", "storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_m2", "loss_factor"]
 
 
 def _table(path: Path) -> tuple[list[str], np.ndarray]:
@@ -39,7 +39,7 @@ def _table(path: Path) -> tuple[list[str], np.ndarray]:
 @pytest.fixture(scope="module")
 def linear():
     case = reference_case("rigid_porous_k1e-14")
-    b = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, case.numerics)
+    b = rigid_bearing_from_case(case)
     n = case.numerics  # the run's own Newton tolerance, so both see the same steady state
     return linear_coefficients(b, solve_steady(b, case.operation.load, tol=n.newton_tol, max_iter=n.max_newton))
 
@@ -48,12 +48,12 @@ def test_method_harmonic(tmp_path, linear):
     out = tmp_path / "h"
     assert main(["run", str(CASE), "--out", str(out), "--method", "harmonic"]) == 0
     header, data = _table(out / "spectra_direct.csv")
-    assert header == SPECTRA and data.shape == (201, 4)
+    assert header == SPECTRA and data.shape == (201, 5)
     assert np.allclose(data[:, 1], linear.stiffness, rtol=1e-10, atol=0)
     assert np.allclose(data[:, 3], linear.damping, rtol=1e-10, atol=0)
     result = json.loads((out / "result.json").read_text())
     h = result["harmonic"]
-    assert result["status"] == "complete" and result["method"] == "harmonic"
+    assert result["status"] == "complete" and result["analyses"] == ["harmonic"]
     assert h["direct"]["storage_positive"] is True and h["modes_stable"] is True
     assert h["modes_per_s"][0][0] == pytest.approx(-linear.stiffness / linear.damping, rel=1e-10)
     assert not (out / "creep.csv").exists()

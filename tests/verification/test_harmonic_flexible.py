@@ -24,7 +24,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible import flexible_bearing, solve_flexible_steady
+from porolube.coupled.flexible import flexible_bearing
+from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube.coupled.flexible_creep import flexible_creep
 from porolube.coupled.harmonic import harmonic_impedance, inverted_compliance, linearise_flexible
 from porolube.pad.harmonic import FrequencyPad, complex_moduli

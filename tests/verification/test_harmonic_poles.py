@@ -13,7 +13,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from porolube.coupled.harmonic import HarmonicResult, fit_error_table
+from porolube.analysis.harmonic import fit_error_table
+from porolube.coupled.harmonic import HarmonicResult
 from porolube.rheology import Chain, FractionalKelvinVoigt, default_omega
 from porolube.rheology.poles import chain_singularities, rational_poles
 

@@ -27,7 +27,7 @@ from porolube.coupled.harmonic import (
 )
 from porolube.coupled.linear import linear_coefficients
 from porolube.coupled.rigid import rigid_bearing
-from porolube.coupled.run import build_bearing
+from porolube.coupled.rigid import rigid_bearing_from_case
 from porolube.coupled.steady import solve_steady
 from porolube.errors import UserInputError
 from porolube.film.closed_form import fixed_tilt_slider
@@ -44,7 +44,7 @@ def states():
     out = {}
     for name in RIGID_CASES:
         case = reference_case(name)
-        bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, case.numerics)
+        bearing = rigid_bearing_from_case(case)
         steady = solve_steady(bearing, case.operation.load)
         out[name] = (case, bearing, steady, linearise_rigid(bearing, steady))
     return out

@@ -18,7 +18,7 @@ import pytest
 
 from porolube.coupled.creep import bdf2_truncation_error, creep
 from porolube.coupled.linear import linear_coefficients
-from porolube.coupled.run import build_bearing
+from porolube.coupled.rigid import rigid_bearing_from_case
 from porolube.coupled.steady import solve_steady
 from porolube.film.closed_form import fixed_tilt_slider
 from porolube.io.case import reference_case
@@ -34,7 +34,7 @@ def states():
     out = {}
     for name in RIGID_CASES:
         case = reference_case(name)
-        bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, case.numerics)
+        bearing = rigid_bearing_from_case(case)
         steady = solve_steady(bearing, case.operation.load)
         out[name] = (case, bearing, steady, linear_coefficients(bearing, steady))
     return out

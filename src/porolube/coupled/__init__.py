@@ -1,18 +1,20 @@
-"""Coupled film–pad solvers (SPEC §6–§7, §10).
+"""Coupled film–pad solvers (SPEC §6–§7, §10): pure computation, no files, no figures.
 
-===================  ==================================================
-module               its one job
-===================  ==================================================
-``rigid``            rigid-pad bearing record and its (P, h_o) system
-``steady``           load-controlled steady state (Newton, line search)
-``linear``           stiffness K and squeeze damping B by linearisation
-``creep``            creep test: adaptive BDF2 on the index-1 DAE
-``run``              whole-case pipeline and its output files
-``flexible``         flexible pad condensed onto the film; steady state
-``continuation``     steady branch h_o(W) past folds; load capacity
-``flexible_creep``   creep test of a flexible pad (backward Euler, balances)
-``flexible_run``     the whole flexible case; load-curve output; extra files
-``flexible_plots``   film against the rigid pad, pad fields, load curve
-``harmonic``         direct K*(ω): linearised bearing, one complex solve per s
-===================  ==================================================
+=====================  ==================================================
+module                 its one job
+=====================  ==================================================
+``models``             BearingModel protocol and the MODELS registry
+``bearing``            the slider over the film grid; Newton scales
+``records``            SteadyResult, CreepResult, LoadCurve; the settling rule
+``newton``             the damped Newton both kinds of pad use
+``rigid``              rigid-pad bearing and its (P, h_o) system
+``steady``             rigid pad: load-controlled steady state, W(h_o)
+``creep``              rigid pad: creep test, adaptive BDF2 on the DAE
+``flexible``           flexible pad condensed onto the film
+``flexible_steady``    flexible pad: steady state (Newton, continuation)
+``continuation``       flexible pad: branch h_o(W) past folds; capacity
+``flexible_creep``     flexible pad: creep test with per-step balances
+``linear``             stiffness K and squeeze damping B, both kinds
+``harmonic``           linearised bearing: K*(s), one complex solve per s
+=====================  ==================================================
 """

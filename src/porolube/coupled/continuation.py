@@ -2,7 +2,7 @@
 
 The load curve runs from a light load, where Newton from the rigid pad converges, up to
 the target, past folds in W, until the film closes or W has clearly passed its maximum:
-the load capacity.  :func:`porolube.coupled.flexible.solve_flexible_steady` falls back to
+the load capacity.  :func:`porolube.coupled.flexible_steady.solve_flexible_steady` falls back to
 it, and ``porolube run CASE --load-curve`` writes it.
 
 References
@@ -12,78 +12,16 @@ docs/theory.md, "Coupled flexible pad".
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from porolube.coupled.flexible import (
-    _FLOOR_FACTOR,
-    _STAGNATION_STEP,
-    FlexibleBearing,
-    _rigid_start,
-    _scales,
-    coupled_system,
-    newton_solve,
-)
+from porolube.coupled.bearing import bearing_scales
+from porolube.coupled.flexible import FlexibleBearing, coupled_system, rigid_start
+from porolube.coupled.newton import FLOOR_FACTOR, STAGNATION_STEP, newton_solve
+from porolube.coupled.records import LoadCurve
 from porolube.errors import UserInputError
 
 #: largest arclength step (θ-weighted, scaled unknowns): keeps the traced curve smooth enough to plot
 _MAX_ARCLENGTH_STEP = 0.2
-
-@dataclass(frozen=True, eq=False)
-class LoadCurve:
-    """h_o(W) traced by pseudo-arclength continuation from a light load.
-
-    Attributes
-    ----------
-    success : bool — the trace ended for a physical reason (target reached, capacity
-        passed, film closing), not because the continuation broke down
-    message : str
-    load : ndarray — W along the branch (N/m)
-    h_o : ndarray — outlet film along the branch (m)
-    min_film : ndarray — min h along the branch (m)
-    max_pressure : ndarray — max P along the branch (Pa)
-    capacity : float or None — max W on the branch (N/m): at a fold, or where h_o → 0 as the film
-        closes; None if neither happened
-    h_o_at_capacity : float or None — h_o at the fold (m)
-    reached : bool — the target load was reached (with ``stop_at_load``)
-    film_closes : bool — the trace stopped because min h fell below the closure threshold
-    P_at_load : ndarray or None — interior P at the target load (Pa), a start for Newton
-    h_o_at_load : float or None — h_o there (m)
-    iterations : int — corrector Newton iterations in all
-    factorizations : int — dense LU factorisations in all
-    """
-
-    success: bool
-    message: str
-    load: np.ndarray
-    h_o: np.ndarray
-    min_film: np.ndarray
-    max_pressure: np.ndarray
-    capacity: float | None
-    h_o_at_capacity: float | None
-    reached: bool
-    film_closes: bool
-    P_at_load: np.ndarray | None
-    h_o_at_load: float | None
-    iterations: int
-    factorizations: int
-
-    def diagnostics(self) -> dict:
-        """Plain numbers for a :class:`ConvergenceError` and for result.json."""
-        return {
-            "capacity_N_per_m": self.capacity,
-            "h_o_at_capacity_m": self.h_o_at_capacity,
-            "last_load_N_per_m": float(self.load[-1]) if self.load.size else None,
-            "last_h_o_m": float(self.h_o[-1]) if self.h_o.size else None,
-            "last_min_film_m": float(self.min_film[-1]) if self.min_film.size else None,
-            "points": int(self.load.size),
-            "film_closes": self.film_closes,
-        }
-
-    def to_dict(self) -> dict:
-        return {"success": self.success, "message": self.message, **self.diagnostics()}
-
 
 def load_curve(
     bearing: FlexibleBearing,
@@ -132,14 +70,14 @@ def load_curve(
         raise UserInputError(f"operation.load must be positive (N/m), got {target_load!r}")
     op = bearing.pad.steady_operator()
     W0 = start_load if start_load is not None else min(0.05 * target_load, 20.0)
-    P, h = _rigid_start(bearing, W0)
+    P, h = rigid_start(bearing, W0)
     # at a light load the pad barely deflects, so Newton from the rigid state converges
-    sc0 = _scales(bearing, W0, h)
+    sc0 = bearing_scales(bearing, W0, h)
     ev0 = lambda P_, h_: coupled_system(bearing, op, P_, h_, W0, sc0)  # noqa: E731
     P, h, s, rep = newton_solve(ev0, P, h, sc0, tol=tol, max_iter=50)
     iters, lus = rep.iterations, rep.factorizations
     n_p = P.size
-    scales = _scales(bearing, target_load, h)
+    scales = bearing_scales(bearing, target_load, h)
     theta = np.concatenate([np.full(n_p, 1.0 / n_p), [1.0, 1.0]])
 
     def pack(P_, h_, W_):
@@ -204,7 +142,7 @@ def load_curve(
             lus += 1
             iters += 1
             yk = yk + dy
-            if np.max(np.abs(dy)) <= _STAGNATION_STEP and np.max(np.abs(G)) <= _FLOOR_FACTOR * tol:
+            if np.max(np.abs(dy)) <= STAGNATION_STEP and np.max(np.abs(G)) <= FLOOR_FACTOR * tol:
                 ok = True  # at the round-off floor of an ill-conditioned (near-fold) system
                 break
         if not ok:

@@ -22,8 +22,9 @@ four times.  It is measured against time_tol·|D| (relative error in the
 displacement), so steps grow geometrically where D is smooth in log-time.  The
 step ratio is capped at 2 (BDF2 is zero-stable for ω < 1 + √2).
 
-The creep has *settled* at time t when |C(t) − C(t/10)| ≤ settle_tol·C(t) (the
-compliance changed by less than settle_tol in the last decade of time).
+The creep has *settled* by the rule every kind of bearing shares,
+:func:`porolube.coupled.records.settled`: the compliance changed by less than
+settle_tol in the last decade of time.
 
 References
 ----------
@@ -31,75 +32,18 @@ SPEC §7; E. Hairer and G. Wanner, Solving ODEs II (1996), §III.5 and §VI.1.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
+from porolube.coupled.bearing import bearing_scales
+from porolube.coupled.records import CreepResult, SteadyResult, settled
 from porolube.coupled.rigid import BorderedLU, RigidBearing
-from porolube.coupled.steady import SteadyResult, bearing_scales, newton_step_system
+from porolube.coupled.steady import newton_step_system
 from porolube.errors import UserInputError
 
 _MAX_RATIO = 2.0
 _MIN_RATIO = 0.2
-
-
-@dataclass(frozen=True, eq=False)
-class CreepResult:
-    """The creep response D(t), C(t) after a load step.
-
-    Attributes
-    ----------
-    success : bool — True when C(t) settled before t_end
-    message : str
-    t : ndarray — times after the step, starting with t0 = 0 (s)
-    h_o : ndarray — slider height (m)
-    D : ndarray — |h_o(t) − h_o(t0)| (m)
-    C : ndarray — D/ΔW (m/N per m of depth: m²/N)
-    delta_W : float — load step ΔW (N/m)
-    load : float — W before the step (N/m)
-    settled : bool
-    steps : int — accepted time steps
-    rejected_steps : int
-    newton_iterations : int
-    lu_factorizations : int
-    """
-
-    success: bool
-    message: str
-    t: np.ndarray
-    h_o: np.ndarray
-    D: np.ndarray
-    C: np.ndarray
-    delta_W: float
-    load: float
-    settled: bool
-    steps: int
-    rejected_steps: int
-    newton_iterations: int
-    lu_factorizations: int
-
-    def to_dict(self) -> dict:
-        """Scalars with unit-suffixed keys (for result.json)."""
-        return creep_summary(self)
-
-
-def creep_summary(result) -> dict:
-    """The result.json scalars every creep record has (rigid or flexible): status, ΔW, W,
-    the end of the record and the work counters."""
-    return {
-        "success": result.success,
-        "message": result.message,
-        "delta_W_N_per_m": result.delta_W,
-        "load_N_per_m": result.load,
-        "settled": result.settled,
-        "t_end_s": float(result.t[-1]),
-        "final_compliance_m2_per_N": float(result.C[-1]),
-        "steps": result.steps,
-        "rejected_steps": result.rejected_steps,
-        "newton_iterations": result.newton_iterations,
-        "lu_factorizations": result.lu_factorizations,
-    }
 
 
 def bdf2_truncation_error(t: np.ndarray, y: np.ndarray) -> float:
@@ -222,11 +166,12 @@ def creep(
         return None
 
     dt = t_start
-    settled = False
+    done = False
     message = ""
     while True:
         if len(ts) - 1 >= max_steps:
-            message = f"creep: stopped after {max_steps} steps at t = {ts[-1]:.3e} s without settling"
+            message = (f"creep: stopped after {max_steps} steps at t = {ts[-1]:.3e} s without settling "
+                       "(loosen numerics.time_tol)")
             break
         dt = min(dt, t_end - ts[-1])
         step = attempt(dt)
@@ -256,12 +201,13 @@ def creep(
         Ps.append(P_new)
         if progress is not None:
             progress(ts[-1])
-        if _settled(np.array(ts), np.abs(np.array(ds)), settle_tol):
-            settled = True
+        if settled(np.array(ts), np.abs(np.array(ds)), settle_tol):
+            done = True
             message = f"settled at t = {ts[-1]:.3e} s after {len(ts) - 1} steps"
             break
         if ts[-1] >= t_end * (1.0 - 1e-12):
-            message = f"creep: C(t) had not settled by t_end = {t_end:.3e} s"
+            message = (f"creep: C(t) had not settled by t_end = {t_end:.3e} s "
+                       "(raise numerics.t_end, or leave it unset to run until C(t) settles)")
             break
         dt *= ratio
 
@@ -269,7 +215,7 @@ def creep(
     D = np.abs(np.array(ds))
     h = h0 + np.array(ds)
     return CreepResult(
-        success=settled,
+        success=done,
         message=message,
         t=t,
         h_o=h,
@@ -277,18 +223,9 @@ def creep(
         C=D / abs(delta_W),
         delta_W=float(delta_W),
         load=float(steady.load),
-        settled=settled,
+        settled=done,
         steps=len(ts) - 1,
         rejected_steps=counters["rejected"],
         newton_iterations=counters["newton"],
         lu_factorizations=counters["lu"],
     )
-
-
-def _settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
-    """|D(t) − D(t/10)| ≤ tol·D(t) at the last time, D interpolated linearly in log t."""
-    t_now = t[-1]
-    if t_now <= 10.0 * t[1] or D[-1] <= 0:
-        return False
-    d_then = np.interp(np.log(t_now / 10.0), np.log(t[1:]), D[1:])
-    return abs(D[-1] - d_then) <= tol * D[-1]

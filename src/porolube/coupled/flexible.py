@@ -38,74 +38,45 @@ from typing import Callable
 import numpy as np
 import scipy.linalg as la
 
-from porolube.coupled.rigid import CAVITATION_MODELS, rigid_bearing
-from porolube.coupled.steady import solve_steady, steady_summary
-from porolube.errors import NoSteadyStateError, UserInputError
-from porolube.film.reynolds import (
-    FilmGrid,
-    FilmProperties,
-    face_flux,
-    film_grid,
-    film_jacobian,
-    film_load,
-    film_residual,
-    film_thickness,
-    fischer_burmeister,
-    load_centre,
-    shear_force,
-    sub_ambient,
-)
+from porolube.coupled.bearing import Scales, SliderBearing, bearing_scales
+from porolube.coupled.rigid import rigid_bearing
+from porolube.coupled.steady import solve_steady
+from porolube.errors import UserInputError
+from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.mesh import PadMesh, pad_mesh
-from porolube.pad.poroviscoelastic import InterfaceOperator, PadMaterial, PadState, PoroviscoelasticPad
+from porolube.pad.poroviscoelastic import InterfaceOperator, PadMaterial, PoroviscoelasticPad
+
+#: multiple of the squeeze term's round-off that floors a creep step's Newton tolerance
+ROUNDOFF_SAFETY = 20.0
 
 
 # --------------------------------------------------------------------------- the bearing
 
 
 @dataclass(frozen=True, eq=False)
-class FlexibleBearing:
+class FlexibleBearing(SliderBearing):
     """A rigid slider of fixed tilt over a flexible pad, discretised.
 
     Attributes
     ----------
-    grid : FilmGrid — film nodes (the pad mesh's top vertices)
-    film : FilmProperties — μ (Pa·s), U (m/s), slip length φ (m)
-    tilt : float — m = h_i − h_i/a (m)
-    length : float — L (m)
+    grid, film, tilt, length, cavitation : as :class:`SliderBearing`
     pad : PoroviscoelasticPad — the finite-element pad (owns its factorisation cache)
     permeability : float — k (m²), for the rigid comparison bearing
     slip_coefficient : float — α_BJ (dimensionless)
-    cavitation : str — "none" or "swift_stieber"
     """
 
-    grid: FilmGrid
-    film: FilmProperties
-    tilt: float
-    length: float
-    pad: PoroviscoelasticPad
-    permeability: float
-    slip_coefficient: float
-    cavitation: str = "none"
+    pad: PoroviscoelasticPad | None = None
+    permeability: float = 0.0
+    slip_coefficient: float = 0.1
 
     def __post_init__(self) -> None:
-        if self.cavitation not in CAVITATION_MODELS:
-            raise UserInputError(f"numerics.cavitation must be one of {CAVITATION_MODELS}, got {self.cavitation!r}")
-        if not (self.tilt > 0 and self.length > 0):
-            raise UserInputError("geometry: the tilt and the length must be positive (m)")
+        super().__post_init__()
+        if self.pad is None:
+            raise UserInputError("a flexible-pad bearing needs its pad model")
 
     @property
     def pad_mesh(self) -> PadMesh:
         return self.pad.pad_mesh
-
-    def slider_gap(self, h_o: float) -> np.ndarray:
-        """h_s = h_o + m(1 − x/L) at the film nodes (m)."""
-        return film_thickness(self.grid.x, h_o, self.tilt, self.length)
-
-    def full_pressure(self, P_interior: np.ndarray) -> np.ndarray:
-        """Nodal pressure with the two ambient end nodes added (Pa)."""
-        P = np.zeros(self.grid.n_nodes)
-        P[1:-1] = P_interior
-        return P
 
 
 def default_first_dx(length: float, nx: int) -> float:
@@ -188,6 +159,39 @@ def flexible_bearing(
     )
 
 
+def flexible_bearing_from_case(case, operators=None) -> FlexibleBearing:
+    """A :class:`FlexibleBearing` from a case (SI floats), with the case's mesh, graded by default.
+
+    Parameters
+    ----------
+    case : porolube.io.case.Case — a flexible pad (``pad.kind = "flexible"``)
+    operators : PadOperators, optional — assembled on the same mesh already (see
+        :func:`flexible_bearing`)
+
+    Raises
+    ------
+    UserInputError — a rigid pad
+    """
+    if case.pad.kind != "flexible":
+        raise UserInputError(f"pad.kind = {case.pad.kind!r}: a flexible-pad bearing needs pad.kind = \"flexible\"")
+    g, num = case.geometry, case.numerics
+    return flexible_bearing(
+        length=g.length,
+        pad_height=g.pad_height,
+        tilt=g.tilt,
+        viscosity=case.lubricant.viscosity,
+        speed=case.operation.speed,
+        material=PadMaterial.from_case(case.pad, case.lubricant.viscosity),
+        slip_coefficient=case.pad.slip_coefficient,
+        nx=num.nx,
+        ny=num.ny,
+        first_dx=num.first_dx,
+        first_dy=num.first_dy,
+        cavitation=num.cavitation,
+        operators=operators,
+    )
+
+
 def rigid_counterpart(bearing: FlexibleBearing):
     """The rigid-pad bearing with the same film grid, k and slip (for comparisons and start values)."""
     pm = bearing.pad_mesh
@@ -239,23 +243,9 @@ class CoupledSystem:
         state never needs it."""
         return self.jacobian()
 
-
-@dataclass(frozen=True)
-class Scales:
-    """Unknown and equation scales that make the Newton system O(1).
-
-    Attributes
-    ----------
-    pressure : float — W/L (Pa)
-    height : float — h_o guess (m)
-    flux : float — U h_o guess (m²/s)
-    load : float — W (N/m)
-    """
-
-    pressure: float
-    height: float
-    flux: float
-    load: float
+    def newton_step(self) -> np.ndarray:
+        """−J⁻¹F (scaled unknowns), one dense LU (:func:`porolube.coupled.newton.newton_solve`)."""
+        return -la.lu_solve(la.lu_factor(self.J, check_finite=False), self.F, check_finite=False)
 
 
 def coupled_system(
@@ -349,307 +339,8 @@ def _coupled_jacobian(bearing, P, h, A_u, A_f, scales, dt, fb) -> np.ndarray:
     return J
 
 
-# --------------------------------------------------------------------------- Newton
-
-
-@dataclass(frozen=True)
-class NewtonReport:
-    """Counters of one Newton solve.
-
-    Attributes
-    ----------
-    success : bool
-    message : str
-    iterations : int
-    factorizations : int — dense LU factorisations
-    residual_history : tuple of float — ‖F‖∞ after each iteration (dimensionless)
-    """
-
-    success: bool
-    message: str
-    iterations: int
-    factorizations: int
-    residual_history: tuple[float, ...]
-
-
-#: A Newton update this small (in scaled unknowns, O(1)) with ‖F‖∞ within _FLOOR_FACTOR of the
-#: tolerance is taken as convergence to the round-off floor (the system is ill-conditioned near a fold).
-_STAGNATION_STEP = 1e-11
-_FLOOR_FACTOR = 100.0
-#: multiple of the squeeze term's round-off that floors a creep step's Newton tolerance
-_ROUNDOFF_SAFETY = 20.0
-#: Newton iterations allowed per compliance-continuation step before the step is halved
-_CONTINUATION_ITERATIONS = 12
-
-
-def newton_solve(
-    evaluate: Callable[[np.ndarray, float], CoupledSystem],
-    P_int: np.ndarray,
-    h_o: float,
-    scales: Scales,
-    *,
-    tol: float,
-    max_iter: int,
-) -> tuple[np.ndarray, float, CoupledSystem, NewtonReport]:
-    """Damped Newton on the scaled system with a backtracking line search on ‖F‖₂.
-
-    A trial point where the film would close (h ≤ 0) is treated as a failed trial and the
-    step is halved, so the iterates keep h > 0.
-
-    Returns
-    -------
-    (P_int (Pa), h_o (m), CoupledSystem at the solution, NewtonReport); ``success`` False
-    (with the reason) when it did not converge — the caller decides what to do.
-    """
-
-    def safe(P, h):
-        try:
-            s = evaluate(P, h)
-        except UserInputError:
-            return None
-        if not np.all(np.isfinite(s.F)):
-            return None
-        return s
-
-    sys0 = safe(P_int, h_o)
-    if sys0 is None or np.min(sys0.h) <= 0:
-        return P_int, h_o, sys0, NewtonReport(False, "the film is closed at the start point", 0, 0, ())
-    history = [float(np.max(np.abs(sys0.F)))]
-    n_lu = 0
-    s = sys0
-    for it in range(1, max_iter + 1):
-        if history[-1] <= tol:
-            return P_int, h_o, s, NewtonReport(True, f"converged in {it - 1} Newton iterations", it - 1, n_lu,
-                                                tuple(history))
-        try:
-            dz = -la.lu_solve(la.lu_factor(s.J, check_finite=False), s.F, check_finite=False)
-        except (la.LinAlgError, ValueError):
-            return P_int, h_o, s, NewtonReport(False, "singular Jacobian", it, n_lu, tuple(history))
-        n_lu += 1
-        dP, dh = dz[:-1] * scales.pressure, dz[-1] * scales.height
-        if np.max(np.abs(dz)) <= _STAGNATION_STEP and history[-1] <= _FLOOR_FACTOR * tol:
-            # near a fold the system is ill-conditioned and ‖F‖ stalls at its round-off floor
-            return P_int + dP, h_o + dh, s, NewtonReport(
-                True, f"converged to the round-off floor ‖F‖∞ = {history[-1]:.1e} in {it - 1} iterations",
-                it - 1, n_lu, tuple(history))
-        norm = float(np.linalg.norm(s.F))
-        lam = 1.0
-        # never move h_o by more than half of itself in one step (the film is thin)
-        if abs(dh) > 0.5 * h_o:
-            lam = 0.5 * h_o / abs(dh)
-        accepted = None
-        for _ in range(40):
-            trial = safe(P_int + lam * dP, h_o + lam * dh)
-            if trial is not None and np.min(trial.h) > 0:
-                if np.linalg.norm(trial.F) <= (1.0 - 1e-4 * lam) * norm or np.max(np.abs(trial.F)) <= tol:
-                    accepted = trial
-                    break
-            lam *= 0.5
-        if accepted is None:
-            if history[-1] <= _FLOOR_FACTOR * tol:
-                return P_int, h_o, s, NewtonReport(
-                    True, f"converged to the round-off floor ‖F‖∞ = {history[-1]:.1e} in {it - 1} iterations",
-                    it - 1, n_lu, tuple(history))
-            return P_int, h_o, s, NewtonReport(False, "the line search found no descent", it, n_lu, tuple(history))
-        P_int, h_o, s = P_int + lam * dP, h_o + lam * dh, accepted
-        history.append(float(np.max(np.abs(s.F))))
-    if history[-1] <= tol:
-        return P_int, h_o, s, NewtonReport(True, f"converged in {max_iter} Newton iterations", max_iter, n_lu,
-                                            tuple(history))
-    return P_int, h_o, s, NewtonReport(False, f"no convergence in {max_iter} iterations", max_iter, n_lu,
-                                        tuple(history))
-
-
-# --------------------------------------------------------------------------- steady state
-
-
-@dataclass(frozen=True, eq=False)
-class FlexibleSteadyResult:
-    """A steady operating state of a flexible-pad bearing (SPEC §6).
-
-    Attributes
-    ----------
-    success : bool
-    message : str
-    iterations : int — Newton iterations (all stages)
-    lu_factorizations : int — dense LU factorisations (all stages)
-    residual_history : tuple of float — ‖F‖∞ of the final Newton stage (dimensionless)
-    strategy : str — "direct", "compliance continuation" or "load continuation"
-    load : float — W carried, ∫ P dx (N/m)
-    h_o : float — outlet film thickness (m)
-    x : ndarray — film nodes (m)
-    P : ndarray — nodal film pressure (Pa)
-    h : ndarray — nodal film thickness (m)
-    u_y : ndarray — surface displacement (m), compression negative
-    leak : ndarray — nodal flow from the film into the pad (m²/s)
-    load_centre : float — ∫ x P dx / W (m)
-    min_film : float — minimum film thickness (m)
-    inlet_flow, outlet_flow : float — flux through the first and last cells (m²/s)
-    leakage : float — flow into the pad through the film's control volumes (m²/s)
-    friction : float — shear force on the slider (N/m)
-    min_pressure : float — min P (Pa); negative means sub-ambient
-    subambient_length : float — length with P < 0 (m)
-    pad_state : PadState — the relaxed, steady pad (displacement, pore pressure, zero history)
-    pore_pressure : ndarray or None — nodal pore pressure on the pad mesh vertices (Pa); None for a dry pad
-    """
-
-    success: bool
-    message: str
-    iterations: int
-    lu_factorizations: int
-    residual_history: tuple[float, ...]
-    strategy: str
-    load: float
-    h_o: float
-    x: np.ndarray
-    P: np.ndarray
-    h: np.ndarray
-    u_y: np.ndarray
-    leak: np.ndarray
-    load_centre: float
-    min_film: float
-    inlet_flow: float
-    outlet_flow: float
-    leakage: float
-    friction: float
-    min_pressure: float
-    subambient_length: float
-    pad_state: PadState = field(repr=False)
-    pore_pressure: np.ndarray | None = field(default=None, repr=False)
-
-    def to_dict(self) -> dict:
-        """Scalars with unit-suffixed keys (for result.json); the rigid keys plus the pad's."""
-        return {
-            **steady_summary(self),
-            "strategy": self.strategy,
-            "max_deflection_m": float(-self.u_y.min()) if self.u_y.size else 0.0,
-        }
-
-
-def _scales(bearing: FlexibleBearing, load: float, h_guess: float) -> Scales:
-    return Scales(pressure=load / bearing.length, height=h_guess, flux=abs(bearing.film.speed) * h_guess, load=load)
-
-
-def _rigid_start(bearing: FlexibleBearing, load: float) -> tuple[np.ndarray, float]:
+def rigid_start(bearing: FlexibleBearing, load: float) -> tuple[np.ndarray, float]:
+    """(interior P (Pa), h_o (m)) of the rigid pad with the same k at ``load`` (N/m): a Newton start."""
     rs = solve_steady(rigid_counterpart(bearing), load)
     return rs.P[1:-1].copy(), rs.h_o
 
-
-def solve_flexible_steady(
-    bearing: FlexibleBearing,
-    load: float,
-    *,
-    tol: float = 1e-10,
-    max_iter: int = 50,
-    initial: tuple[np.ndarray, float] | None = None,
-) -> FlexibleSteadyResult:
-    """Load-controlled steady state with the relaxed, steadily draining pad (SPEC §6).
-
-    Strategy: Newton from ``initial`` (default: the rigid solution with the same k); if
-    that fails, continuation in the pad compliance s = 0 → 1 from the rigid solution; if
-    that fails too, pseudo-arclength continuation in W from a light load
-    (:func:`porolube.coupled.continuation.load_curve`), which either reaches W or shows
-    that the branch from light loads cannot.
-
-    Parameters
-    ----------
-    bearing : FlexibleBearing
-    load : float — W (N/m), > 0
-    tol : float — ‖F‖∞ of the scaled system (dimensionless)
-    max_iter : int — Newton iterations per solve
-    initial : (ndarray, float), optional — (interior P (Pa), h_o (m))
-
-    Returns
-    -------
-    FlexibleSteadyResult
-
-    Raises
-    ------
-    NoSteadyStateError — W exceeds the bearing's load capacity (the diagnostics give
-        the capacity and h_o there), or the film closes before W is reached
-
-    References
-    ----------
-    SPEC §6.
-    """
-    if not (np.isfinite(load) and load > 0):
-        raise UserInputError(f"operation.load must be positive (N/m), got {load!r}")
-    op = bearing.pad.steady_operator()
-    P0, h0 = initial if initial is not None else _rigid_start(bearing, load)
-    scales = _scales(bearing, load, h0)
-    iters, lus = 0, 0
-
-    def solve_at(s: float, P, h, iterations=max_iter):
-        ev = lambda P_, h_: coupled_system(bearing, op, P_, h_, load, scales, compliance=s)  # noqa: E731
-        return newton_solve(ev, np.asarray(P, dtype=float), float(h), scales, tol=tol, max_iter=iterations)
-
-    P, h, sys_, rep = solve_at(1.0, P0, h0)
-    iters, lus = rep.iterations, rep.factorizations
-    strategy = "direct"
-    if not rep.success:
-        strategy = "compliance continuation"
-        P, h = _rigid_start(bearing, load) if initial is not None else (P0, h0)
-        s, ds = 0.0, 0.25
-        ok = True
-        while s < 1.0:
-            s_try = min(1.0, s + ds)
-            # a continuation step that needs many iterations is better halved
-            P2, h2, sys2, rep = solve_at(s_try, P, h, min(max_iter, _CONTINUATION_ITERATIONS))
-            iters, lus = iters + rep.iterations, lus + rep.factorizations
-            if rep.success:
-                s, P, h, sys_ = s_try, P2, h2, sys2
-                ds = min(2.0 * ds, 0.5)
-            else:
-                ds *= 0.5
-                if ds < 1e-3:
-                    ok = False
-                    break
-        if not ok:
-            from porolube.coupled.continuation import load_curve
-
-            curve = load_curve(bearing, load, stop_at_load=True, tol=tol, max_iter=max_iter)
-            iters += curve.iterations
-            lus += curve.factorizations
-            if not curve.reached:
-                raise NoSteadyStateError(curve.message, diagnostics=curve.diagnostics())
-            strategy = "load continuation"
-            P, h, sys_, rep = solve_at(1.0, curve.P_at_load, curve.h_o_at_load)
-            iters, lus = iters + rep.iterations, lus + rep.factorizations
-            if not rep.success:
-                raise NoSteadyStateError(f"steady state: Newton failed at W after continuation ({rep.message})",
-                                         diagnostics={"residual_history": list(rep.residual_history)})
-    return _steady_result(bearing, op, P, h, sys_, iters, lus, rep, strategy)
-
-
-def _steady_result(bearing, op, P_int, h_o, s: CoupledSystem, iters, lus, rep, strategy) -> FlexibleSteadyResult:
-    grid, film = bearing.grid, bearing.film
-    P, h = s.P, s.h
-    q = face_flux(P, h, grid, film)
-    sub = sub_ambient(P, grid.x)
-    state, _ = bearing.pad.steady_state(P)
-    saturated = bearing.pad.material.saturated
-    return FlexibleSteadyResult(
-        success=True,
-        message=f"{strategy}: converged ({iters} Newton iterations in all)",
-        iterations=iters,
-        lu_factorizations=lus,
-        residual_history=rep.residual_history,
-        strategy=strategy,
-        load=film_load(P, grid),
-        h_o=float(h_o),
-        x=grid.x,
-        P=P,
-        h=h,
-        u_y=s.u_y,
-        leak=s.leak,
-        load_centre=load_centre(P, grid),
-        min_film=float(h.min()),
-        inlet_flow=float(q[0]),
-        outlet_flow=float(q[-1]),
-        leakage=float(np.sum(s.leak[1:-1])),
-        friction=shear_force(P, h, grid, film),
-        min_pressure=sub.min_pressure,
-        subambient_length=sub.length,
-        pad_state=state,
-        pore_pressure=np.asarray(state.p) if saturated and bearing.permeability > 0 else None,
-    )

@@ -19,15 +19,11 @@ from typing import Callable
 
 import numpy as np
 
-from porolube.coupled.creep import creep_summary
-from porolube.coupled.flexible import (
-    FlexibleBearing,
-    FlexibleSteadyResult,
-    _ROUNDOFF_SAFETY,
-    _scales,
-    coupled_system,
-    newton_solve,
-)
+from porolube.coupled.bearing import bearing_scales
+from porolube.coupled.flexible import ROUNDOFF_SAFETY, FlexibleBearing, coupled_system
+from porolube.coupled.flexible_steady import FlexibleSteadyResult
+from porolube.coupled.newton import newton_solve
+from porolube.coupled.records import CreepResult
 from porolube.errors import UserInputError
 from porolube.film.reynolds import face_flux, film_load
 
@@ -88,7 +84,7 @@ class FlexibleCreepResult:
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json); the rigid keys plus the balances."""
         return {
-            **creep_summary(self),
+            **CreepResult.to_dict(self),
             "pad_factorizations": self.pad_factorizations,
             "pad_solves": self.pad_solves,
             "max_mass_imbalance": float(np.max(np.abs(self.mass_imbalance))) if self.steps else 0.0,
@@ -176,7 +172,7 @@ def flexible_creep(
         raise UserInputError(f"perturbation: W + ΔW must stay positive, got {load!r} N/m")
     pad = bearing.pad
     grid, film = bearing.grid, bearing.film
-    scales = _scales(bearing, load, steady.h_o)
+    scales = bearing_scales(bearing, load, steady.h_o)
     c0 = pad.counters
     inner = slice(1, grid.n_nodes - 1)
     V = grid.volume[inner]
@@ -211,7 +207,7 @@ def flexible_creep(
 
         # the squeeze term |V|(h − h_n)/Δt carries a round-off of ~ε h |V|/Δt: below that no
         # tolerance can be met, so the step's tolerance is floored there
-        tol = max(newton_tol, _ROUNDOFF_SAFETY * np.finfo(float).eps * float(np.max(h_start) * np.max(V))
+        tol = max(newton_tol, ROUNDOFF_SAFETY * np.finfo(float).eps * float(np.max(h_start) * np.max(V))
                   / (dt * scales.flux))
         P_new, h_new, s, rep = newton_solve(ev, P_guess, h_pred, scales, tol=tol, max_iter=max_newton)
         if not rep.success:

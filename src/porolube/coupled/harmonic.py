@@ -29,9 +29,9 @@ direct or fitted — :func:`porolube.rheology.poles.rational_poles` builds an AA
 rational approximant of sC(iω) over the band and returns its poles (modes) and
 zeros (poles of K*); what "pole" means for a fractional chain is discussed there.
 
-:func:`run_harmonic` and :func:`write_harmonic_outputs` are the ``porolube run
---method harmonic|both`` pipeline; :func:`plot_harmonic_comparison` draws the
-fitted and direct spectra (matplotlib imported lazily).
+This module holds the linear algebra only: the analysis that runs it for a case and
+compares it with a fitted chain is :mod:`porolube.analysis.harmonic`; its files and
+figures are written by :mod:`porolube.io.outputs` and :mod:`porolube.report`.
 
 References
 ----------
@@ -42,7 +42,6 @@ approximation", SIAM J. Sci. Comput. 40 (2018) A1494.
 from __future__ import annotations
 
 import functools
-
 from dataclasses import dataclass
 from typing import Callable
 
@@ -52,8 +51,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike
 
+from porolube.coupled.bearing import bearing_scales
+from porolube.coupled.records import SteadyResult
 from porolube.coupled.rigid import RigidBearing, rigid_system
-from porolube.coupled.steady import SteadyResult, bearing_scales
 from porolube.errors import ConvergenceError, UserInputError
 from porolube.rheology.laplace import DEFAULT_NODES, talbot_rule
 from porolube.rheology.spectrum import Spectra, default_omega, spectra
@@ -109,6 +109,24 @@ class RigidLinearSystem:
         return float(k), float(b)
 
 
+def check_smooth(bearing, steady) -> None:
+    """Refuse to linearise a cavitated Swift–Stieber film: its linearisation is not smooth.
+
+    Raises
+    ------
+    UserInputError — ``numerics.cavitation = swift_stieber`` with a zone where P ≤ 0
+
+    References
+    ----------
+    SPEC §4 (the Swift–Stieber option).
+    """
+    if bearing.cavitation == "swift_stieber" and steady.min_pressure <= 0.0:
+        raise UserInputError(
+            "harmonic: the steady film has a cavitated zone (numerics.cavitation = swift_stieber); "
+            "its linearisation is not smooth — use --method creep"
+        )
+
+
 def linearise_rigid(bearing: RigidBearing, steady: SteadyResult) -> RigidLinearSystem:
     """The linearised film system of a rigid-pad bearing about ``steady``.
 
@@ -130,11 +148,7 @@ def linearise_rigid(bearing: RigidBearing, steady: SteadyResult) -> RigidLinearS
     ----------
     SPEC §4, §10.
     """
-    if bearing.cavitation == "swift_stieber" and steady.min_pressure <= 0.0:
-        raise UserInputError(
-            "harmonic: the steady film has a cavitated zone (numerics.cavitation = swift_stieber); "
-            "its linearisation is not smooth — use --method creep"
-        )
+    check_smooth(bearing, steady)
     scales = bearing_scales(bearing, steady.load, steady.h_o)
     s = rigid_system(
         bearing, steady.P[1:-1], steady.h_o, 0.0, pressure_scale=scales.pressure, flux_scale=scales.flux
@@ -230,7 +244,7 @@ def linearise_flexible(bearing, steady) -> FlexibleLinearSystem:
     Parameters
     ----------
     bearing : porolube.coupled.flexible.FlexibleBearing
-    steady : porolube.coupled.flexible.FlexibleSteadyResult
+    steady : porolube.coupled.flexible_steady.FlexibleSteadyResult
 
     Raises
     ------
@@ -243,11 +257,7 @@ def linearise_flexible(bearing, steady) -> FlexibleLinearSystem:
     from porolube.film.reynolds import film_jacobian
     from porolube.pad.harmonic import FrequencyPad
 
-    if bearing.cavitation == "swift_stieber" and steady.min_pressure <= 0.0:
-        raise UserInputError(
-            "harmonic: the steady film has a cavitated zone (numerics.cavitation = swift_stieber); "
-            "its linearisation is not smooth — use --method creep"
-        )
+    check_smooth(bearing, steady)
     jac = film_jacobian(steady.P, steady.h, bearing.grid, bearing.film)
     return FlexibleLinearSystem(
         R_P=jac.dP.toarray(), R_h=jac.dh.toarray(), R_hdot=jac.dhdot.toarray(), R_L=jac.dleak.toarray(),
@@ -308,8 +318,8 @@ class HarmonicResult:
             "omega_max_rad_s": float(self.omega.max()),
             "solves": self.solves,
             "storage_positive": self.storage_positive,
-            "min_storage_N_per_m": float(self.storage.min()),
-            "static_storage_N_per_m": float(self.storage[np.argmin(self.omega)]),
+            "min_storage_N_per_m2": float(self.storage.min()),
+            "static_storage_N_per_m2": float(self.storage[np.argmin(self.omega)]),
         }
 
 
@@ -390,293 +400,3 @@ def inverted_compliance(
     rule = talbot_rule(t, n_nodes)
     k = np.asarray(impedance_s(rule.s), dtype=complex)
     return rule.apply(1.0 / (rule.s * k))
-
-
-# ----------------------------------------------------------------------------- fitted vs direct
-
-
-@dataclass(frozen=True)
-class DecadeError:
-    """Maximum relative error |K*_fit − K*_direct| / |K*_direct| within one decade of ω.
-
-    Attributes
-    ----------
-    omega_low, omega_high : float — the decade [ω_low, ω_high] (rad/s)
-    max_relative_error : float — of the complex K* (dimensionless)
-    max_storage_error : float — max |K'_fit − K'| / |K*| (dimensionless)
-    max_loss_error : float — max |K''_fit − K''| / |K*| (dimensionless)
-    """
-
-    omega_low: float
-    omega_high: float
-    max_relative_error: float
-    max_storage_error: float
-    max_loss_error: float
-
-
-def fit_error_table(model, direct: HarmonicResult) -> tuple[DecadeError, ...]:
-    """Per-decade maximum relative error of a fitted model's K*(ω) against the direct one.
-
-    Parameters
-    ----------
-    model : any record with ``impedance(omega)`` (a fitted :class:`porolube.rheology.Chain`)
-    direct : HarmonicResult
-
-    Returns
-    -------
-    tuple of DecadeError — one per whole decade spanned by ``direct.omega``
-
-    References
-    ----------
-    Issue 6 §2.
-    """
-    omega = direct.omega
-    fit = np.asarray(model.impedance(omega), dtype=complex)
-    ref = direct.impedance
-    mag = np.abs(ref)
-    rel = np.abs(fit - ref) / mag
-    rel_re = np.abs(fit.real - ref.real) / mag
-    rel_im = np.abs(fit.imag - ref.imag) / mag
-    lo = int(np.floor(np.log10(omega.min()) + 1e-9))
-    hi = int(np.ceil(np.log10(omega.max()) - 1e-9))
-    rows = []
-    for k in range(lo, hi):
-        a, b = 10.0**k, 10.0 ** (k + 1)
-        sel = (omega >= a * (1 - 1e-12)) & (omega <= b * (1 + 1e-12))
-        if not np.any(sel):
-            continue
-        rows.append(DecadeError(a, b, float(rel[sel].max()), float(rel_re[sel].max()), float(rel_im[sel].max())))
-    return tuple(rows)
-
-
-# ----------------------------------------------------------------------------- the run pipeline
-
-#: Only sampled times after this are compared with the inverted compliance (issue 6).
-CREEP_CHECK_AFTER_S = 1e-6
-#: Flexible pads: at most this many sampled times (evenly by index) are inverted, 12 pad solves each.
-CREEP_CHECK_SAMPLES = 80
-
-
-@dataclass(frozen=True, eq=False)
-class HarmonicRun:
-    """The direct impedance of one case, and (``--method both``) its comparison with the fit.
-
-    Attributes
-    ----------
-    case : porolube.io.case.Case
-    bearing : RigidBearing or FlexibleBearing
-    steady : SteadyResult or FlexibleSteadyResult — at W
-    system : RigidLinearSystem or FlexibleLinearSystem — linearised about ``steady``
-    direct : HarmonicResult — K*(ω) over :func:`default_omega`
-    modes : ndarray — rigid pads: finite generalised eigenvalues of the load-controlled
-        pencil; flexible pads: the AAA modes of ``direct_poles`` (1/s)
-    direct_poles : PoleReport — AAA poles and zeros of the direct sC(iω)
-    fit : ChainFit or None — the creep run's automatic fit (``both`` only)
-    fit_table : tuple of DecadeError — fitted vs direct K* per decade (``both`` only)
-    fit_poles : ChainSingularities or None — the fitted chain's modes and impedance poles
-        on the principal sheet (exact modes; Newton search for the poles)
-    creep_deviation : float or None — max |C_creep/C_inverted − 1| over sampled t > 1e-6 s,
-        at the case's ΔW (``both`` only; includes the film's nonlinearity at that ΔW)
-    creep_samples : int — how many sampled times entered ``creep_deviation``
-    seconds : float — wall-clock time of the harmonic part (s)
-    """
-
-    case: object
-    bearing: object
-    steady: object
-    system: object
-    direct: HarmonicResult
-    modes: np.ndarray
-    direct_poles: object
-    fit: object = None
-    fit_table: tuple = ()
-    fit_poles: object = None
-    creep_deviation: float | None = None
-    creep_samples: int = 0
-    seconds: float = 0.0
-
-
-def run_harmonic(case, rigid_run=None, omega: ArrayLike | None = None) -> HarmonicRun:
-    """Direct K*(ω) of a case; with a finished creep run, also the fitted-vs-direct comparison.
-
-    Parameters
-    ----------
-    case : porolube.io.case.Case — a rigid or flexible pad
-    rigid_run : RigidRun or FlexibleRun, optional — reuse its bearing, steady state,
-        creep test and fit (``--method both``)
-    omega : array_like, optional — ω (rad/s); default 1e-4 … 1e6, 201 points
-
-    Returns
-    -------
-    HarmonicRun
-
-    Raises
-    ------
-    UserInputError — a cavitated Swift–Stieber film
-    NoSteadyStateError — the steady state did not converge
-
-    References
-    ----------
-    Issue 6; module docstring.
-    """
-    import time
-
-    from porolube.coupled.run import build_bearing
-    from porolube.coupled.steady import solve_steady
-    from porolube.rheology.poles import chain_singularities, rational_poles
-
-    clock = time.perf_counter()
-    num = case.numerics
-    flexible = case.pad.kind == "flexible"
-    if rigid_run is not None:
-        bearing, steady = rigid_run.bearing, rigid_run.steady
-    elif flexible:
-        from porolube.coupled.flexible import solve_flexible_steady
-        from porolube.coupled.flexible_run import build_flexible_bearing
-
-        bearing = build_flexible_bearing(case)
-        steady = solve_flexible_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
-    else:
-        bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, num)
-        steady = solve_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
-    system = linearise_flexible(bearing, steady) if flexible else linearise_rigid(bearing, steady)
-    direct = harmonic_impedance(system, omega, configuration=case.configuration)
-    direct_poles = rational_poles(direct.omega, direct.impedance)
-    extra: dict = {}
-    if rigid_run is not None:
-        c = rigid_run.creep
-        late = np.flatnonzero(c.t > CREEP_CHECK_AFTER_S)
-        # every sampled time for the rigid pads; at most CREEP_CHECK_SAMPLES for the flexible ones
-        if flexible and late.size > CREEP_CHECK_SAMPLES:
-            late = late[np.unique(np.linspace(0, late.size - 1, CREEP_CHECK_SAMPLES).round().astype(int))]
-        inverted = inverted_compliance(system.impedance, c.t[late])
-        chain = rigid_run.fit.chain
-        extra = dict(
-            fit=rigid_run.fit,
-            fit_table=fit_error_table(chain, direct),
-            fit_poles=chain_singularities(chain),
-            creep_deviation=float(np.max(np.abs(c.C[late] / inverted - 1.0))),
-            creep_samples=int(late.size),
-        )
-    return HarmonicRun(
-        case=case, bearing=bearing, steady=steady, system=system, direct=direct,
-        modes=direct_poles.modes if flexible else rigid_modes(system), direct_poles=direct_poles,
-        seconds=time.perf_counter() - clock, **extra,
-    )
-
-
-def harmonic_record(run: HarmonicRun) -> dict:
-    """The ``harmonic`` block of ``result.json`` (SI, unit-suffixed keys)."""
-    record = {"direct": run.direct.to_dict()}
-    if isinstance(run.system, RigidLinearSystem):
-        k, b = run.system.coefficients()
-        record |= {"static_stiffness_N_per_m": k, "damping_Ns_per_m": b}
-    record |= {
-        "modes_per_s": [[z.real, z.imag] for z in run.modes],
-        "modes_stable": bool(np.all(run.modes.real < 0)),
-        "direct_poles": run.direct_poles.to_dict(),
-        "seconds": run.seconds,
-    }
-    if run.fit is not None:
-        fitted = run.fit.chain.impedance(run.direct.omega)
-        record["fit_error_per_decade"] = [
-            {"omega_low_rad_s": r.omega_low, "omega_high_rad_s": r.omega_high,
-             "max_relative_error": r.max_relative_error, "max_storage_error": r.max_storage_error,
-             "max_loss_error": r.max_loss_error}
-            for r in run.fit_table
-        ]
-        record["fitted_storage_positive"] = bool(np.all(fitted.real > 0))
-        record["fitted_poles"] = run.fit_poles.to_dict()
-        record["creep_vs_inverted"] = {
-            "max_relative_deviation": run.creep_deviation,
-            "after_s": CREEP_CHECK_AFTER_S,
-            "n_sampled_times": run.creep_samples,
-            "delta_W_N_per_m": float(run.case.load_step),
-            "note": "includes the film's nonlinearity at this ΔW (linear theory: deviation ∝ ΔW)",
-        }
-    return record
-
-
-SPECTRA_COLUMNS = ("omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m")
-
-
-def write_harmonic_outputs(run: HarmonicRun, out_dir, comment: dict, plots: bool = True) -> list:
-    """Write the direct spectra, and with a fit the side-by-side spectra, error table and figure.
-
-    Files: ``spectra_direct.csv`` (the columns of ``spectra.csv``); with a fit also
-    ``spectra_fitted_vs_direct.csv``, ``fit_error.csv`` and
-    ``harmonic_comparison.png``/``.pdf``.  Every file is written atomically with the
-    provenance ``comment`` lines.
-
-    Returns
-    -------
-    list of Path
-    """
-    from pathlib import Path
-
-    from porolube.io.provenance import atomic_savefig, atomic_write_text, csv_text
-
-    out = Path(out_dir)
-    d = run.direct.spectra()
-    files = [atomic_write_text(out / "spectra_direct.csv",
-                               csv_text(list(SPECTRA_COLUMNS), [d.omega, d.storage, d.loss, d.damping], comment))]
-    if run.fit is None:
-        return files
-    f = spectra(run.fit.chain, d.omega)
-    files.append(atomic_write_text(out / "spectra_fitted_vs_direct.csv", csv_text(
-        ["omega_rad_s", "fitted_storage_N_per_m", "direct_storage_N_per_m", "fitted_loss_N_per_m",
-         "direct_loss_N_per_m", "fitted_damping_Ns_per_m", "direct_damping_Ns_per_m"],
-        [d.omega, f.storage, d.storage, f.loss, d.loss, f.damping, d.damping], comment)))
-    t = run.fit_table
-    files.append(atomic_write_text(out / "fit_error.csv", csv_text(
-        ["omega_low_rad_s", "omega_high_rad_s", "max_relative_error", "max_storage_error", "max_loss_error"],
-        [[r.omega_low for r in t], [r.omega_high for r in t], [r.max_relative_error for r in t],
-         [r.max_storage_error for r in t], [r.max_loss_error for r in t]], comment)))
-    if plots:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(1, 3, figsize=(12, 3.6))
-        plot_harmonic_comparison(run, axes=axes)
-        fig.tight_layout()
-        for ext in ("png", "pdf"):
-            files.append(atomic_savefig(fig, out / f"harmonic_comparison.{ext}", dpi=150, bbox_inches="tight"))
-        plt.close(fig)
-    return files
-
-
-def plot_harmonic_comparison(run: HarmonicRun, axes=None):
-    """Storage, loss (log–log) and the per-ω relative error of the fit against the direct K*.
-
-    Parameters
-    ----------
-    run : HarmonicRun — with a fit
-    axes : sequence of three matplotlib Axes, optional
-
-    Returns
-    -------
-    the three Axes
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    if axes is None:
-        _, axes = plt.subplots(1, 3, figsize=(12, 3.6))
-    w, k = run.direct.omega, run.direct.impedance
-    kf = run.fit.chain.impedance(w) if run.fit is not None else None
-    for ax, part, label in ((axes[0], np.real, "storage K′ (N/m²)"), (axes[1], np.imag, "loss K″ (N/m²)")):
-        ax.loglog(w, part(k), "k-", lw=2, label="direct")
-        if kf is not None:
-            ax.loglog(w, part(kf), "C1--", label=f"fit ({run.fit.n_elements} el.)")
-        ax.set_xlabel("ω (rad/s)")
-        ax.set_ylabel(label)
-        ax.legend()
-    if kf is not None:
-        axes[2].loglog(w, np.abs(kf - k) / np.abs(k), "C3-")
-    axes[2].set_xlabel("ω (rad/s)")
-    axes[2].set_ylabel("|K*_fit − K*| / |K*|")
-    return axes

@@ -11,6 +11,11 @@ slider speed and the squeeze damping B = −∂W/∂ḣ_o = vᵀA⁻¹(∂R/∂�
 has no memory, so the bearing is exactly a spring K in parallel with a dashpot B
 for small motions: a Kelvin–Voigt element with τ = B/K.
 
+A flexible pad has memory, so one K and one B do not describe it; its
+:func:`flexible_linear_coefficients` are the relaxed static stiffness along the steady
+branch and the squeeze damping of the film on the deformed pad held still (the full
+frequency response is :mod:`porolube.coupled.harmonic`).
+
 References
 ----------
 SPEC §6, §10.
@@ -23,8 +28,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from porolube.coupled.bearing import bearing_scales
+from porolube.coupled.flexible import FlexibleBearing, coupled_system
+from porolube.coupled.records import SteadyResult
 from porolube.coupled.rigid import RigidBearing, rigid_system
-from porolube.coupled.steady import SteadyResult, bearing_scales
+from porolube.film.reynolds import film_jacobian
 
 
 @dataclass(frozen=True)
@@ -48,8 +56,8 @@ class LinearCoefficients:
     def to_dict(self) -> dict:
         """Keys with units, for result.json (per unit bearing depth)."""
         return {
-            "stiffness_N_per_m": self.stiffness,
-            "damping_Ns_per_m": self.damping,
+            "stiffness_N_per_m2": self.stiffness,
+            "damping_Ns_per_m2": self.damping,
             "tau_s": self.tau,
         }
 
@@ -82,3 +90,34 @@ def linear_coefficients(bearing: RigidBearing, steady: SteadyResult) -> LinearCo
         sol = np.linalg.solve(s.dR_dP, rhs)
     k, b = s.load_weights @ sol
     return LinearCoefficients(stiffness=float(k), damping=float(b))
+
+
+def flexible_linear_coefficients(bearing: FlexibleBearing, steady) -> LinearCoefficients:
+    """K = −dW/dh_o of the relaxed pad (exact Jacobian) and B of the film on the frozen pad.
+
+    For a flexible pad ``stiffness`` is the relaxed static stiffness along the steady
+    branch (N/m²) and ``damping`` the squeeze damping of the film on the deformed pad
+    held still (N·s/m²).
+
+    Parameters
+    ----------
+    bearing : FlexibleBearing
+    steady : FlexibleSteadyResult — from :func:`porolube.coupled.flexible_steady.solve_flexible_steady`
+
+    References
+    ----------
+    SPEC §6, §10 (the rigid analogue).
+    """
+    op = bearing.pad.steady_operator()
+    sc = bearing_scales(bearing, steady.load, steady.h_o)
+    s = coupled_system(bearing, op, steady.P[1:-1], steady.h_o, steady.load, sc)
+    n = s.J.shape[0] - 1
+    # [J_PP, J_Ph] δz = 0 with δh_o fixed: δP = −J_PP⁻¹ J_Ph δh; δW = vᵀ δP
+    v = bearing.grid.volume[1:-1]
+    dP = -np.linalg.solve(s.J[:n, :n], s.J[:n, n]) * sc.pressure / sc.height
+    stiffness = -float(v @ dP)
+    jac = film_jacobian(steady.P, steady.h, bearing.grid, bearing.film)
+    rhs = bearing.grid.volume[1:-1]  # ∂R/∂ḣ_o with the pad frozen
+    film_dP = jac.dP.toarray()
+    damping = float(v @ np.linalg.solve(film_dP, rhs))
+    return LinearCoefficients(stiffness=stiffness, damping=damping)

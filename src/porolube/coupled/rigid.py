@@ -20,64 +20,28 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from porolube.coupled.bearing import SliderBearing
 from porolube.errors import UserInputError
-from porolube.film.reynolds import (
-    FilmGrid,
-    FilmProperties,
-    film_grid,
-    film_jacobian,
-    film_residual,
-    film_thickness,
-    fischer_burmeister,
-)
+from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.darcy import DarcyPad, rigid_porous_pad
 from porolube.pad.mesh import pad_mesh
 
-CAVITATION_MODELS = ("none", "swift_stieber")
-
-
 @dataclass(frozen=True, eq=False)
-class RigidBearing:
+class RigidBearing(SliderBearing):
     """A rigid slider of fixed tilt over a rigid pad, discretised.
 
     Attributes
     ----------
-    grid : FilmGrid — film nodes (the pad mesh's top vertices)
-    film : FilmProperties — μ (Pa·s), U (m/s), slip length φ (m)
-    tilt : float — m = h_i − h_i/a (m)
-    length : float — L (m)
+    grid, film, tilt, length, cavitation : as :class:`SliderBearing`; the film thickness
+        is the slider gap, h = h_o + m(1 − x/L)
     pad : DarcyPad or None — the condensed porous pad; None for an impermeable pad
-    cavitation : str — "none" or "swift_stieber" (P ≥ 0 by complementarity)
     """
 
-    grid: FilmGrid
-    film: FilmProperties
-    tilt: float
-    length: float
     pad: DarcyPad | None = None
-    cavitation: str = "none"
-
-    def __post_init__(self) -> None:
-        if self.cavitation not in CAVITATION_MODELS:
-            raise UserInputError(
-                f"numerics.cavitation must be one of {CAVITATION_MODELS}, got {self.cavitation!r}"
-            )
-        if not (self.tilt > 0 and self.length > 0):
-            raise UserInputError("geometry: the tilt and the length must be positive (m)")
 
     @property
     def porous(self) -> bool:
         return self.pad is not None
-
-    def thickness(self, h_o: float) -> np.ndarray:
-        """Nodal film thickness h (m) at slider height ``h_o`` (m)."""
-        return film_thickness(self.grid.x, h_o, self.tilt, self.length)
-
-    def full_pressure(self, P_interior: np.ndarray) -> np.ndarray:
-        """Nodal pressure with the two ambient end nodes added (Pa)."""
-        P = np.zeros(self.grid.n_nodes)
-        P[1:-1] = P_interior
-        return P
 
     def leakage(self, P: np.ndarray) -> np.ndarray:
         """Nodal flow into the pad (m²/s); zeros for an impermeable pad."""
@@ -141,6 +105,36 @@ def rigid_bearing(
     )
 
 
+def rigid_bearing_from_case(case) -> RigidBearing:
+    """A :class:`RigidBearing` from a case (SI floats), with the case's mesh.
+
+    Parameters
+    ----------
+    case : porolube.io.case.Case — a rigid pad (``pad.kind = "rigid"``)
+
+    Raises
+    ------
+    UserInputError — a flexible pad
+    """
+    if case.pad.kind != "rigid":
+        raise UserInputError(f"pad.kind = {case.pad.kind!r}: a rigid-pad bearing needs pad.kind = \"rigid\"")
+    g, num = case.geometry, case.numerics
+    return rigid_bearing(
+        length=g.length,
+        pad_height=g.pad_height,
+        tilt=g.tilt,
+        viscosity=case.lubricant.viscosity,
+        speed=case.operation.speed,
+        permeability=case.pad.permeability,
+        slip_coefficient=case.pad.slip_coefficient,
+        nx=num.nx,
+        ny=num.ny,
+        first_dx=num.first_dx,
+        first_dy=num.first_dy,
+        cavitation=num.cavitation,
+    )
+
+
 @dataclass(frozen=True, eq=False)
 class RigidSystem:
     """Residuals and exact Jacobian of the rigid-pad equations at one state.
@@ -192,7 +186,7 @@ def rigid_system(
     """
     grid, film = bearing.grid, bearing.film
     P = bearing.full_pressure(P_interior)
-    h = bearing.thickness(h_o)
+    h = bearing.slider_gap(h_o)
     hdot = np.full(grid.n_nodes, hdot_o)
     leak = bearing.leakage(P)
     R = film_residual(P, h, hdot, leak, grid, film)

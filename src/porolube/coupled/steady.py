@@ -17,112 +17,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from porolube.coupled.bearing import Scales, bearing_scales
+from porolube.coupled.newton import newton_solve
+from porolube.coupled.records import LoadCurve, SteadyResult
 from porolube.coupled.rigid import BorderedLU, RigidBearing, rigid_system
 from porolube.errors import NoSteadyStateError, UserInputError
 from porolube.film.closed_form import wedge_outlet_film, wedge_pressure
 from porolube.film.reynolds import face_flux, film_load, load_centre, shear_force, sub_ambient
 
-
-@dataclass(frozen=True, eq=False)
-class SteadyResult:
-    """A steady operating state.
-
-    Attributes
-    ----------
-    success : bool
-    message : str
-    iterations : int — Newton iterations
-    lu_factorizations : int
-    residual_history : tuple of float — scaled residual ∞-norm after each iteration
-    load : float — W carried, ∫ P dx (N/m)
-    h_o : float — outlet film thickness (m)
-    x : ndarray — film nodes (m)
-    P : ndarray — nodal film pressure (Pa)
-    h : ndarray — nodal film thickness (m)
-    load_centre : float — ∫ x P dx / W (m)
-    min_film : float — minimum film thickness (m)
-    inlet_flow : float — flux through the first cell (m²/s)
-    outlet_flow : float — flux through the last cell (m²/s)
-    leakage : float — flow into the pad through the film's control volumes (m²/s)
-    friction : float — shear force on the slider (N/m), against the motion
-    min_pressure : float — min P (Pa); negative means sub-ambient pressure
-    subambient_length : float — length of the zone with P < 0 (m)
-    pore_pressure : ndarray or None — nodal pore pressure on the pad mesh (Pa)
-    """
-
-    success: bool
-    message: str
-    iterations: int
-    lu_factorizations: int
-    residual_history: tuple[float, ...]
-    load: float
-    h_o: float
-    x: np.ndarray
-    P: np.ndarray
-    h: np.ndarray
-    load_centre: float
-    min_film: float
-    inlet_flow: float
-    outlet_flow: float
-    leakage: float
-    friction: float
-    min_pressure: float
-    subambient_length: float
-    pore_pressure: np.ndarray | None = field(default=None, repr=False)
-
-    def to_dict(self) -> dict:
-        """Scalars with unit-suffixed keys (for result.json)."""
-        return steady_summary(self)
-
-
-def steady_summary(result) -> dict:
-    """The result.json scalars every steady state has (rigid or flexible pad)."""
-    return {
-        "success": result.success,
-        "message": result.message,
-        "iterations": result.iterations,
-        "lu_factorizations": result.lu_factorizations,
-        "h_o_m": result.h_o,
-        "load_N_per_m": result.load,
-        "min_film_m": result.min_film,
-        "inlet_film_m": float(result.h[0]),
-        "load_centre_m": result.load_centre,
-        "inlet_flow_m2_per_s": result.inlet_flow,
-        "outlet_flow_m2_per_s": result.outlet_flow,
-        "leakage_m2_per_s": result.leakage,
-        "friction_N_per_m": result.friction,
-        "min_pressure_Pa": result.min_pressure,
-        "subambient_length_m": result.subambient_length,
-        "max_pressure_Pa": float(result.P.max()),
-    }
-
-
-@dataclass(frozen=True)
-class Scales:
-    """Scales that make the Newton unknowns and equations O(1).
-
-    Attributes
-    ----------
-    pressure : float — W/L (Pa)
-    height : float — h_o guess (m)
-    flux : float — U·h_o guess (m²/s)
-    load : float — W (N/m)
-    """
-
-    pressure: float
-    height: float
-    flux: float
-    load: float
-
-
-def bearing_scales(bearing: RigidBearing, load: float, h_guess: float) -> Scales:
-    """Unknown and equation scales for a bearing at ``load`` (N/m) near ``h_guess`` (m)."""
-    return Scales(
-        pressure=load / bearing.length,
-        height=h_guess,
-        flux=abs(bearing.film.speed) * h_guess,
-        load=load,
-    )
+__all__ = [
+    "SteadyResult",
+    "Scales",
+    "bearing_scales",
+    "closed_form_guess",
+    "newton_step_system",
+    "solve_steady",
+    "rigid_load_curve",
+    "FilmSolution",
+    "solve_prescribed_film",
+]
 
 
 def closed_form_guess(bearing: RigidBearing, load: float) -> tuple[np.ndarray, float]:
@@ -161,6 +74,18 @@ def newton_step_system(bearing, P_int, h_o, hdot_o, load, scales, hdot_dh=0.0):
     return F, (A, c, v)
 
 
+@dataclass(frozen=True, eq=False)
+class _RigidNewtonSystem:
+    """The load-controlled rigid-pad system at one (P, h_o), for :func:`newton_solve`."""
+
+    F: np.ndarray
+    h: np.ndarray
+    blocks: tuple = field(repr=False)
+
+    def newton_step(self) -> np.ndarray:
+        return -BorderedLU(*self.blocks).solve(self.F)
+
+
 def solve_steady(
     bearing: RigidBearing,
     load: float,
@@ -170,6 +95,11 @@ def solve_steady(
     initial: tuple[np.ndarray, float] | None = None,
 ) -> SteadyResult:
     """Solve the load-controlled steady state of a rigid-pad bearing.
+
+    Newton from ``initial`` (default: the closed-form plane inclined slider); if that
+    fails, the film's load is traced against h_o (:func:`rigid_load_curve`), which either
+    gives a start on the branch that carries W, or shows that W exceeds the bearing's load
+    capacity.
 
     Parameters
     ----------
@@ -186,7 +116,8 @@ def solve_steady(
 
     Raises
     ------
-    NoSteadyStateError — Newton did not converge (the diagnostics carry the history)
+    NoSteadyStateError — W exceeds the load capacity (the diagnostics give it and h_o
+        there), or Newton did not converge (the diagnostics carry the history)
 
     References
     ----------
@@ -194,50 +125,152 @@ def solve_steady(
     """
     if not (np.isfinite(load) and load > 0):
         raise UserInputError(f"operation.load must be positive (N/m), got {load!r}")
-    P_int, h_o = initial if initial is not None else closed_form_guess(bearing, load)
-    P_int = np.array(P_int, dtype=float)
-    scales = bearing_scales(bearing, load, h_o)
-    history: list[float] = []
-    n_lu = 0
-    F, jac = newton_step_system(bearing, P_int, h_o, 0.0, load, scales)
-    norm = float(np.max(np.abs(F)))
-    history.append(norm)
-    it = 0
-    while norm > tol:
-        if it >= max_iter:
+    P0, h0 = initial if initial is not None else closed_form_guess(bearing, load)
+    P0 = np.array(P0, dtype=float)
+    scales = bearing_scales(bearing, load, h0)
+
+    def evaluate(P, h):
+        F, blocks = newton_step_system(bearing, P, h, 0.0, load, scales)
+        return _RigidNewtonSystem(F=F, h=bearing.slider_gap(h), blocks=blocks)
+
+    P, h, _, rep = newton_solve(evaluate, P0, h0, scales, tol=tol, max_iter=max_iter)
+    iterations, lus = rep.iterations, rep.factorizations
+    if not rep.success:
+        curve = rigid_load_curve(bearing, load, h_start=h0)
+        if curve.capacity is not None and curve.capacity < load:
             raise NoSteadyStateError(
-                f"steady state: Newton did not converge in {max_iter} iterations "
-                f"(scaled residual {norm:.2e} > {tol:.0e})",
-                diagnostics={"residual_history": history, "h_o_m": h_o},
+                f"no steady state: the load {load:.4g} N/m exceeds the bearing's load capacity "
+                f"{curve.capacity:.4g} N/m (reached at h_o = {curve.h_o_at_capacity:.3e} m)",
+                diagnostics=curve.diagnostics(),
             )
-        lu = BorderedLU(*jac)
-        n_lu += 1
-        dz = -lu.solve(F)
-        dP, dh = dz[:-1] * scales.pressure, dz[-1] * scales.height
-        # keep the film open: never step h_o below half its current value
-        lam = 1.0 if h_o + dh > 0.5 * h_o else 0.5 * h_o / abs(dh)
-        for _ in range(30):
-            P_try, h_try = P_int + lam * dP, h_o + lam * dh
-            F_try, jac_try = newton_step_system(bearing, P_try, h_try, 0.0, load, scales)
-            norm_try = float(np.max(np.abs(F_try)))
-            if norm_try <= (1.0 - 1e-4 * lam) * norm or norm_try <= tol:
-                break
-            lam *= 0.5
+        if curve.P_at_load is None:
+            raise NoSteadyStateError(
+                f"steady state: Newton did not converge ({rep.message}) and the film carries "
+                f"{load:.4g} N/m at no outlet film between {curve.h_o.min():.3e} and {curve.h_o.max():.3e} m",
+                diagnostics={**curve.diagnostics(), "newton": rep.message},
+            )
+        P, h, _, rep = newton_solve(evaluate, curve.P_at_load, curve.h_o_at_load, scales, tol=tol,
+                                    max_iter=max_iter)
+        iterations, lus = iterations + rep.iterations, lus + rep.factorizations
+        if not rep.success:
+            raise NoSteadyStateError(
+                f"steady state: Newton did not converge in {max_iter} iterations ({rep.message}); "
+                f"last scaled residual {rep.residual_history[-1] if rep.residual_history else float('nan'):.2e} "
+                f"> {tol:.0e} (raise numerics.max_newton, or refine the mesh)",
+                diagnostics={"residual_history": list(rep.residual_history), "h_o_m": h},
+            )
+    return _steady_result(bearing, P, h, iterations, lus, rep.residual_history)
+
+
+def _film_pressure(bearing: RigidBearing, h_o: float, P0: np.ndarray, scales: Scales,
+                   tol: float = 1e-12, max_iter: int = 30) -> np.ndarray | None:
+    """Interior film pressure (Pa) of the steady film at a prescribed slider height h_o (m).
+
+    Linear in P without cavitation (one Newton step is exact); the Swift–Stieber
+    complementarity takes a few semismooth Newton steps.  None if it does not converge.
+    """
+    import scipy.linalg as la
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    P = np.array(P0, dtype=float)
+    for _ in range(max_iter):
+        s = rigid_system(bearing, P, h_o, 0.0, pressure_scale=scales.pressure, flux_scale=scales.flux)
+        if np.max(np.abs(s.R)) <= tol * scales.flux and _ > 0:
+            return P
+        if sp.issparse(s.dR_dP):
+            dP = -spla.spsolve(sp.csc_matrix(s.dR_dP), s.R)
         else:
-            raise NoSteadyStateError(
-                "steady state: the line search failed (no descent along the Newton step)",
-                diagnostics={"residual_history": history, "h_o_m": h_o},
-            )
-        P_int, h_o, F, jac, norm = P_try, h_try, F_try, jac_try, norm_try
-        history.append(norm)
-        it += 1
-    return _steady_result(bearing, P_int, h_o, it, n_lu, history)
+            dP = -la.solve(s.dR_dP, s.R, check_finite=False)
+        if not np.all(np.isfinite(dP)):
+            return None
+        P = P + dP
+        if bearing.cavitation == "none":
+            return P
+    return None
+
+
+def rigid_load_curve(
+    bearing: RigidBearing,
+    target_load: float,
+    *,
+    h_start: float | None = None,
+    span: float = 1e4,
+    points: int = 80,
+) -> LoadCurve:
+    """The load W(h_o) the rigid-pad film carries, traced down in h_o from a thick film.
+
+    A rigid pad does not deform, so at a prescribed slider height the steady film
+    pressure is one (linear, or for Swift–Stieber semismooth) solve: the branch is
+    parametrised by h_o, which passes a maximum of W, the load capacity, without any
+    continuation in W.  An impermeable pad carries W → ∞ as h_o → 0 (no capacity); a
+    porous pad loses its film pressure to the pad as the film thins, so W(h_o) has a
+    maximum (SPEC §2: beyond k = 1e-13 m² the rigid pad cannot carry the reference load).
+
+    Parameters
+    ----------
+    bearing : RigidBearing
+    target_load : float — W of interest (N/m); sets the scales and the interpolated start
+    h_start : float, optional — the thickest film (m); default 4 × the closed-form h_o at W
+    span : float — ratio of the thickest to the thinnest film traced
+    points : int — films traced, log-spaced
+
+    Returns
+    -------
+    LoadCurve — ``capacity`` is the largest W where W(h_o) has an interior maximum (None
+    if W still rises at the thinnest film); ``P_at_load``/``h_o_at_load`` interpolate the
+    thickest film that carries ``target_load`` (None if none does).
+
+    References
+    ----------
+    SPEC §4, §6.
+    """
+    h_top = 4.0 * (h_start if h_start is not None else closed_form_guess(bearing, target_load)[1])
+    hs = np.geomspace(h_top, h_top / span, points)
+    scales = bearing_scales(bearing, target_load, hs[0])
+    P = np.zeros(bearing.grid.n_nodes - 2)
+    loads, films, mins, pmax, Ps = [], [], [], [], []
+    for h in hs:
+        P_new = _film_pressure(bearing, float(h), P, scales)
+        if P_new is None:
+            break
+        P = P_new
+        full = bearing.full_pressure(P)
+        loads.append(film_load(full, bearing.grid))
+        films.append(float(h))
+        mins.append(float(bearing.slider_gap(h).min()))
+        pmax.append(float(full.max()))
+        Ps.append(P.copy())
+    W = np.asarray(loads)
+    capacity = h_cap = None
+    if W.size >= 3:
+        i = int(np.argmax(W))
+        if 0 < i < W.size - 1:
+            capacity, h_cap = float(W[i]), films[i]
+    P_at = h_at = None
+    above = np.flatnonzero(W >= target_load)
+    if above.size and above[0] > 0:
+        j = above[0]
+        f = (target_load - W[j - 1]) / (W[j] - W[j - 1])
+        P_at, h_at = (1 - f) * Ps[j - 1] + f * Ps[j], float((1 - f) * films[j - 1] + f * films[j])
+    reached = P_at is not None
+    if capacity is not None:
+        message = f"load capacity {capacity:.4g} N/m at h_o = {h_cap:.4e} m"
+    elif W.size:
+        message = f"no load capacity: W rises to {W[-1]:.4g} N/m at h_o = {films[-1]:.3e} m"
+    else:
+        message = "load curve: no film pressure could be solved"
+    return LoadCurve(
+        success=bool(W.size), message=message, load=W, h_o=np.asarray(films), min_film=np.asarray(mins),
+        max_pressure=np.asarray(pmax), capacity=capacity, h_o_at_capacity=h_cap, reached=reached,
+        film_closes=False, P_at_load=P_at, h_o_at_load=h_at, iterations=len(films), factorizations=len(films),
+    )
 
 
 def _steady_result(bearing, P_int, h_o, iterations, n_lu, history) -> SteadyResult:
     grid, film = bearing.grid, bearing.film
     P = bearing.full_pressure(P_int)
-    h = bearing.thickness(h_o)
+    h = bearing.slider_gap(h_o)
     q = face_flux(P, h, grid, film)
     leak = bearing.leakage(P)
     sub = sub_ambient(P, grid.x)

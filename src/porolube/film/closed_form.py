@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from porolube.errors import UserInputError
+from porolube.errors import NoSteadyStateError, UserInputError
 
 
 def _check_positive(**values: float) -> None:
@@ -165,7 +165,19 @@ def wedge_outlet_film(load: float, tilt: float, length: float, viscosity: float,
     def excess(log_h: float) -> float:
         return np.log(wedge_load(np.exp(log_h), tilt, length, viscosity, speed) / load)
 
-    lo, hi = np.log(tilt) - 12.0, np.log(tilt) + 12.0
+    for width in (12.0, 24.0, 36.0):
+        lo, hi = np.log(tilt) - width, np.log(tilt) + width
+        with np.errstate(all="ignore"):
+            f_lo, f_hi = excess(lo), excess(hi)
+        if np.isfinite(f_lo) and np.isfinite(f_hi) and f_lo > 0 > f_hi:
+            break
+    else:
+        raise NoSteadyStateError(
+            f"no steady state: the plane inclined slider carries W = {load:.4g} N/m at no outlet film between "
+            f"{tilt * np.exp(-12.0):.3g} m and {tilt * np.exp(12.0):.3g} m (operation.load is outside what a "
+            "thin film can carry)",
+            diagnostics={"load_N_per_m": load},
+        )
     return float(np.exp(brentq(excess, lo, hi, xtol=1e-15, rtol=1e-15, maxiter=500)))
 
 

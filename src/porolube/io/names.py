@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Name", "NAMES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
+__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
 
 
 @dataclass(frozen=True)
@@ -55,11 +55,16 @@ class Name:
     per_depth: bool = False
 
     @property
+    def unit_text(self) -> str:
+        """The unit as a label shows it, e.g. ``"(N/m², per unit depth)"``; "" for a pure number."""
+        if not self.unit:
+            return ""
+        return f"({self.unit}{', per unit depth' if self.per_depth else ''})"
+
+    @property
     def label(self) -> str:
         """Axis or column label, e.g. ``"storage K′ (N/m², per unit depth)"``."""
-        if not self.unit:
-            return self.text
-        return f"{self.text} ({self.unit}{', per unit depth' if self.per_depth else ''})"
+        return f"{self.text} {self.unit_text}" if self.unit else self.text
 
 
 def _table(*entries: Name) -> dict[str, Name]:
@@ -108,6 +113,8 @@ NAMES: dict[str, Name] = _table(
     Name("loss_N_per_m2", "loss K″", "N/m²", per_depth=True),
     Name("loss_factor", "loss factor K″/K′"),
     Name("static_stiffness_N_per_m2", "static stiffness K(0)", "N/m²", per_depth=True),
+    Name("min_storage_N_per_m2", "smallest storage K′ over the band", "N/m²", per_depth=True),
+    Name("static_storage_N_per_m2", "storage K′ at the lowest ω", "N/m²", per_depth=True),
     # creep
     Name("displacement_m", "displacement D", "m"),
     Name("h_o_creep_m", "slider height h_o(t)", "m"),
@@ -121,15 +128,35 @@ NAMES: dict[str, Name] = _table(
     Name("K_f_N_per_m2", "element stiffness K_f", "N/m²", per_depth=True),
     Name("nu_s", "element time constant ν", "s"),
     Name("alpha", "element order α"),
+    # fitted against direct, per decade of ω
+    Name("omega_low_rad_s", "decade from ω", "rad/s"),
+    Name("omega_high_rad_s", "decade to ω", "rad/s"),
+    Name("max_relative_error", "largest |K*_fit − K*| / |K*| in the decade"),
+    Name("max_storage_error_rel_to_storage", "largest |K′_fit − K′| / |K′| in the decade"),
+    Name("max_loss_error_rel_to_loss", "largest |K″_fit − K″| / |K″| in the decade"),
 )
+
+#: Prefixes that qualify a name (``direct_storage_N_per_m2``): prefix → words put before its text.
+PREFIXES: dict[str, str] = {
+    "fitted_": "fitted",
+    "direct_": "direct",
+    "model_": "model",
+    "published_": "published",
+}
 
 
 def name(key: str) -> Name:
-    """The :class:`Name` of ``key``; a ``KeyError`` names the missing key (a defect, not user input)."""
-    try:
+    """The :class:`Name` of ``key``, also a prefixed one (``direct_storage_N_per_m2``).
+
+    A ``KeyError`` names the missing key (a defect, not user input).
+    """
+    if key in NAMES:
         return NAMES[key]
-    except KeyError:
-        raise KeyError(f"{key!r} is not in porolube.io.names.NAMES") from None
+    for prefix, words in PREFIXES.items():
+        if key.startswith(prefix) and key[len(prefix):] in NAMES:
+            base = NAMES[key[len(prefix):]]
+            return Name(key, f"{words} {base.text}", base.unit, base.per_depth)
+    raise KeyError(f"{key!r} is not in porolube.io.names.NAMES")
 
 
 def label(key: str) -> str:

@@ -7,6 +7,7 @@ folder and renamed into place, so a crash never leaves a half-written result.
 from __future__ import annotations
 
 import datetime as _dt
+import functools
 import hashlib
 import json
 import os
@@ -15,7 +16,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-import porolube
 
 
 def sha256_bytes(data: bytes) -> str:
@@ -23,9 +23,10 @@ def sha256_bytes(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
+@functools.lru_cache(maxsize=1)
 def git_revision() -> str:
     """The git revision of the source tree porolube was imported from, or ``"unknown"``."""
-    here = Path(porolube.__file__).resolve().parent
+    here = Path(__file__).resolve().parents[1]
     try:
         out = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=5
@@ -42,6 +43,16 @@ def git_revision() -> str:
     return rev + ("-dirty" if dirty else "")
 
 
+def package_version() -> str:
+    """The installed porolube version ("0.0.0+unknown" when run from an uninstalled tree)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("porolube")
+    except PackageNotFoundError:
+        return "0.0.0+unknown"
+
+
 def provenance(input_hash: str | None = None, **extra: Any) -> dict[str, Any]:
     """A provenance record for an output file.
 
@@ -54,7 +65,7 @@ def provenance(input_hash: str | None = None, **extra: Any) -> dict[str, Any]:
     """
     record: dict[str, Any] = {
         "package": "porolube",
-        "version": porolube.__version__,
+        "version": package_version(),
         "git_revision": git_revision(),
         "date_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
     }
@@ -64,7 +75,7 @@ def provenance(input_hash: str | None = None, **extra: Any) -> dict[str, Any]:
     return record
 
 
-def _umask() -> int:
+def current_umask() -> int:
     """The process umask (reading it means setting it; it is set straight back)."""
     mask = os.umask(0o022)
     os.umask(mask)
@@ -81,7 +92,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        os.fchmod(fd, 0o666 & ~_umask())
+        os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
@@ -116,14 +127,18 @@ def atomic_savefig(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Path:
     return atomic_write_bytes(path, buf.getvalue())
 
 
-def csv_text(header: list[str], columns: list[Any], comment: dict[str, Any] | None = None) -> str:
-    """CSV text of equal-length columns, with an optional ``# key: value`` provenance preamble."""
+def csv_text(header: list[str], columns: list[Any]) -> str:
+    """CSV text of equal-length columns with the header on line 1, as other tools expect.
+
+    Provenance is not written into CSV files (``pandas.read_csv`` and
+    ``numpy.genfromtxt(..., names=True)`` would trip over a preamble); it lives in the
+    run's ``result.json``.  Numbers are written with 11 significant digits.
+    """
     import numpy as np
 
-    lines = []
-    for key, value in (comment or {}).items():
-        lines.append(f"# {key}: {value}")
-    lines.append(",".join(header))
+    if len(header) != len(columns):
+        raise ValueError(f"csv_text: {len(header)} names for {len(columns)} columns")
+    lines = [",".join(header)]
     arr = np.column_stack([np.asarray(c, dtype=float) for c in columns])
     lines.extend(",".join(f"{v:.10e}" for v in row) for row in arr)
     return "\n".join(lines) + "\n"

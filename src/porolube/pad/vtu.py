@@ -22,6 +22,53 @@ def _pad3(a: np.ndarray) -> np.ndarray:
     return np.column_stack([a, np.zeros(a.shape[0])])
 
 
+def vtu_bytes(points: np.ndarray, cells: np.ndarray, point_data: dict, field_data: dict | None = None,
+              record: dict | None = None) -> bytes:
+    """A VTU file of a quadrilateral mesh, as bytes, with ``record`` embedded as an XML comment.
+
+    The one VTU writer of the package (pad fields, and a rigid pad's pore pressure).
+
+    Parameters
+    ----------
+    points : ndarray — (n_v, 2) vertex coordinates (m)
+    cells : ndarray — (n_c, 4) quadrilateral vertex indices
+    point_data : dict — name → (n_v,) or (n_v, k) array (SI)
+    field_data : dict, optional — name → small array
+    record : dict, optional — provenance, embedded after the XML declaration
+    """
+    import meshio
+
+    mesh = meshio.Mesh(_pad3(np.asarray(points)), [("quad", np.asarray(cells))], point_data=point_data,
+                       field_data=field_data or {})
+    # meshio writes to a named file, so render into a private temporary file first
+    fd, tmp = tempfile.mkstemp(suffix=".vtu", prefix=".porolube-vtu-")
+    os.close(fd)
+    try:
+        meshio.write(tmp, mesh, file_format="vtu")
+        text = Path(tmp).read_text(encoding="utf-8")
+    finally:
+        os.unlink(tmp)
+    if record is not None:
+        comment = json.dumps(record).replace("--", "- -")
+        head, sep, body = text.partition("?>")
+        text = (f"{head}{sep}\n<!-- porolube provenance: {comment} -->{body}" if sep
+                else f"<!-- porolube provenance: {comment} -->\n{text}")
+    return text.encode("utf-8")
+
+
+def fields_vtu_bytes(fields: PadFields, input_hash: str | None = None) -> bytes:
+    """The VTU bytes of pad ``fields`` (module docstring), with provenance."""
+    point_data = {
+        "displacement": _pad3(fields.displacement),
+        "effective_stress": fields.effective_stress,
+        "darcy_flux": _pad3(fields.darcy_flux),
+    }
+    if fields.pore_pressure is not None:
+        point_data["pore_pressure"] = fields.pore_pressure
+    return vtu_bytes(fields.points, fields.cells, point_data, {"time_s": np.array([fields.t])},
+                     provenance(input_hash=input_hash, t_s=fields.t))
+
+
 def write_vtu(path: str | os.PathLike, fields: PadFields, input_hash: str | None = None) -> Path:
     """Write ``fields`` to a VTU file at ``path`` (atomic: temporary file, then rename).
 
@@ -35,31 +82,7 @@ def write_vtu(path: str | os.PathLike, fields: PadFields, input_hash: str | None
     -------
     Path — the written file
     """
-    import meshio
-
-    path = Path(path)
-    point_data = {
-        "displacement": _pad3(fields.displacement),
-        "effective_stress": fields.effective_stress,
-        "darcy_flux": _pad3(fields.darcy_flux),
-    }
-    if fields.pore_pressure is not None:
-        point_data["pore_pressure"] = fields.pore_pressure
-    mesh = meshio.Mesh(_pad3(fields.points), [("quad", fields.cells)], point_data=point_data,
-                       field_data={"time_s": np.array([fields.t])})
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # meshio writes to a named file, so render into a private temporary file first
-    fd, tmp = tempfile.mkstemp(suffix=".vtu", dir=path.parent, prefix=f".{path.name}.")
-    os.close(fd)
-    try:
-        meshio.write(tmp, mesh, file_format="vtu")
-        text = Path(tmp).read_text(encoding="utf-8")
-    finally:
-        os.unlink(tmp)
-    record = json.dumps(provenance(input_hash=input_hash, t_s=fields.t)).replace("--", "- -")
-    head, sep, body = text.partition("?>")
-    text = f"{head}{sep}\n<!-- porolube provenance: {record} -->{body}" if sep else f"<!-- {record} -->\n{text}"
-    return atomic_write_bytes(path, text.encode("utf-8"))
+    return atomic_write_bytes(Path(path), fields_vtu_bytes(fields, input_hash))
 
 
 def read_provenance(path: str | os.PathLike) -> dict:

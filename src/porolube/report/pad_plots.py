@@ -1,7 +1,10 @@
 """Plots of pad fields: contour maps and the deformed mesh (matplotlib, imported lazily).
 
 Each function takes a :class:`porolube.pad.fields.PadFields`, an optional ``ax`` and
-returns the axes; nothing here computes physics.
+returns the axes; nothing here computes physics, and no backend is chosen here.  A
+field that spans decades (the Darcy flux, which is concentrated at the drained corners)
+is drawn on a log colour scale; colour-bar ticks fall on round values; every map says
+which time it shows.
 """
 from __future__ import annotations
 
@@ -16,14 +19,14 @@ _COMPONENTS = {
     "sigma_xy": ("effective_stress", 3, "σ'_xy (kPa)", 1e-3),
     "w_x": ("darcy_flux", 0, "w_x (m/s)", 1.0),
     "w_y": ("darcy_flux", 1, "w_y (m/s)", 1.0),
+    "w_magnitude": ("darcy_flux", "magnitude", "|w| Darcy flux (m/s)", 1.0),
 }
+#: components drawn on a log colour scale by default (they span decades)
+LOG_FIELDS = ("w_magnitude",)
 
 
 def _axes(ax):
     if ax is None:
-        import matplotlib
-
-        matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
         _, ax = plt.subplots(figsize=(7, 2.6))
@@ -42,39 +45,63 @@ def field_values(fields, name: str) -> tuple[np.ndarray, str, float]:
     data = getattr(fields, attr)
     if data is None:
         raise ValueError(f"this pad has no {attr} (dry pad)")
+    if col == "magnitude":
+        return np.hypot(data[:, 0], data[:, 1]), label, scale
     return (data if col is None else data[:, col]), label, scale
 
 
-def plot_pad_field(fields, name: str = "pore_pressure", ax=None, levels: int = 20, colorbar: bool = True):
+def plot_pad_field(fields, name: str = "pore_pressure", ax=None, levels: int = 20, colorbar: bool = True,
+                   log: bool | None = None):
     """Filled contours of one field component over the pad (x, y in mm).
 
     Parameters
     ----------
     fields : PadFields
-    name : str — one of u_x, u_y, pore_pressure, sigma_xx, sigma_yy, sigma_xy, w_x, w_y
+    name : str — one of u_x, u_y, pore_pressure, sigma_xx, sigma_yy, sigma_xy, w_x, w_y, w_magnitude
     ax : matplotlib Axes, optional
-    levels : int — number of contour levels
+    levels : int — number of contour levels (linear scale)
+    colorbar : bool
+    log : bool, optional — log colour scale; default for the fields in :data:`LOG_FIELDS`
 
     Returns
     -------
     matplotlib Axes
     """
     import matplotlib.tri as mtri
+    from matplotlib.colors import LogNorm
+    from matplotlib.ticker import LogLocator, MaxNLocator
 
     ax = _axes(ax)
     values, label, scale = field_values(fields, name)
     tri = mtri.Triangulation(fields.points[:, 0] * 1e3, fields.points[:, 1] * 1e3, _triangles(fields.cells))
     shown = values * scale
-    if np.ptp(shown) == 0:
-        shown = shown + np.linspace(0, 1e-12, shown.size)  # contourf needs a range
-    cs = ax.tricontourf(tri, shown, levels=levels, cmap="viridis")
+    log = name in LOG_FIELDS if log is None else log
+    positive = shown[shown > 0]
+    if log and positive.size:
+        hi = float(positive.max())
+        lo = max(float(positive.min()), hi * 1e-6)  # six decades below the largest value
+        edges = 10.0 ** np.arange(np.floor(np.log10(lo)), np.ceil(np.log10(hi)) + 0.25, 0.25)
+        cs = ax.tricontourf(tri, np.clip(shown, edges[0], edges[-1]), levels=edges, norm=LogNorm(edges[0], edges[-1]),
+                            cmap="viridis")
+        ticks = LogLocator(base=10.0)
+    else:
+        if np.ptp(shown) == 0:
+            shown = shown + np.linspace(0, 1e-12, shown.size)  # contourf needs a range
+        bounds = MaxNLocator(nbins=levels, steps=[1, 2, 2.5, 5, 10]).tick_values(shown.min(), shown.max())
+        cs = ax.tricontourf(tri, shown, levels=bounds, cmap="viridis")
+        ticks = MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10])
     if colorbar:
-        ax.figure.colorbar(cs, ax=ax, label=label)
+        ax.figure.colorbar(cs, ax=ax, label=label, ticks=ticks)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     ax.set_aspect("equal")
-    ax.set_title(f"{label} at t = {fields.t:.3g} s")
+    ax.set_title(f"{label} at {_when(fields.t)}", fontsize="medium")
     return ax
+
+
+def _when(t: float) -> str:
+    """"steady state" for the relaxed state (t = ∞), else "t = … s"."""
+    return "steady state" if not np.isfinite(t) else f"t = {t:.3g} s"
 
 
 def plot_deformed_mesh(fields, scale: float | None = None, ax=None, show_undeformed: bool = True):
@@ -100,5 +127,38 @@ def plot_deformed_mesh(fields, scale: float | None = None, ax=None, show_undefor
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"deformed mesh, displacement × {scale:.3g}, t = {fields.t:.3g} s")
+    ax.set_title(f"deformed mesh, displacement × {scale:.3g}, {_when(fields.t)}", fontsize="medium")
     return ax
+
+
+def pad_fields_figure(fields, fig=None, title: str | None = None):
+    """Deformed mesh, pore pressure and Darcy-flux magnitude (log scale) in one figure.
+
+    Parameters
+    ----------
+    fields : PadFields
+    fig : matplotlib Figure, optional — drawn on (a new pyplot-free Figure by default)
+    title : str, optional — a suptitle (e.g. the case and what differs from the reference)
+
+    Returns
+    -------
+    Figure
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8, 8.5), layout="constrained") if fig is None else fig
+    axes = fig.subplots(3, 1)
+    plot_deformed_mesh(fields, ax=axes[0])
+    if fields.pore_pressure is not None:
+        plot_pad_field(fields, "pore_pressure", ax=axes[1])
+    else:
+        axes[1].set_axis_off()
+        axes[1].text(0.5, 0.5, "no pore fluid (dry pad)", ha="center", transform=axes[1].transAxes)
+    if np.max(np.abs(fields.darcy_flux)) > 0:
+        plot_pad_field(fields, "w_magnitude", ax=axes[2])
+    else:
+        axes[2].set_axis_off()
+        axes[2].text(0.5, 0.5, "no Darcy flow (k = 0)", ha="center", transform=axes[2].transAxes)
+    if title:
+        fig.suptitle(title, fontsize="medium")
+    return fig

@@ -64,7 +64,8 @@ def example_csv_text() -> str:
         "chain": described,
         "noise": f"multiplicative Gaussian, relative sd {EXAMPLE_NOISE:g}, numpy default_rng({EXAMPLE_SEED})",
     }
-    return csv_text(["time_s", "compliance_m_per_N"], [t, C], comment=comment)
+    # an input file for `porolube fit`, which reads '#' comment lines (outputs have none)
+    return "".join(f"# {k}: {v}\n" for k, v in comment.items()) + csv_text(["time_s", "compliance_m_per_N"], [t, C])
 
 
 def example_csv_path() -> Path:

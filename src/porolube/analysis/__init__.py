@@ -1,0 +1,14 @@
+"""Analyses: what a user asks of a bearing, strung together from the solvers (issue 12).
+
+=================  =======================================================
+module             its one job
+=================  =======================================================
+``run``            ``run(case, analyses)``: one entry point for every bearing
+``results``        RunResult, StepFailure, Timings: the records of a run
+``harmonic``       direct K*(ω), its poles and modes, fitted against direct
+``fit_creep``      ``fit_creep(data)``: the pipeline behind ``porolube fit``
+=================  =======================================================
+
+Solvers live in :mod:`porolube.coupled` and write no files; files are written by
+:mod:`porolube.io.outputs` from the records returned here.
+"""

@@ -1,0 +1,105 @@
+"""Plots of the direct impedance: storage, loss, damping and loss factor; fitted against direct.
+
+Each function takes records (a :class:`porolube.analysis.harmonic.HarmonicAnalysis`, a fitted
+chain) and optional matplotlib axes, and returns the axes; matplotlib is imported lazily and
+no backend is chosen here.  Axes are labelled from :mod:`porolube.io.names` (per unit depth).
+
+References
+----------
+SPEC §8; issue 6 (direct K*(ω)).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from porolube.io.names import label, name
+
+
+def _axes(axes, n: int):
+    if axes is not None:
+        return axes
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(1, n, figsize=(4 * n, 3.6), layout="constrained")[1]
+
+
+def _pad_flat(ax, values) -> None:
+    """A curve that is flat to plotting accuracy gets a decade of room, not an axis of round-off."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if v.size and v.max() < 1.01 * v.min():
+        mid = float(np.sqrt(v.max() * v.min()))
+        ax.set_ylim(mid / 3.0, mid * 3.0)
+
+
+def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None = None):
+    """Direct storage K′, loss K″, damping B and loss factor K″/K′ against ω (log axes).
+
+    Parameters
+    ----------
+    harmonic : HarmonicAnalysis
+    axes : sequence of three Axes, optional — (storage and loss, damping, loss factor)
+    band_hz : (f_low, f_high), optional — a frequency band (Hz) to mark, e.g. (0.5, 2)
+
+    Returns
+    -------
+    the three Axes
+    """
+    axes = _axes(axes, 3)
+    d = harmonic.direct.spectra()
+    w = d.omega
+    axes[0].loglog(w, np.abs(d.storage), "C0-", label="storage K′" + (" (|K′|, K′ < 0 somewhere)"
+                                                                       if np.any(d.storage <= 0) else ""))
+    axes[0].loglog(w, np.abs(d.loss), "C3-", label="loss K″")
+    axes[0].set_ylabel(f"K′, K″ {name('storage_N_per_m2').unit_text}")
+    axes[0].legend(fontsize="small")
+    axes[1].loglog(w, d.damping, "C2-")
+    _pad_flat(axes[1], d.damping)
+    axes[1].set_ylabel(label("damping_Ns_per_m2"))
+    if np.all(d.loss_tangent > 0):
+        axes[2].loglog(w, d.loss_tangent, "C4-")
+    else:
+        axes[2].semilogx(w, d.loss_tangent, "C4-")
+    axes[2].set_ylabel(label("loss_factor"))
+    for ax in axes:
+        ax.set_xlabel(label("omega_rad_s"))
+        if band_hz is not None:
+            ax.axvspan(2 * np.pi * band_hz[0], 2 * np.pi * band_hz[1], color="C1", alpha=0.12, lw=0)
+    return axes
+
+
+def plot_harmonic_comparison(harmonic, axes=None):
+    """Storage and loss (log–log) of the fitted chain against the direct K*(ω), and the errors.
+
+    The third panel shows each error relative to its own direct value: |K′_fit − K′|/|K′|
+    and |K″_fit − K″|/|K″| (issue 13), beside the complex |K*_fit − K*|/|K*|.
+
+    Parameters
+    ----------
+    harmonic : HarmonicAnalysis — with a fit
+    axes : sequence of three Axes, optional
+
+    Returns
+    -------
+    the three Axes
+    """
+    axes = _axes(axes, 3)
+    w, k = harmonic.direct.omega, harmonic.direct.impedance
+    fit = harmonic.fit
+    kf = fit.chain.impedance(w) if fit is not None else None
+    for ax, part, key in ((axes[0], np.real, "storage_N_per_m2"), (axes[1], np.imag, "loss_N_per_m2")):
+        ax.loglog(w, np.abs(part(k)), "k-", lw=2, label="direct")
+        if kf is not None:
+            ax.loglog(w, np.abs(part(kf)), "C1--", label=f"fit ({fit.n_elements} el.)")
+        ax.set_xlabel(label("omega_rad_s"))
+        ax.set_ylabel(label(key))
+        ax.legend(fontsize="small")
+    if kf is not None:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            axes[2].loglog(w, np.abs(kf - k) / np.abs(k), "C3-", label="|ΔK*| / |K*|")
+            axes[2].loglog(w, np.abs(kf.real - k.real) / np.abs(k.real), "C0:", label="|ΔK′| / |K′|")
+            axes[2].loglog(w, np.abs(kf.imag - k.imag) / np.abs(k.imag), "C2:", label="|ΔK″| / |K″|")
+        axes[2].legend(fontsize="small")
+    axes[2].set_xlabel(label("omega_rad_s"))
+    axes[2].set_ylabel("relative error of the fit")
+    return axes
