@@ -115,7 +115,7 @@ def commit_files(folder: str | os.PathLike, files: dict[str, bytes], kind: str =
         if not name or "/" in name or name.startswith(".") or name == MANIFEST:
             raise ValueError(f"bad output file name {name!r}")  # a defect, not user input
     remove_stale_staging(out)
-    staging = Path(tempfile.mkdtemp(prefix=_STAGING_PREFIX, dir=out))
+    staging = Path(tempfile.mkdtemp(prefix=f"{_STAGING_PREFIX}{os.getpid()}-", dir=out))
     try:
         mode = 0o777 & ~current_umask()
         os.chmod(staging, mode)
@@ -144,8 +144,28 @@ def _write_manifest(out: Path, record: dict) -> None:
 
 
 def remove_stale_staging(folder: str | os.PathLike) -> None:
-    """Remove staging folders a killed run left behind (they never hold a committed file)."""
+    """Remove staging folders that killed runs left behind (they never hold a committed file).
+
+    A staging folder is named after the process that made it; one whose process still
+    runs is another run's, and is left alone.
+    """
     for p in Path(folder).glob(_STAGING_PREFIX + "*"):
-        if p.is_dir():
+        try:
+            pid = int(p.name[len(_STAGING_PREFIX):].split("-", 1)[0])
+        except ValueError:
+            continue
+        if p.is_dir() and not _alive(pid):
             shutil.rmtree(p, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return False  # this process is between runs: its own leftovers are stale
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
