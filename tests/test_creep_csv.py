@@ -22,9 +22,10 @@ def test_reads_compliance_exactly_and_hashes_the_bytes(tmp_path):
     data = text().encode()
     path.write_bytes(data)
     creep = read_creep_csv(path)
-    assert np.array_equal(creep.time_s, T) and np.array_equal(creep.compliance_m_per_N, C)
+    assert np.array_equal(creep.time_s, T) and np.array_equal(creep.compliance, C)
+    assert creep.column == "compliance_m_per_N" and creep.sigma is None
     assert creep.source_sha256 == sha256_bytes(data) and creep.source == str(path)
-    assert creep.load_step_N_per_m is None and len(creep) == 12
+    assert creep.load_step is None and len(creep) == 12
     with pytest.raises(ValueError):
         creep.time_s[0] = 1.0  # frozen arrays
 
@@ -32,17 +33,20 @@ def test_reads_compliance_exactly_and_hashes_the_bytes(tmp_path):
 def test_displacement_with_load_step_gives_compliance():
     rows = [f"{t!r},{c * 12.0!r},7" for t, c in zip(T, C)]
     creep = parse_creep_csv(text("time_s,displacement_m,extra", rows).encode(), load_step=12.0)
-    assert np.allclose(creep.compliance_m_per_N, C, rtol=1e-15)
-    assert creep.load_step_N_per_m == 12.0
+    assert np.allclose(creep.compliance, C, rtol=1e-15)
+    assert creep.load_step == 12.0 and creep.column == "compliance_m2_per_N"  # N/m per depth: m²/N
 
 
-@pytest.mark.parametrize("given, expected", [("12", 12.0), ("12 N/m", 12.0), ("0.012 kN/m", 12.0),
-                                             ("1.2e-2 N/mm", 12.0)])
-def test_load_step_units(given, expected):
-    assert parse_load_step(given) == pytest.approx(expected, rel=1e-12)
+@pytest.mark.parametrize("given, expected, column", [
+    ("12", 12.0, "compliance_m2_per_N"), ("12 N/m", 12.0, "compliance_m2_per_N"),
+    ("0.012 kN/m", 12.0, "compliance_m2_per_N"), ("1.2e-2 N/mm", 12.0, "compliance_m2_per_N"),
+    ("12 N", 12.0, "compliance_m_per_N"), ("0.5 kN", 500.0, "compliance_m_per_N")])
+def test_load_step_units(given, expected, column):
+    value, col = parse_load_step(given)
+    assert value == pytest.approx(expected, rel=1e-12) and col == column
 
 
-@pytest.mark.parametrize("given", ["-3", "0", "12 m", "twelve", "nan"])
+@pytest.mark.parametrize("given", ["-3", "0", "12 m", "twelve", "nan", "12 Pa"])
 def test_bad_load_step(given):
     with pytest.raises(UserInputError, match="--load-step"):
         parse_load_step(given)
@@ -63,6 +67,11 @@ BAD = {
     "negative compliance": (text(rows=rows_with(4, f"{T[4]!r},-1e-12")), "line 7: compliance_m_per_N = .* is negative"),
     "too few": (text(rows=[f"{t!r},{c!r}" for t, c in zip(T[:7], C[:7])]), "line 2: 7 data rows \\(last on line 9\\)"),
     "missing column": (text(header="time_s,C"), "line 2: header has no column 'compliance_m_per_N'"),
+    "two compliance columns": (text(header="time_s,compliance_m_per_N,compliance_1_per_Pa",
+                                    rows=[f"{t!r},{c!r},{c!r}" for t, c in zip(T, C)]), "more than one compliance"),
+    "unicode digit": (text(rows=rows_with(2, "1e-5,\u0663")), "line 5: cannot read"),
+    "underscore": (text(rows=rows_with(2, "1e-5,1_0")), "line 5: cannot read '1_0'"),
+    "decimal comma": (text(rows=rows_with(2, "1e-5,1,5")), "line 5: 3 fields, the header has 2"),
     "no time column": (text(header="t,compliance_m_per_N"), "line 2: header has no column 'time_s'"),
     "empty": ("", "line 1: empty file"),
     "only comments": ("# nothing\n# here\n", "line 3: empty file"),
@@ -89,3 +98,60 @@ def test_load_step_needs_displacement_and_unreadable_files(tmp_path):
         read_creep_csv(tmp_path / "missing.csv")
     with pytest.raises(UserInputError, match="not a UTF-8"):
         parse_creep_csv(b"\xff\xfe\x00bad")
+
+
+# ----------------------------------------------------------------- columns of issue 11
+def test_columns_and_the_old_run_names():
+    """time_s with each compliance unit; the old creep.csv columns t_s, D_m, C_m_per_N
+    (which held m²/N per depth)."""
+    for column in ("compliance_m2_per_N", "compliance_m_per_N", "compliance_1_per_Pa"):
+        creep = parse_creep_csv(text(f"time_s,{column}").encode())
+        assert creep.column == column and np.array_equal(creep.compliance, C)
+    rows = [f"{t!r},{c * 12.0!r},{c!r}" for t, c in zip(T, C)]
+    old = parse_creep_csv(text("t_s,D_m,C_m_per_N", rows).encode())
+    assert old.column == "compliance_m2_per_N" and np.array_equal(old.compliance, C)
+    new = parse_creep_csv(text("time_s,displacement_m,compliance_m2_per_N", rows).encode())
+    assert new.column == "compliance_m2_per_N" and np.array_equal(new.compliance, C)
+    by_step = parse_creep_csv(text("t_s,D_m,C_m_per_N", rows).encode(), load_step="12 N/m")
+    np.testing.assert_allclose(by_step.compliance, C, rtol=1e-15)
+
+
+def test_sigma_column_and_comments_anywhere():
+    rows = [f"{t!r},{c!r},{0.01 * c + 1e-15!r}" for t, c in zip(T, C)]
+    rows.insert(4, "# a note between rows")
+    creep = parse_creep_csv(text("time_s,compliance_m_per_N,sd", rows).encode(), sigma_column="sd")
+    assert creep.sigma_column == "sd" and np.allclose(creep.sigma, 0.01 * np.array(C) + 1e-15, rtol=1e-15)
+    with pytest.raises(UserInputError, match="--sigma-column: the header .* has no column 'sigma'"):
+        parse_creep_csv(text("time_s,compliance_m_per_N,sd", rows).encode(), sigma_column="sigma")
+    bad = [f"{t!r},{c!r},0" for t, c in zip(T, C)]
+    with pytest.raises(UserInputError, match="line 3: sd = 0.0 must be > 0"):
+        parse_creep_csv(text("time_s,compliance_m_per_N,sd", bad).encode(), sigma_column="sd")
+
+
+def test_window_keeps_the_samples_inside():
+    creep = parse_creep_csv(text().encode()).window(1e-4, 1.0)
+    assert np.all((creep.time_s >= 1e-4) & (creep.time_s <= 1.0)) and len(creep) == 6
+
+
+def test_size_caps_refuse_in_one_line(monkeypatch, tmp_path):
+    from porolube.io import creep_csv
+
+    monkeypatch.setattr(creep_csv, "MAX_ROWS", 5)
+    with pytest.raises(UserInputError, match="more than 5 data rows"):
+        parse_creep_csv(text().encode())
+    monkeypatch.setattr(creep_csv, "MAX_BYTES", 100)
+    path = tmp_path / "big.csv"
+    path.write_text(text())
+    with pytest.raises(UserInputError, match="exceeds the 0 MiB limit"):
+        read_creep_csv(path)
+
+
+def test_a_long_file_parses_quickly():
+    """1e5 rows in well under the 30 s issue 10 allows for 1e6 (measured ≈ 0.3 s)."""
+    import time
+
+    t = np.logspace(-6, 4, 100_000)
+    body = "time_s,compliance_m_per_N\n" + "\n".join(f"{a:.10e},{1e-8 * np.log1p(a):.10e}" for a in t)
+    start = time.perf_counter()
+    creep = parse_creep_csv(body.encode())
+    assert len(creep) == 100_000 and time.perf_counter() - start < 10.0

@@ -173,98 +173,156 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> No
     raise typer.Exit(result.exit_status)
 
 
-# --- fit: fractional Kelvin–Voigt fits of a creep CSV ---------------------------------
-SPECTRA_COLUMNS = ["omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m"]
+# --- fit: creep models fitted to a creep CSV (issue 11) -------------------------------
+_ASCII_NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 
 
-def _fit_and_write(data, elements: str, out: str) -> None:
-    """Fit ``data`` (CreepData), write fit.json, spectra CSVs and plots into ``out``;
-    exit 1 (after writing, marked ``success: false``) if the fit fails its checks."""
-    import numpy as np
+def _number(text: str, option: str, what: str = "a number") -> float:
+    """A finite float written in plain ASCII (no '1,5', '1_0', '٣' or arithmetic)."""
+    import math
+    import re
 
-    from porolube.io.folder import check_output_folder, commit_files
-    from porolube.io.provenance import csv_text, provenance
-    from porolube.report.figures import figure_files
-    from porolube.report.rheology_plots import FIGURE_NAMES, fit_figures
-    from porolube.rheology.fitting import MAX_ELEMENTS, fit_chain, log_time_weights
-    from porolube.rheology.spectrum import default_omega, retardation_spectrum, spectra
+    shown = text if len(text) <= 40 else text[:40] + "..."
+    if not re.fullmatch(_ASCII_NUMBER, text.strip(), flags=re.ASCII):
+        raise UserInputError(f"{option}: expected {what}, got {shown!r}")
+    value = float(text)
+    if not math.isfinite(value):
+        raise UserInputError(f"{option}: expected a finite number, got {shown!r}")
+    return value
 
-    if elements == "auto":
-        n = "auto"
-    elif elements.isascii() and elements.isdigit() and 1 <= int(elements) <= MAX_ELEMENTS:
-        n = int(elements)
-    else:
-        raise UserInputError(f"--elements must be 'auto' or an integer 1-{MAX_ELEMENTS}, got {elements!r}")
-    target = check_output_folder(out)
-    _STATE["out"] = target
-    fit = fit_chain(data.time_s, data.compliance_m_per_N, n)
-    free = retardation_spectrum(data.time_s, data.compliance_m_per_N, weights=np.sqrt(log_time_weights(data.time_s)))
-    omega = default_omega()
-    fitted, model_free = spectra(fit.chain, omega), spectra(free, omega)
-    t = data.time_s[data.time_s > 0]
-    band = (omega >= 1.0 / t[-1]) & (omega <= 1.0 / t[0])  # where the data speak directly
-    prov = provenance(input_hash=data.source_sha256, input_kind="creep data", input_file=data.source,
-                      load_step_N_per_m=data.load_step_N_per_m)
-    record = fit.to_dict()
-    record["model_free"] = {
-        "n_tau": len(free),
-        "n_active": free.n_active,
-        "omega_band_rad_s": [1.0 / t[-1], 1.0 / t[0]],
-        "storage_max_rel_diff_in_band": float(np.max(np.abs(model_free.storage / fitted.storage - 1)[band])),
-        "loss_max_rel_diff_in_band": float(np.max(np.abs(model_free.loss / fitted.loss - 1)[band])),
-    }
-    record["provenance"] = prov
-    files = {}
-    for name, table in (("spectra.csv", fitted), ("spectra_model_free.csv", model_free)):
-        columns = [table.omega, table.storage, table.loss, table.damping]
-        files[name] = csv_text(SPECTRA_COLUMNS, columns).encode("utf-8")
-    figures = dict(zip(FIGURE_NAMES, fit_figures(fit, model_free=free, omega=omega)))
-    files |= figure_files(figures, prov)
-    import json
 
-    files["fit.json"] = (json.dumps(record, indent=2, allow_nan=False) + "\n").encode("utf-8")
+def _count(text: str, option: str, lo: int, hi: int) -> int:
+    if not (text.isascii() and text.isdigit()) or not lo <= int(text) <= hi:
+        raise UserInputError(f"{option} must be an integer {lo}-{hi} (ASCII digits), got {text[:40]!r}")
+    return int(text)
+
+
+def _assignments(items: list[str], option: str, sep: str = "=") -> list[tuple[str, str]]:
+    from porolube.rheology.parameters import parse_name
+
+    out = []
+    for item in items or []:
+        name, eq, value = item.partition(sep)
+        if not eq or not name.strip() or not value.strip():
+            raise UserInputError(f"{option}: expected NAME{sep}VALUE, got {item[:60]!r}")
+        name = name.strip()
+        try:
+            parse_name(name)
+        except UserInputError as exc:
+            raise UserInputError(f"{option}: {exc}") from None
+        if name in dict(out):
+            raise UserInputError(f"{option}: {name} given twice")
+        out.append((name, value.strip()))
+    return out
+
+
+def _span(text: str, option: str, what: str) -> tuple[float | None, float | None]:
+    lo, colon, hi = text.partition(":")
+    if not colon:
+        raise UserInputError(f"{option}: expected {what}, got {text[:60]!r}")
+    values = [None if not v.strip() else _number(v, option) for v in (lo, hi)]
+    if values == [None, None]:
+        raise UserInputError(f"{option}: expected {what}, got {text[:60]!r}")
+    if None not in values and not values[0] < values[1]:
+        raise UserInputError(f"{option}: the lower end must be below the upper, got {text[:60]!r}")
+    return values[0], values[1]
+
+
+def _fit_options(model, elements, objective, fix, bounds, max_elements, time_window) -> dict:
+    """The options of ``porolube fit``, checked: one line naming the option for each bad value."""
+    from porolube.rheology.fitting import MODELS
+    from porolube.rheology.objectives import OBJECTIVES
+
+    if model not in MODELS:
+        raise UserInputError(f"--model must be one of {', '.join(MODELS)}, got {model[:40]!r}")
+    n_max = _count(max_elements, "--max-elements", 1, 8)
+    n = "auto" if elements == "auto" else _count(elements, "--elements", 1, n_max)
+    if objective is not None and objective not in OBJECTIVES:
+        raise UserInputError(f"--objective must be one of {', '.join(OBJECTIVES)}, got {objective[:40]!r}")
+    held = {name: _number(v, "--fix", f"a number for {name}") for name, v in _assignments(fix, "--fix")}
+    spans = {name: _span(v, "--bounds", "NAME=LO:HI") for name, v in _assignments(bounds, "--bounds")}
+    window = None if time_window is None else _span(time_window, "--time-window", "T0:T1 in seconds")
+    if window is not None and window[0] is not None and window[0] < 0:
+        raise UserInputError(f"--time-window: times are >= 0 s, got {time_window[:60]!r}")
+    return {"model": model, "elements": n, "max_elements": n_max, "objective": objective, "fix": held,
+            "bounds": spans, "time_window": window}
+
+
+def _write_fit_files(target: Path, files: dict[str, bytes]) -> None:
+    """Write the fit's files into ``target`` as one set (the folder holds one run)."""
+    from porolube.io.folder import commit_files
+
     commit_files(target, files, kind="fit")
-    _say(fit.report())
-    mf = record["model_free"]
-    lo, hi = mf["omega_band_rad_s"]
-    _say(f"model-free spectrum ({free.n_active} of {len(free)} retardation times): within the data band "
-         f"{lo:.3g}-{hi:.3g} rad/s it differs from the fit by at most "
-         f"{100 * mf['storage_max_rel_diff_in_band']:.3g} % in storage, "
-         f"{100 * mf['loss_max_rel_diff_in_band']:.3g} % in loss")
-    _say(f"wrote fit.json, spectra.csv, spectra_model_free.csv and plots in {target}")
-    if not fit.success:
-        _say(f"check failed: fit: {fit.message}", err=True)
+
+
+def _fit_and_write(data, options: dict, target: Path, plots: bool = True) -> None:
+    """Fit ``data`` (CreepData) with ``options``, write its files into ``target``, print the report;
+    exit 1 (after writing, marked ``success: false``) if the fit fails its checks."""
+    from porolube.analysis.fit_creep import fit_creep
+    from porolube.io.fit_files import fit_output_files
+
+    result = fit_creep(data, **options)
+    files = fit_output_files(result, plots=plots)
+    _write_fit_files(target, files)
+    _say(result.report())
+    _say(f"wrote {', '.join(n for n in files if not n.endswith(('.png', '.pdf')))}"
+         f"{' and figures' if plots else ''} in {target}")
+    if not result.success:
+        _say(f"check failed: fit: {result.fit.message}", err=True)
         raise typer.Exit(EXIT_CHECK)
 
 
 @app.command("fit")
 def fit_command(
     data_file: str = typer.Argument(
-        None, metavar="DATA.csv", help="columns time_s and compliance_m_per_N (or displacement_m)"
+        None, metavar="DATA.csv",
+        help="columns time_s and compliance_m2_per_N, compliance_m_per_N or compliance_1_per_Pa (or displacement_m "
+             "with --load-step)",
     ),
+    model: str = typer.Option("auto", "--model", metavar="FORM|auto",
+                              help="chain, chain+spring, chain+dashpot, chain+spring+dashpot, or auto (by BIC)"),
     elements: str = typer.Option("auto", "--elements", metavar="N|auto", help="number of elements, or choose by BIC"),
+    objective: str = typer.Option(None, "--objective", metavar="NAME",
+                                  help="scaled, relative or sigma (default: sigma with --sigma-column, else relative "
+                                       "where every C > 0, else scaled)"),
+    fix: list[str] = typer.Option(None, "--fix", metavar="NAME=VALUE", help="hold a parameter, e.g. alpha_1=1 (repeatable)"),
+    bounds: list[str] = typer.Option(None, "--bounds", metavar="NAME=LO:HI",
+                                     help="bound a parameter, e.g. nu_1=1e-3:1 (repeatable; an end may be empty)"),
+    max_elements: str = typer.Option("4", "--max-elements", metavar="N", help="largest N tried by --elements auto"),
+    sigma_column: str = typer.Option(None, "--sigma-column", metavar="NAME", help="column of per-point sigma"),
+    time_window: str = typer.Option(None, "--time-window", metavar="T0:T1", help="fit only T0 <= t <= T1 (s)"),
     out: str = typer.Option("porolube-fit-out", "--out", metavar="DIR", help="output folder"),
     load_step: str = typer.Option(
-        None, "--load-step", metavar="N_PER_M", help="load step ΔW for displacement_m data, e.g. 12 or '12 N/m'"
+        None, "--load-step", metavar="DW",
+        help="load step for displacement_m data: per depth ('12', '12 N/m': m^2/N) or a force ('12 N': m/N)",
     ),
     example: bool = typer.Option(
         False, "--example", help="fit the bundled example creep curve (a stated two-element chain plus noise)"
     ),
+    no_plots: bool = typer.Option(False, "--no-plots", help="write no figures (batch use)"),
 ) -> None:
-    """Fit a fractional Kelvin–Voigt chain to a creep curve; write fit.json, spectra and plots."""
+    """Fit a creep model to a creep curve; write fit.json, fit_curve.csv, spectra and plots."""
     from porolube.io.creep_csv import parse_load_step, read_creep_csv
+    from porolube.io.folder import check_output_folder
 
+    options = _fit_options(model, elements, objective, fix, bounds, max_elements, time_window)
+    if objective == "sigma" and sigma_column is None:
+        raise UserInputError("--objective sigma needs --sigma-column NAME (a column of per-point sigma)")
     if example:
-        if data_file is not None or load_step is not None:
-            raise UserInputError("--example takes no DATA.csv and no --load-step")
+        if data_file is not None or load_step is not None or sigma_column is not None:
+            raise UserInputError("--example takes no DATA.csv, --load-step or --sigma-column")
         from porolube.rheology.examples import example_creep
 
-        _fit_and_write(example_creep(), elements, out)
-        return
-    if data_file is None:
+        data = example_creep()
+    elif data_file is None:
         raise UserInputError("give a DATA.csv to fit, or --example for the bundled example curve")
-    step = None if load_step is None else parse_load_step(load_step)
-    _fit_and_write(read_creep_csv(data_file, load_step=step), elements, out)
+    else:
+        if load_step is not None:
+            parse_load_step(load_step)  # a bad value is named before the file is read
+        data = read_creep_csv(data_file, load_step=load_step, sigma_column=sigma_column)
+    target = check_output_folder(out)
+    _STATE["out"] = target
+    _fit_and_write(data, options, target, plots=not no_plots)
 
 
 #: The built-in default bearing of ``porolube demo``: the reference cartilage-like pad.

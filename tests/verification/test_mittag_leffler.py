@@ -170,8 +170,9 @@ def test_dtype_and_shape():
     assert real.dtype == np.float64 and real.shape == (3, 4)
     cplx = mittag_leffler(z.astype(complex), 0.7)
     assert cplx.dtype == np.complex128 and cplx.shape == (3, 4)
-    # the real path is the real part of the complex one, and that part is exactly real
-    np.testing.assert_array_equal(cplx.real, real)
+    # the real path (series branches here) agrees with the complex one (Garrappa's
+    # algorithm throughout) to their common absolute accuracy, and that is exactly real
+    np.testing.assert_allclose(cplx.real, real, rtol=0, atol=5e-15)
     assert np.max(np.abs(cplx.imag)) <= 1e-15 * np.max(np.abs(real))
     scalar = mittag_leffler(-1.0, 0.5)
     assert scalar.shape == () and abs(float(scalar) - erfcx(1.0)) <= 1e-15
@@ -182,3 +183,98 @@ def test_dtype_and_shape():
 def test_rejects_bad_alpha(bad):
     with pytest.raises(ValueError, match="alpha"):
         mittag_leffler(-1.0, bad)
+
+
+# --------------------------------------------------------------------------- fast branches
+# (issue 14) Real z ≤ 0 take the power series for y = x^(1/α) ≤ 1.5, the asymptotic
+# expansion from y ≈ 40 and Garrappa's algorithm between; the creep shape
+# G = 1 − E_α(−y^α) uses a tanh–sinh rule between the branches.  References: the
+# mpmath series and Talbot inversion above, and E_{α,β} for β = α and α + 1 (the
+# derivative and the small-x forms).
+import importlib  # noqa: E402
+
+ml = importlib.import_module("porolube.rheology.mittag_leffler")
+BRANCH_ABS = 3e-15  # the bound issue 14 measured for these branches
+
+
+def _ml_beta(x: float, alpha: float, beta: float) -> float:
+    """E_{α,β}(−x) in mpmath: the series for x^(1/α) ≤ 20, Talbot inversion beyond."""
+    with mp.workdps(45):
+        a, b, xx = mp.mpf(alpha), mp.mpf(beta), mp.mpf(x)
+        y = float(xx ** (1 / a))
+        if y <= 20:
+            dps = 45 + math.ceil(2 * y * math.log10(math.e))
+            with mp.workdps(dps):
+                return float(mp.nsum(lambda k: (-xx) ** k * mp.rgamma(a * k + b), [0, mp.inf]))
+        return float(mp.invertlaplace(lambda s: s ** (a - b) / (s**a + xx), 1, method="talbot"))
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.3, 0.5, 0.7, 0.9, 0.99])
+@pytest.mark.parametrize("beta_kind", ["1", "alpha", "alpha+1"])
+def test_negative_axis_branches_against_references(alpha, beta_kind):
+    """Either side of both branch boundaries and far out, for β = 1, α, α + 1."""
+    beta = {"1": 1.0, "alpha": alpha, "alpha+1": alpha + 1.0}[beta_kind]
+    y_asym, _ = ml.asymptotic_threshold(alpha, beta)
+    y = np.array([1e-6, 0.3, ml.SERIES_MAX_Y, 1.01 * ml.SERIES_MAX_Y, 10.0, 0.99 * y_asym, y_asym, 3 * y_asym, 1e5])
+    x = y**alpha
+    ref = np.array([_ml_beta(xi, alpha, beta) for xi in x])
+    got = ml.negative_axis(x, alpha, beta)
+    assert np.max(np.abs(got - ref)) <= BRANCH_ABS, (np.abs(got - ref), y)
+
+
+def test_branches_join_the_garrappa_path_continuously():
+    """At each boundary the branch agrees with Garrappa's algorithm to its accuracy."""
+    for alpha in (0.2, 0.6, 0.95):
+        y_asym, _ = ml.asymptotic_threshold(alpha)
+        for y in (ml.SERIES_MAX_Y, y_asym):
+            x = np.array([y**alpha])
+            garrappa = ml._garrappa_real(-x, alpha, 1.0)
+            assert abs(ml.negative_axis(x, alpha)[0] - garrappa[0]) <= BRANCH_ABS
+
+
+def _shape_ref(y: float, alpha: float) -> mp.mpf:
+    """G = 1 − E_α(−y^α) at 50 digits (series for y ≤ 20, Talbot beyond)."""
+    a, yy = mp.mpf(alpha), mp.mpf(y)
+    x = yy**a
+    if y <= 20:
+        return -mp.nsum(lambda k: (-x) ** k * mp.rgamma(a * k + 1), [1, mp.inf])
+    return 1 - mp.invertlaplace(lambda s: s ** (a - 1) / (s**a + x), 1, method="talbot")
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.3, 0.75, 0.999, 1.0])
+def test_creep_shape_and_its_derivatives(alpha):
+    """G, ∂G/∂ln y and ∂G/∂α on every branch (series, tanh–sinh rule, asymptotic).
+
+    References at 40 digits: G directly; ∂G/∂ln y = x E_{α,α}(−x) (x = y^α, an
+    independent closed form); ∂G/∂α a central difference of step 1e-15 of the
+    reference (backward at α = 1).  Tolerances: 3e-15 absolute for G and ∂G/∂ln y;
+    for ∂G/∂α 1e-13 absolute, and 1e-6 relative at α = 1, where the middle band
+    takes a one-sided difference of step 1e-7.
+    """
+    y = np.array([0.02, 0.9, 4.0, 25.0, 1e3])
+    G, dlny, dalpha = ml.creep_shape(y, alpha, derivatives=True)
+    with mp.workdps(40):
+        h = mp.mpf(10) ** -15
+        for i, yi in enumerate(y):
+            g = _shape_ref(yi, alpha)
+            x = float(yi) ** alpha
+            gl = x * _ml_beta(x, alpha, alpha) if alpha < 1 else yi * math.exp(-yi)
+            if alpha < 1:
+                ga = (_shape_ref(yi, mp.mpf(alpha) + h) - _shape_ref(yi, mp.mpf(alpha) - h)) / (2 * h)
+            else:
+                ga = (g - _shape_ref(yi, 1 - h)) / h
+            assert abs(float(g) - G[i]) <= BRANCH_ABS, (yi, float(g), G[i])
+            assert abs(gl - dlny[i]) <= BRANCH_ABS, (yi, gl, dlny[i])
+            tol = 1e-6 * abs(float(ga)) if alpha == 1.0 else 1e-13
+            assert abs(float(ga) - dalpha[i]) <= tol, (yi, float(ga), dalpha[i])
+    G_only, none_l, none_a = ml.creep_shape(y, alpha)
+    assert none_l is None and none_a is None and np.allclose(G_only, G, rtol=0, atol=BRANCH_ABS)
+
+
+def test_creep_shape_rule_covers_the_middle_band_for_every_alpha():
+    """The tanh–sinh rule (each α band) against Garrappa's algorithm over the middle band."""
+    y = np.logspace(np.log10(ml.SERIES_MAX_Y), np.log10(45.0), 40)
+    for alpha in (0.1, 0.12, 0.16, 0.21, 0.27, 0.36, 0.5, 0.8, 0.9999):
+        G = ml._quadrature(y, alpha, False)[0]
+        ref = 1.0 - ml._garrappa_real(-(y**alpha), alpha, 1.0)
+        assert np.max(np.abs(G - ref)) <= BRANCH_ABS, alpha

@@ -238,3 +238,71 @@ def test_rejects_negative_time_and_empty_chain():
         KelvinVoigt(1e6, 1.0).compliance(np.array([-1.0]))
     with pytest.raises(UserInputError):
         Chain([])
+
+
+# ------------------------------------------------- series spring C₀ and dashpot η (issue 11)
+TERMS = Chain([FractionalKelvinVoigt(5e6, 3.0, 0.7), FractionalKelvinVoigt(1e7, 0.05, 0.5)], C0=4e-8, eta=2e8)
+
+
+def test_series_terms_add_to_the_compliance():
+    """C(t) = C₀ + Σ C_n(t) + t/η; C₀ acts from t = 0⁺; K*(0) is 0 with flow."""
+    elements = Chain(TERMS.elements)
+    np.testing.assert_allclose(TERMS.compliance(T), 4e-8 + elements.compliance(T) + T / 2e8, rtol=1e-15)
+    assert TERMS.compliance(np.array([0.0]))[0] == 4e-8
+    assert TERMS.has_spring and TERMS.has_flow and TERMS.static_stiffness == 0.0
+    spring_only = Chain(TERMS.elements, C0=4e-8)
+    assert not spring_only.has_flow and spring_only.fluidity == 0.0
+    assert spring_only.static_stiffness == pytest.approx(1 / (4e-8 + 1 / 5e6 + 1 / 1e7), rel=1e-15)
+    assert TERMS.sorted().C0 == TERMS.C0 and TERMS.sorted().eta == TERMS.eta
+
+
+def test_maxwell_limit_closed_form():
+    """With a negligible element, spring + dashpot is a Maxwell body:
+    K* = iωη/(1 + iωηC₀), K′ = ω²η²C₀/(1 + (ωηC₀)²), K″ = ωη/(1 + (ωηC₀)²)."""
+    C0, eta = 2e-8, 5e6
+    model = Chain([FractionalKelvinVoigt(1e30, 1.0, 0.6)], C0=C0, eta=eta)
+    omega = np.logspace(-6, 8, 43)
+    wt = omega * eta * C0
+    np.testing.assert_allclose(model.storage(omega), (omega * eta) ** 2 * C0 / (1 + wt**2), rtol=1e-12)
+    np.testing.assert_allclose(model.loss(omega), omega * eta / (1 + wt**2), rtol=1e-12)
+    np.testing.assert_allclose(model.damping(omega), eta / (1 + wt**2), rtol=1e-12)
+
+
+def _laplace_numeric_terms(model, s: complex) -> complex:
+    """∫₀^∞ C(t) e^(−st) dt for a model with flow (C grows like t): quadrature in ln t."""
+    t_lo, t_hi = 1e-14 * min(1.0 / abs(s), min(e.nu for e in model)), 90.0 / s.real
+    inner = sorted({1.0 / abs(s), *[e.nu for e in model if t_lo < e.nu < t_hi]})
+    edges = np.log([t_lo, *inner, t_hi])
+    scale = abs(model.s_compliance(s) / s)
+
+    def integrand(u: float) -> complex:
+        t = np.exp(u)
+        return complex(model.compliance(t)) * t * np.exp(-s * t)
+
+    return sum(quad(integrand, a, b, epsabs=1e-14 * scale, epsrel=1e-12, limit=200, complex_func=True)[0]
+               for a, b in zip(edges[:-1], edges[1:]))
+
+
+def test_laplace_pair_with_series_terms():
+    """s·∫C e^(−st) dt = C₀ + Σ sC_n(s) + 1/(ηs): measured ≤ 1e-12, tolerance 1e-10."""
+    errs = [abs(s * _laplace_numeric_terms(TERMS, complex(s)) / TERMS.s_compliance(s) - 1) for s in S_VALUES]
+    assert max(errs) <= LAPLACE_TOL, errs
+
+
+def test_correspondence_and_limits_with_series_terms():
+    omega = np.logspace(-8, 10, 73)
+    k = TERMS.impedance(omega)
+    np.testing.assert_allclose(k, 1.0 / TERMS.s_compliance(1j * omega), rtol=1e-14)
+    assert np.all(k.real > 0) and np.all(k.imag > 0)
+    # ω → 0: the dashpot leads, K* → iωη (next term iωη·(iωη)(C₀ + Σ 1/K_n))
+    low = omega[:4]
+    np.testing.assert_allclose(TERMS.impedance(low) / (1j * low * 2e8), 1.0, rtol=5e-5)
+    # ω → ∞: the elements' compliances vanish as ω^(−α), K* → 1/C₀
+    assert abs(TERMS.impedance(np.array([1e16]))[0] * 4e-8 - 1) <= 1e-3
+
+
+@pytest.mark.parametrize("kwargs", [dict(C0=-1e-9), dict(C0=float("nan")), dict(eta=0.0), dict(eta=-1.0),
+                                    dict(eta=float("nan"))])
+def test_rejects_bad_series_terms(kwargs):
+    with pytest.raises(UserInputError):
+        Chain([FractionalKelvinVoigt(1e6, 1.0)], **kwargs)

@@ -34,7 +34,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
+__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS",
+           "fit_keys"]
 
 
 @dataclass(frozen=True)
@@ -134,6 +135,25 @@ NAMES: dict[str, Name] = _table(
     Name("max_relative_error", "largest |K*_fit − K*| / |K*| in the decade"),
     Name("max_storage_error_rel_to_storage", "largest |K′_fit − K′| / |K′| in the decade"),
     Name("max_loss_error_rel_to_loss", "largest |K″_fit − K″| / |K″| in the decade"),
+    # fits of a creep CSV (porolube fit): names follow the data's compliance unit
+    Name("compliance_m_per_N", "compliance C", "m/N"),
+    Name("compliance_1_per_Pa", "compliance C", "1/Pa"),
+    Name("K_f_N_per_m", "element stiffness K_f", "N/m"),
+    Name("K_f_Pa", "element stiffness K_f", "Pa"),
+    Name("C0_m2_per_N", "instantaneous compliance C₀", "m²/N", per_depth=True),
+    Name("C0_m_per_N", "instantaneous compliance C₀", "m/N"),
+    Name("C0_1_per_Pa", "instantaneous compliance C₀", "1/Pa"),
+    Name("eta_Ns_per_m2", "series viscosity η", "N·s/m²", per_depth=True),
+    Name("eta_Ns_per_m", "series viscosity η", "N·s/m"),
+    Name("eta_Pa_s", "series viscosity η", "Pa·s"),
+    Name("storage_N_per_m", "storage K′", "N/m"),
+    Name("storage_Pa", "storage K′", "Pa"),
+    Name("loss_N_per_m", "loss K″", "N/m"),
+    Name("loss_Pa", "loss K″", "Pa"),
+    Name("damping_Ns_per_m", "damping B", "N·s/m"),
+    Name("damping_Pa_s", "damping B", "Pa·s"),
+    Name("static_stiffness_N_per_m", "static stiffness K(0)", "N/m"),
+    Name("static_stiffness_Pa", "static stiffness K(0)", "Pa"),
 )
 
 #: Prefixes that qualify a name (``direct_storage_N_per_m2``): prefix → words put before its text.
@@ -187,3 +207,35 @@ def stiffness_suffix(compliance_column: str) -> str:
         return COMPLIANCE_UNITS[compliance_column]
     except KeyError:
         raise KeyError(f"{compliance_column!r} is not one of {sorted(COMPLIANCE_UNITS)}") from None
+
+
+#: Viscosity (and damping) suffix of each compliance column: η and B are stiffness × s.
+VISCOSITY_UNITS: dict[str, str] = {
+    "compliance_m2_per_N": "Ns_per_m2",
+    "compliance_m_per_N": "Ns_per_m",
+    "compliance_1_per_Pa": "Pa_s",
+}
+
+
+def fit_keys(compliance_column: str) -> dict[str, str]:
+    """The keys of a fit of data in ``compliance_column``, each checked against the table.
+
+    Returns
+    -------
+    dict — ``stiffness`` (K_f_…), ``compliance`` (C0_…), ``viscosity`` (eta_…),
+    ``storage``, ``loss``, ``damping``, ``static_stiffness``, ``data`` (the column),
+    ``model`` (model_<column>), and the bare suffixes ``stiffness_suffix``,
+    ``compliance_suffix``, ``viscosity_suffix``.
+
+    >>> fit_keys("compliance_m_per_N")["stiffness"]
+    'K_f_N_per_m'
+    """
+    s = stiffness_suffix(compliance_column)
+    c = compliance_column.removeprefix("compliance_")
+    v = VISCOSITY_UNITS[compliance_column]
+    keys = {"stiffness": f"K_f_{s}", "compliance": f"C0_{c}", "viscosity": f"eta_{v}", "storage": f"storage_{s}",
+            "loss": f"loss_{s}", "damping": f"damping_{v}", "static_stiffness": f"static_stiffness_{s}",
+            "data": compliance_column, "model": f"model_{compliance_column}"}
+    for key in keys.values():
+        name(key)
+    return {**keys, "stiffness_suffix": s, "compliance_suffix": c, "viscosity_suffix": v}

@@ -3,20 +3,26 @@
 =====================  ====================================================
 module                 its one job
 =====================  ====================================================
-``mittag_leffler``     E_{α,β}(z) on pymittagleffler (Garrappa's algorithm)
-``models``             fractional Kelvin–Voigt element and series chain
+``mittag_leffler``     E_{α,β}(z): series branches on the negative axis, Garrappa between
+``models``             fractional Kelvin–Voigt element; chain with series spring, dashpot
 ``spectrum``           model-free NNLS retardation spectrum; K', K'', B tables
 ``laplace``            inverse Laplace transform (fixed Talbot contour)
 ``poles``              poles/zeros: AAA of sampled impedances; fitted chains
 ``parameters``         lmfit-style bounded, fixable fit parameters
-``fitting``            bounded least-squares chain fits; N chosen by BIC
+``sampling``           log-time weights; thinning of long curves into log-time cells
+``objectives``         what a residual is measured against: scaled, relative, sigma
+``problem``            one fit's model, residual and Jacobians (full and projected)
+``search``             bounds, seeds, the raced multi-start, polish, covariance
+``selection``          candidates (N × form), criteria and the choice by BIC
+``monotone``           a noise-aware test that a creep curve does not fall
+``fitting``            fit_model / fit_chain and the ModelFit record
 ``examples``           the bundled example creep curve, from a stated chain
 =====================  ====================================================
 """
 from porolube.rheology.mittag_leffler import mittag_leffler
 from porolube.rheology.models import Chain, FractionalKelvinVoigt, KelvinVoigt
-from porolube.rheology.fitting import ChainFit, Criterion, fit_chain
-from porolube.rheology.parameters import Parameter, Parameters, chain_params
+from porolube.rheology.fitting import ChainFit, Criterion, ModelFit, fit_chain, fit_model
+from porolube.rheology.parameters import Parameter, Parameters, chain_params, model_params
 from porolube.rheology.spectrum import (
     RetardationSpectrum,
     Spectra,
@@ -35,4 +41,5 @@ __all__ += [
     "retardation_spectrum",
     "spectra",
 ]
-__all__ += ["fit_chain", "chain_params", "ChainFit", "Criterion", "Parameter", "Parameters"]
+__all__ += ["fit_chain", "fit_model", "chain_params", "model_params", "ChainFit", "ModelFit", "Criterion",
+            "Parameter", "Parameters"]

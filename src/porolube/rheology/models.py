@@ -7,11 +7,20 @@ constant ν.  Its creep compliance and impedance are
     sC(s) = (1/K_f) / (1 + (ν s)^α)
     K*(ω) = K_f (1 + (iων)^α)
 
-Elements in series add compliances.  Each record yields every view of itself,
-so the time and frequency views cannot drift apart.
+Elements in series add compliances.  A chain may also hold a spring in series
+(an instantaneous compliance C₀) and a dashpot in series (flow t/η):
+
+    C(t)  = C₀ + Σ_n C_n(t) + t/η
+    sC(s) = C₀ + Σ_n sC_n(s) + 1/(ηs)
+    1/K*(ω) = C₀ + Σ_n 1/(K_n (1 + (iων_n)^α_n)) + 1/(iωη)
+
+Each record yields every view of itself, so the time and frequency views cannot
+drift apart.  Stiffness units follow the data: N/m for compliance in m/N, N/m²
+per unit depth for m²/N (the docstrings say N/m for short).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Iterable
 
@@ -19,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from porolube.errors import UserInputError
-from porolube.rheology.mittag_leffler import mittag_leffler
+from porolube.rheology.mittag_leffler import creep_shape
 
 
 class _Views:
@@ -84,17 +93,10 @@ class FractionalKelvinVoigt(_Views):
         t = np.asarray(t, dtype=float)
         if np.any(t < 0):
             raise UserInputError("times must be non-negative")
-        x = (t / self.nu) ** self.alpha
-        if self.alpha == 1.0:
-            # exact and cheaper: 1 − e^(−x)
-            return -np.expm1(-x) / self.K_f
-        # 1 − E_α(−x) cancels for small x (relative error eps/x); the identity
-        # E_α(z) = 1 + z E_{α,α+1}(z) gives it without cancellation there.
-        small = x < 1.0
-        one_minus_e = np.empty_like(x)
-        one_minus_e[small] = x[small] * mittag_leffler(-x[small], self.alpha, 1.0 + self.alpha)
-        one_minus_e[~small] = 1.0 - mittag_leffler(-x[~small], self.alpha)
-        return one_minus_e / self.K_f
+        # G = 1 − E_α(−(t/ν)^α): the series branch sums it without the cancellation
+        # of 1 − E_α at small t (and α = 1 is −expm1)
+        G, _, _ = creep_shape(np.ravel(t / self.nu), self.alpha)
+        return G.reshape(t.shape) / self.K_f
 
     def s_compliance(self, s: ArrayLike) -> np.ndarray:
         """s·C(s), the Laplace transform of C(t) times s (m/N), for complex ``s`` (1/s)."""
@@ -114,24 +116,35 @@ def KelvinVoigt(stiffness: float, tau: float) -> FractionalKelvinVoigt:
 
 @dataclass(frozen=True)
 class Chain(_Views):
-    """Fractional Kelvin–Voigt elements in series (compliances add).
+    """Fractional Kelvin–Voigt elements in series, optionally with a series spring and dashpot.
 
     Attributes
     ----------
     elements : tuple of FractionalKelvinVoigt
+    C0 : float — instantaneous compliance of a spring in series (m/N), ≥ 0; 0: none
+    eta : float — viscosity of a dashpot in series (N·s/m), > 0; ``inf``: no flow
 
     References
     ----------
-    SPEC §8.
+    SPEC §8; docs/theory.md, "Spring and dashpot in series".
     """
 
     elements: tuple[FractionalKelvinVoigt, ...]
+    C0: float = 0.0
+    eta: float = math.inf
 
-    def __init__(self, elements: Iterable[FractionalKelvinVoigt]):
+    def __init__(self, elements: Iterable[FractionalKelvinVoigt], C0: float = 0.0, eta: float = math.inf):
         elements = tuple(elements)
         if not elements:
             raise UserInputError("a chain needs at least one element")
+        C0, eta = float(C0), float(eta)
+        if not (math.isfinite(C0) and C0 >= 0):
+            raise UserInputError(f"C0 must be non-negative and finite, got {C0!r}")
+        if not (eta > 0 and not math.isnan(eta)):
+            raise UserInputError(f"eta must be positive (inf for no flow), got {eta!r}")
         object.__setattr__(self, "elements", elements)
+        object.__setattr__(self, "C0", C0)
+        object.__setattr__(self, "eta", eta)
 
     def __len__(self) -> int:
         return len(self.elements)
@@ -139,23 +152,47 @@ class Chain(_Views):
     def __iter__(self):
         return iter(self.elements)
 
+    @property
+    def has_spring(self) -> bool:
+        """A series spring (C₀ > 0)."""
+        return self.C0 > 0
+
+    @property
+    def has_flow(self) -> bool:
+        """A series dashpot (η finite): C(t) grows without bound."""
+        return math.isfinite(self.eta)
+
+    @property
+    def fluidity(self) -> float:
+        """1/η (m/(N·s)); 0 without flow."""
+        return 1.0 / self.eta
+
     def sorted(self) -> "Chain":
         """The same chain with its elements ordered by time constant ν."""
-        return Chain(sorted(self.elements, key=lambda e: e.nu))
+        return Chain(sorted(self.elements, key=lambda e: e.nu), self.C0, self.eta)
 
     @property
     def static_stiffness(self) -> float:
-        """K*(0) = 1 / Σ 1/K_n (N/m), the series stiffness."""
-        return 1.0 / sum(1.0 / e.K_f for e in self.elements)
+        """K*(0) = 1 / (C₀ + Σ 1/K_n) (N/m), the series stiffness; 0 with flow."""
+        if self.has_flow:
+            return 0.0
+        return 1.0 / (self.C0 + sum(1.0 / e.K_f for e in self.elements))
 
     def compliance(self, t: ArrayLike) -> np.ndarray:
-        """Creep compliance C(t) = Σ C_n(t) (m/N) at times ``t`` (s)."""
-        return sum(e.compliance(t) for e in self.elements)
+        """Creep compliance C(t) = C₀ + Σ C_n(t) + t/η (m/N) at times ``t`` (s).
+
+        C₀ acts from t = 0⁺: a sample at t = 0 gets C₀ (the load is on).
+        """
+        t = np.asarray(t, dtype=float)
+        return self.C0 + sum(e.compliance(t) for e in self.elements) + t / self.eta
 
     def s_compliance(self, s: ArrayLike) -> np.ndarray:
-        """s·C(s) = Σ s·C_n(s) (m/N)."""
-        return sum(e.s_compliance(s) for e in self.elements)
+        """s·C(s) = C₀ + Σ s·C_n(s) + 1/(ηs) (m/N)."""
+        s = np.asarray(s, dtype=complex)
+        total = self.C0 + sum(e.s_compliance(s) for e in self.elements)
+        return total + 1.0 / (self.eta * s) if self.has_flow else total
 
     def impedance(self, omega: ArrayLike) -> np.ndarray:
-        """K*(ω) with 1/K* = Σ 1/(K_n (1 + (iων_n)^α_n)) (N/m)."""
-        return 1.0 / sum(1.0 / e.impedance(omega) for e in self.elements)
+        """K*(ω) with 1/K* = C₀ + Σ 1/(K_n (1 + (iων_n)^α_n)) + 1/(iωη) (N/m)."""
+        omega = np.asarray(omega, dtype=float)
+        return 1.0 / self.s_compliance(1j * omega)

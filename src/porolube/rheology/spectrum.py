@@ -10,8 +10,17 @@ J_j:
 
 Fitting the J_j to a sampled creep compliance by non-negative least squares
 gives K*(ω) straight from C(t), with no fractional model in between: the
-"model-free" spectrum used to check the fractional fits.  Because C(t0) = 0
-(SPEC §7) there is no instantaneous-compliance term.
+"model-free" spectrum used to check the fractional fits.  A bearing's creep
+starts from C(t0) = 0 (SPEC §7); measured curves may also have an
+instantaneous compliance J₀ ≥ 0 (a spring in series) and a flow term φt,
+φ = 1/η ≥ 0 (a dashpot in series), the terms of the fitted models
+(:class:`porolube.rheology.Chain`), so the spectrum can carry them too:
+
+    C(t) = J₀ + Σ_j J_j (1 − e^(−t/τ_j)) + φt,   1/K*(ω) = J₀ + Σ_j J_j/(1 + iωτ_j) + φ/(iω).
+
+A curve longer than ``MAX_SPECTRUM_SAMPLES`` is first merged into that many
+log-time cells (:func:`porolube.rheology.sampling.thin`), so the work stays
+bounded (issue 10).
 
 :func:`spectra` tabulates storage, loss, damping and loss tangent over
 frequency for any record with an ``impedance`` view (element, chain or
@@ -27,6 +36,10 @@ from scipy.optimize import nnls
 
 from porolube.errors import ConvergenceError, UserInputError
 from porolube.rheology.models import _Views
+from porolube.rheology.sampling import thin
+
+#: Longer curves are merged into this many log-time cells before the NNLS solve.
+MAX_SPECTRUM_SAMPLES = 1000
 
 
 def _frozen_array(values: ArrayLike) -> np.ndarray:
@@ -45,6 +58,10 @@ class RetardationSpectrum(_Views):
     J : ndarray — compliances J_j (m/N), ≥ 0, not all zero
     residual_norm : float — weighted 2-norm of the fit residual Σ_i (w_i r_i)² ^½
         (m/N, times the weight's unit); NaN when the spectrum was not fitted
+    J0 : float — instantaneous compliance (m/N), ≥ 0
+    fluidity : float — flow rate φ = 1/η (m/(N·s)), ≥ 0
+    n_samples : int — samples the spectrum was fitted to (0: not fitted)
+    n_cells : int — log-time cells they were merged into (= n_samples when not thinned)
 
     References
     ----------
@@ -54,6 +71,10 @@ class RetardationSpectrum(_Views):
     tau: np.ndarray
     J: np.ndarray
     residual_norm: float = float("nan")
+    J0: float = 0.0
+    fluidity: float = 0.0
+    n_samples: int = 0
+    n_cells: int = 0
     _sum_J: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -67,8 +88,13 @@ class RetardationSpectrum(_Views):
             raise UserInputError("tau must be positive and finite (s)")
         if not (np.all(np.isfinite(J)) and np.all(J >= 0)):
             raise UserInputError("J must be non-negative and finite (m/N)")
-        total = float(J.sum())
-        if total <= 0:
+        for name in ("J0", "fluidity"):
+            value = float(getattr(self, name))
+            if not (np.isfinite(value) and value >= 0):
+                raise UserInputError(f"{name} must be non-negative and finite, got {value!r}")
+            object.__setattr__(self, name, value)
+        total = float(J.sum()) + self.J0
+        if total <= 0 and self.fluidity == 0:
             raise UserInputError("J must not be all zero: the spectrum has no compliance")
         tau.setflags(write=False)
         J.setflags(write=False)
@@ -86,25 +112,26 @@ class RetardationSpectrum(_Views):
 
     @property
     def static_stiffness(self) -> float:
-        """K*(0) = 1 / Σ J_j (N/m)."""
-        return 1.0 / self._sum_J
+        """K*(0) = 1 / (J₀ + Σ J_j) (N/m); 0 with flow."""
+        return 0.0 if self.fluidity > 0 else 1.0 / self._sum_J
 
     @property
     def long_time_compliance(self) -> float:
-        """C(∞) = Σ J_j (m/N)."""
-        return self._sum_J
+        """C(∞) = J₀ + Σ J_j (m/N); ``inf`` with flow."""
+        return np.inf if self.fluidity > 0 else self._sum_J
 
     def compliance(self, t: ArrayLike) -> np.ndarray:
-        """Creep compliance C(t) = Σ J_j (1 − e^(−t/τ_j)) (m/N) at times ``t`` ≥ 0 (s)."""
+        """Creep compliance C(t) = J₀ + Σ J_j (1 − e^(−t/τ_j)) + φt (m/N) at times ``t`` ≥ 0 (s)."""
         t = np.asarray(t, dtype=float)
         if np.any(t < 0):
             raise UserInputError("times must be non-negative (s)")
-        return np.tensordot(-np.expm1(-t[..., None] / self.tau), self.J, axes=1)
+        return self.J0 + np.tensordot(-np.expm1(-t[..., None] / self.tau), self.J, axes=1) + self.fluidity * t
 
     def s_compliance(self, s: ArrayLike) -> np.ndarray:
-        """s·C(s) = Σ J_j / (1 + sτ_j) (m/N) for complex ``s`` (1/s)."""
+        """s·C(s) = J₀ + Σ J_j / (1 + sτ_j) + φ/s (m/N) for complex ``s`` (1/s)."""
         s = np.asarray(s, dtype=complex)
-        return np.tensordot(1.0 / (1.0 + s[..., None] * self.tau), self.J, axes=1)
+        total = self.J0 + np.tensordot(1.0 / (1.0 + s[..., None] * self.tau), self.J, axes=1)
+        return total + self.fluidity / s if self.fluidity > 0 else total
 
     def impedance(self, omega: ArrayLike) -> np.ndarray:
         """K*(ω) = 1 / Σ J_j/(1 + iωτ_j) (N/m); ``omega`` in rad/s."""
@@ -143,11 +170,17 @@ def retardation_spectrum(
     tau: ArrayLike | None = None,
     per_decade: int = 8,
     weights: ArrayLike | None = None,
+    instantaneous: bool = False,
+    flow: bool = False,
+    max_samples: int = MAX_SPECTRUM_SAMPLES,
 ) -> RetardationSpectrum:
     """Fit a discrete retardation spectrum to a sampled creep compliance by NNLS.
 
-    Solves min_J Σ_i [w_i (Σ_j J_j (1 − e^(−t_i/τ_j)) − C_i)]² subject to J ≥ 0.
-    The result is deterministic (fixed τ grid, active-set NNLS).
+    Solves min_J Σ_i [w_i (J₀ + Σ_j J_j (1 − e^(−t_i/τ_j)) + φ t_i − C_i)]² subject
+    to J ≥ 0, J₀ ≥ 0, φ ≥ 0 (J₀ and φ only when asked for).  The result is
+    deterministic (fixed τ grid, active-set NNLS).  More than ``max_samples``
+    samples are merged into that many log-time cells first (samples at t = 0 are
+    then dropped); ``n_samples`` and ``n_cells`` of the result say so.
 
     Parameters
     ----------
@@ -158,6 +191,9 @@ def retardation_spectrum(
     per_decade : int — times per decade of the default grid (ignored if ``tau`` given)
     weights : array_like, optional — multiplies each residual row (≥ 0), e.g. so
         that every decade of time counts equally; default all ones
+    instantaneous : bool — include J₀ (a spring in series)
+    flow : bool — include φ = 1/η (a dashpot in series)
+    max_samples : int — longest curve fitted sample by sample
 
     Returns
     -------
@@ -198,23 +234,39 @@ def retardation_spectrum(
     if scale == 0:
         raise UserInputError("weights are zero wherever C is non-zero: nothing to fit")
 
-    # Scaling b to O(1) keeps NNLS's internal tolerances meaningful for C ~ 1e-9 m/N.
-    A = w[:, None] * -np.expm1(-t[:, None] / tau_grid[None, :])
+    n_samples = int(t.size)
+    if t.size > max_samples:
+        keep = (t > 0) & (w > 0)
+        cells = thin(t[keep], C[keep], w[keep], int(max_samples))
+        t, C, w = cells.t, cells.C, cells.q
+    # Scaling b to O(1) keeps NNLS's internal tolerances meaningful for C ~ 1e-9 m/N;
+    # the flow column is t/t_max so that its coefficient is O(1) too.
+    t_max = float(np.max(t))
+    columns = [-np.expm1(-t[:, None] / tau_grid[None, :])]
+    if instantaneous:
+        columns.append(np.ones((t.size, 1)))
+    if flow:
+        columns.append((t / t_max)[:, None])
+    A = w[:, None] * np.hstack(columns)
     b = w * C / scale
     try:
-        x, rnorm = nnls(A, b, maxiter=max(50 * tau_grid.size, 1000))
+        x, rnorm = nnls(A, b, maxiter=max(50 * A.shape[1], 1000))
     except RuntimeError as exc:
         raise ConvergenceError(
             f"NNLS retardation-spectrum fit did not converge: {exc}",
             diagnostics={"n_tau": int(tau_grid.size), "n_samples": int(t.size)},
         ) from exc
-    J = x * scale
-    if not np.any(J > 0):
+    x = x * scale
+    J, extra = x[: tau_grid.size], list(x[tau_grid.size:])
+    J0 = extra.pop(0) if instantaneous else 0.0
+    fluidity = extra.pop(0) / t_max if flow else 0.0
+    if not (np.any(J > 0) or J0 > 0 or fluidity > 0):
         raise ConvergenceError(
             "NNLS retardation-spectrum fit returned all-zero compliances",
             diagnostics={"n_tau": int(tau_grid.size), "residual_norm": float(rnorm * scale)},
         )
-    return RetardationSpectrum(tau=tau_grid, J=J, residual_norm=float(rnorm * scale))
+    return RetardationSpectrum(tau=tau_grid, J=J, residual_norm=float(rnorm * scale), J0=J0, fluidity=fluidity,
+                               n_samples=n_samples, n_cells=int(t.size))
 
 
 def model_free_impedance(t: ArrayLike, C: ArrayLike, omega: ArrayLike, **kw) -> np.ndarray:

@@ -1,0 +1,148 @@
+"""Figures of a fitted creep curve (``porolube fit``): creep, residuals, storage and loss, damping.
+
+Each ``plot_*`` function takes a :class:`porolube.analysis.fit_creep.CreepFitResult`
+and an optional matplotlib ``ax`` and returns the axes; :func:`fit_figures`
+assembles the figures ``porolube fit`` writes, as pyplot-free
+:class:`matplotlib.figure.Figure` objects (no backend is chosen here).  Axis labels
+come from :mod:`porolube.io.names` in the data's units; the frequency plots shade
+the frequencies outside the band 1/t_max … 1/t_min, where the data say nothing
+directly.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from porolube.io.names import label
+
+FIGURE_NAMES = ("creep_fit", "creep_loglog", "storage_loss", "damping")
+
+
+def _axes(ax):
+    if ax is not None:
+        return ax
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(6.5, 4.5), layout="constrained").subplots()
+
+
+def _model_label(result) -> str:
+    fit = result.fit
+    return f"{fit.form}, {fit.n_elements} element{'s' if fit.n_elements > 1 else ''}"
+
+
+def _samples(result):
+    t, C = result.data.time_s, result.data.compliance
+    keep = t > 0
+    return t[keep], C[keep]
+
+
+def _dense_times(t: np.ndarray) -> np.ndarray:
+    return np.logspace(np.log10(t[0]), np.log10(t[-1]), 400)
+
+
+def plot_creep(result, ax=None):
+    """Data and model compliance against log time (linear compliance axis)."""
+    ax = _axes(ax)
+    t, C = _samples(result)
+    ax.semilogx(t, C, "o", ms=2.5, mfc="none", color="C0", label="data")
+    tt = _dense_times(t)
+    ax.semilogx(tt, result.fit.chain.compliance(tt), color="C3", label=_model_label(result))
+    ax.set_xlabel(label("time_s"))
+    ax.set_ylabel(label(result.keys["data"]))
+    ax.legend(loc="upper left", fontsize="small")
+    ax.set_title("creep compliance" + ("" if result.success else " (fit failed its checks)"))
+    return ax
+
+
+def plot_creep_loglog(result, ax=None):
+    """Data, model and model-free spectrum on log–log axes (early times and flow show here)."""
+    ax = _axes(ax)
+    t, C = _samples(result)
+    positive = C > 0
+    ax.loglog(t[positive], C[positive], "o", ms=2.5, mfc="none", color="C0", label="data")
+    tt = _dense_times(t)
+    ax.loglog(tt, result.fit.chain.compliance(tt), color="C3", label=_model_label(result))
+    ax.loglog(tt, result.model_free.compliance(tt), "--", color="0.4", lw=1, label="model-free spectrum")
+    ax.set_xlabel(label("time_s"))
+    ax.set_ylabel(label(result.keys["data"]))
+    ax.legend(loc="upper left", fontsize="small")
+    return ax
+
+
+def plot_residuals(result, ax=None):
+    """Residuals in the objective's terms: relative (%), % of max C, or in units of σ."""
+    ax = _axes(ax)
+    fit = result.fit
+    t = fit.time_s
+    keep = t > 0
+    r = fit.residuals[keep]
+    name = fit.objective.name
+    if name == "relative":
+        values, ylabel = 100 * r / fit.compliance[keep], "residual (data − model)/data (%)"
+    elif name == "sigma":
+        values, ylabel = r / result.data.sigma[keep], "residual (data − model)/σ"
+    else:
+        values, ylabel = 100 * r / np.max(fit.compliance), "residual (% of max C)"
+    ax.semilogx(t[keep], values, ".", ms=3, color="C0")
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xlabel(label("time_s"))
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{name} objective: RMS residual {fit.rms_residual:.3g}; relative RMS "
+                 f"{100 * fit.relative_rms:.3g} %", fontsize="medium")
+    return ax
+
+
+def _shade(ax, result) -> None:
+    lo, hi = ax.get_xlim()
+    band_lo, band_hi = result.band_rad_s
+    ax.axvspan(lo, band_lo, color="0.92", zorder=0)
+    ax.axvspan(band_hi, hi, color="0.92", zorder=0)
+    ax.set_xlim(lo, hi)
+
+
+def plot_storage_loss(result, ax=None):
+    """Storage K′ and loss K″ against ω, log–log; the model-free spectrum dashed."""
+    ax = _axes(ax)
+    w, f, m = result.omega, result.fitted, result.free
+    k = result.keys
+    ax.loglog(w, f.storage, color="C0", label=f"storage K′, {_model_label(result)}")
+    ax.loglog(w, f.loss, color="C3", label=f"loss K″, {_model_label(result)}")
+    ax.loglog(w, np.where(m.storage > 0, m.storage, np.nan), "--", color="C0", alpha=0.7, label="storage K′, model-free")
+    ax.loglog(w, np.where(m.loss > 0, m.loss, np.nan), "--", color="C3", alpha=0.7, label="loss K″, model-free")
+    _shade(ax, result)
+    ax.set_xlabel(label("omega_rad_s"))
+    ax.set_ylabel(label(k["storage"]).replace("storage K′", "stiffness"))
+    ax.legend(loc="upper left", fontsize="small")
+    return ax
+
+
+def plot_damping(result, ax=None):
+    """Damping B = K″/ω against ω, log–log; the model-free spectrum dashed."""
+    ax = _axes(ax)
+    w = result.omega
+    ax.loglog(w, result.fitted.damping, color="C2", label=_model_label(result))
+    ax.loglog(w, np.where(result.free.damping > 0, result.free.damping, np.nan), "--", color="C2", alpha=0.7,
+              label="model-free")
+    _shade(ax, result)
+    ax.set_xlabel(label("omega_rad_s"))
+    ax.set_ylabel(label(result.keys["damping"]))
+    ax.legend(loc="upper right", fontsize="small")
+    return ax
+
+
+def fit_figures(result) -> dict:
+    """The figures of a fit by file stem (``FIGURE_NAMES``), pyplot-free."""
+    from matplotlib.figure import Figure
+
+    creep = Figure(figsize=(6.5, 6), layout="constrained")
+    a, b = creep.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
+    plot_creep(result, a)
+    plot_residuals(result, b)
+    a.set_xlabel("")
+    figures = {"creep_fit": creep}
+    for stem, draw in (("creep_loglog", plot_creep_loglog), ("storage_loss", plot_storage_loss),
+                       ("damping", plot_damping)):
+        fig = Figure(figsize=(6.5, 4.5), layout="constrained")
+        draw(result, fig.subplots())
+        figures[stem] = fig
+    return figures
