@@ -1,42 +1,70 @@
-"""Benchmark an automatic fit of a two-element chain to 300 points.
+"""Benchmark the creep fitter on four curves; prints in-process wall times and counts.
 
-    .venv/bin/python benchmarks/bench_fit.py               # 7 repeats
-    .venv/bin/python benchmarks/bench_fit.py --repeats 11 --profile
+    PYTHONPATH=src .venv/bin/python benchmarks/bench_fit.py                 # every case, 5 repeats
+    PYTHONPATH=src .venv/bin/python benchmarks/bench_fit.py --case flexible --repeats 7 --profile
 
-The data are the bundled example (porolube/data/example_creep.csv: two
-fractional Kelvin–Voigt elements, ν = 2e-5 s and 50 s, 300 log-spaced samples
-from 1e-7 s to 1e6 s, 0.5 % noise).  After one warm-up fit that pays for
-imports it prints the median, min and max wall time of ``fit_chain(t, C,
-"auto")``, the residual evaluations and starts it spent, and how many
-Mittag-Leffler evaluations it made and what share of the time they took.  The
-target is under 1 s on the project's 2-core reference machine.
+Cases (targets of issues 11 and 14, on the project's 2-core machine):
+
+``example``    ``fit_chain(t, C, "auto")`` on the bundled example (two elements, 300 points)
+``flexible``   ``fit_chain(t, C, "auto")`` on the creep curve of cases/flexible_porous_k1e-15.toml
+               (benchmarks/data/flexible_porous_k1e-15_creep.csv: 576 points, 4 elements);
+               target 1 s (stretch 0.5 s), 3.3 s before
+``instrument`` ``fit_model(t, C)`` (every form) on 3 600 points with an elastic jump and flow,
+               1 % noise, linear in time over 0.1 … 3 600 s; target 3 s, 18 s before
+``wide``       ``fit_model(t, C)`` on 2 000 points over ten decades with a jump and flow;
+               the whole model family: target 5 s
+
+After one warm-up fit (imports, caches) it prints the median, min and max wall time of
+``--repeats`` fits, the residual evaluations and starts, and the Mittag-Leffler calls
+to Garrappa's algorithm.  Run it against an older tree by putting that tree's src on
+PYTHONPATH; trees without ``fit_model`` run only ``fit_chain`` (``instrument`` and
+``wide`` then use ``fit_chain(t, C, "auto")``, the chain alone).
 """
 from __future__ import annotations
 
 import argparse
+import importlib
 import statistics
 import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+
+
+def _instrument_curve(n: int, span: tuple[float, float], log: bool, seed: int):
+    from porolube.rheology.models import Chain, FractionalKelvinVoigt
+
+    truth = Chain([FractionalKelvinVoigt(2e5, 0.5, 0.7), FractionalKelvinVoigt(8e4, 60.0, 0.9)])
+    t = np.logspace(np.log10(span[0]), np.log10(span[1]), n) if log else np.linspace(span[0], span[1], n)
+    C = truth.compliance(t) + 2e-6 + t / 4e8  # a jump C0 = 2e-6 m/N and flow η = 4e8 N·s/m
+    return t, C * (1.0 + 0.01 * np.random.default_rng(seed).standard_normal(n))
+
+
+def cases() -> dict:
+    from porolube.rheology.examples import example_creep
+
+    ex = example_creep()
+    flex = np.loadtxt(HERE / "data" / "flexible_porous_k1e-15_creep.csv", delimiter=",", skiprows=1)
+    return {
+        "example": ("chain", np.asarray(ex.time_s), np.asarray(ex.compliance_m_per_N)),
+        "flexible": ("chain", flex[:, 0], flex[:, 1]),
+        "instrument": ("model", *_instrument_curve(3600, (0.1, 3600.0), False, 1)),
+        "wide": ("model", *_instrument_curve(2000, (1e-5, 1e5), True, 2)),
+    }
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--case", choices=["example", "flexible", "instrument", "wide", "all"], default="all")
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true", help="print the top of a cProfile of one fit")
     args = parser.parse_args()
 
-    import importlib
-
-    from importlib.metadata import version
-
-    from porolube.rheology.examples import example_creep
-    from porolube.rheology.fitting import fit_chain
-
-    data = example_creep()
-    t, C = data.time_s, data.compliance_m_per_N
-    fit = fit_chain(t, C, "auto")  # warm-up
-
-    # the package re-exports the function under the module's name: fetch the module itself
+    fitting = importlib.import_module("porolube.rheology.fitting")
     ml_module = importlib.import_module("porolube.rheology.mittag_leffler")
+    has_model = hasattr(fitting, "fit_model")
     calls = {"n": 0, "s": 0.0}
     garrappa = ml_module._garrappa
 
@@ -47,30 +75,41 @@ def main() -> None:
         calls["s"] += time.perf_counter() - t0
         return out
 
-    ml_module._garrappa = counted
-    times = []
-    try:
-        for _ in range(args.repeats):
-            t0 = time.perf_counter()
-            fit = fit_chain(t, C, "auto")
-            times.append(time.perf_counter() - t0)
-    finally:
-        ml_module._garrappa = garrappa
-    total = sum(times)
-    print(f"auto fit of the bundled example ({t.size} points), {args.repeats} repeats, "
-          f"pymittagleffler {version('pymittagleffler')}")
-    print(f"  wall time (s): median {statistics.median(times):.3f}  min {min(times):.3f}  max {max(times):.3f}")
-    print(f"  chosen N = {fit.n_elements}, success = {fit.success}, residual evaluations = {fit.nfev}, "
-          f"starts = {fit.starts}")
-    print(f"  Mittag-Leffler calls per fit = {calls['n'] / args.repeats:.0f}, "
-          f"{1e3 * calls['s'] / calls['n']:.3f} ms each, {100 * calls['s'] / total:.0f} % of the time")
-    if args.profile:
-        import cProfile
-        import pstats
+    todo = cases()
+    names = list(todo) if args.case == "all" else [args.case]
+    for name in names:
+        kind, t, C = todo[name]
 
-        profiler = cProfile.Profile()
-        profiler.runcall(fit_chain, t, C, "auto")
-        pstats.Stats(profiler).sort_stats("tottime").print_stats(8)
+        def fit():
+            if kind == "model" and has_model:
+                return fitting.fit_model(t, C)
+            return fitting.fit_chain(t, C, "auto")
+
+        fit()  # warm-up
+        ml_module._garrappa = counted
+        calls.update(n=0, s=0.0)
+        times = []
+        try:
+            for _ in range(args.repeats):
+                t0 = time.perf_counter()
+                result = fit()
+                times.append(time.perf_counter() - t0)
+        finally:
+            ml_module._garrappa = garrappa
+        form = getattr(result, "form", "chain")
+        print(f"{name}: {t.size} points, {'fit_model' if kind == 'model' and has_model else 'fit_chain auto'}, "
+              f"{args.repeats} repeats: median {statistics.median(times):.3f} s  min {min(times):.3f}  "
+              f"max {max(times):.3f}; {form}, N = {result.n_elements}, success = {result.success}, "
+              f"residual evaluations = {result.nfev}, starts = {result.starts}, "
+              f"Garrappa calls per fit = {calls['n'] / args.repeats:.0f} "
+              f"({100 * calls['s'] / max(sum(times), 1e-12):.0f} % of the time)", flush=True)
+        if args.profile:
+            import cProfile
+            import pstats
+
+            profiler = cProfile.Profile()
+            profiler.runcall(fit)
+            pstats.Stats(profiler).sort_stats("tottime").print_stats(10)
 
 
 if __name__ == "__main__":

@@ -266,11 +266,15 @@ def _shape_sorted(y: np.ndarray, alpha: float, derivatives: bool, known: np.ndar
     dlny = np.empty_like(y) if derivatives else None
     dalpha = np.empty_like(y) if derivatives else None
     plan = _shape_plan(_grid_index(alpha))
-    # the series and the asymptotic expansion in chunks of y, each summed to the
-    # terms its largest (smallest) y needs
-    edges = np.searchsorted(y, _SERIES_EDGES, side="right")
+    # the series and the asymptotic expansion, each summed to the terms its largest
+    # (smallest) y needs; long branches in two chunks, so far points take fewer terms
+    n_small = int(np.searchsorted(y, SERIES_MAX_Y, side="right"))
+    if n_small > _CHUNK_MIN:
+        edges, terms = np.searchsorted(y, _SERIES_EDGES, side="right"), plan.series_terms
+    else:
+        edges, terms = (n_small,), plan.series_terms[-1:]
     lo = 0
-    for hi, n in zip(edges, plan.series_terms):
+    for hi, n in zip(edges, terms):
         if hi > lo:
             out = _series_shape(y[lo:hi], alpha, n, derivatives)
             G[lo:hi] = out[0]
@@ -278,7 +282,9 @@ def _shape_sorted(y: np.ndarray, alpha: float, derivatives: bool, known: np.ndar
                 dlny[lo:hi], dalpha[lo:hi] = out[1], out[2]
         lo = max(lo, hi)
     a, b = lo, int(np.searchsorted(y, plan.y_asymptotic, side="left"))
-    for y_lo, y_hi, n in plan.asymptotic_chunks:
+    chunks = plan.asymptotic_chunks if y.size - b > _CHUNK_MIN else ((plan.y_asymptotic, np.inf,
+                                                                      plan.asymptotic_chunks[0][2]),)
+    for y_lo, y_hi, n in chunks:
         i, j = np.searchsorted(y, (y_lo, y_hi), side="left")
         if j > i:
             out = _asymptotic_shape(y[i:j], alpha, n, derivatives)
@@ -306,6 +312,8 @@ def _shape_sorted(y: np.ndarray, alpha: float, derivatives: bool, known: np.ndar
     return G, dlny, dalpha
 
 
+#: A branch with more points than this is summed in chunks (fewer terms far from its edge).
+_CHUNK_MIN = 300
 #: Upper edges in y of the chunks of the power series (the last is SERIES_MAX_Y).
 _SERIES_EDGES = (0.05, SERIES_MAX_Y)
 #: Edges in y of the chunks of the asymptotic expansion beyond its threshold.

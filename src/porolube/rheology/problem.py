@@ -262,7 +262,7 @@ class Problem:
                 j = -1 - kind
                 terms[j] = min(max(coef * term_scale[j], self.term_lower[j]), self.term_upper[j])
         theta = Theta(el, float(terms[0]), float(terms[1]))
-        return Projection(self, theta, shapes, A, b, c, kinds, dl, da)
+        return Projection(self, theta, shapes, A, b, c, kinds, dl, da, nu_alpha)
 
 
 @dataclass(frozen=True, eq=False)
@@ -278,6 +278,7 @@ class Projection:
     kinds: list
     dlny: list
     dalpha: list
+    nu_alpha: np.ndarray | None = None
 
     @property
     def residual(self) -> np.ndarray:
@@ -288,8 +289,16 @@ class Projection:
         r = self.residual
         return 0.5 * float(r @ r)
 
+    def _derivatives(self) -> None:
+        """∂G/∂ln y and ∂G/∂α of the varied elements, computed once, the shapes reused."""
+        p = self.problem
+        for i, (nu, alpha) in enumerate(self.nu_alpha):
+            if self.dlny[i] is None and p.y_vary()[i].any():
+                _, self.dlny[i], self.dalpha[i] = creep_shape(p.t / nu, alpha, derivatives=True, G=self.shapes[i])
+
     def jacobian(self) -> np.ndarray:
-        """Kaufman's approximation J = P⊥ (∂A/∂y) c over the varied y (needs derivatives)."""
+        """Kaufman's approximation J = P⊥ (∂A/∂y) c over the varied y."""
+        self._derivatives()
         p = self.problem
         active = self.c > 0
         Q = np.linalg.qr(self.A[:, active])[0] if np.any(active) else np.zeros((self.A.shape[0], 0))

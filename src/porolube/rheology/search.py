@@ -34,7 +34,7 @@ ALPHA_MIN = 0.1
 #: can stand for a power law (ν ≫ t) or for a relaxed spring with an algebraic tail (ν ≪ t).
 K_RANGE, NU_RANGE, PHI_MAX = (0.01, 1e6), 1e4, 10.0
 # budgets (residual evaluations): a loose scout from every start, a tight finish of the best
-_SCOUT_TOL, _SCOUT_NFEV = 1e-5, 8
+_SCOUT_TOL, _SCOUT_NFEV = 1e-5, 6
 _FINISH_TOL, _FINISH_NFEV = 1e-9, 80
 _POLISH_TOL, _POLISH_NFEV = 1e-10, 200
 #: A parameter within this fraction of its box (in x) of a bound is "at bound".
@@ -222,11 +222,11 @@ def split_seed(previous: np.ndarray) -> np.ndarray:
 
 def spectrum_starts(spectrum: RetardationSpectrum, n: int) -> list[np.ndarray]:
     """Both clusterings with α from the spread and, for n ≤ 2, the variance clustering
-    with α = 1 and with α = 0.6 (rows K, ν, α)."""
+    with α = 1 (rows K, ν, α)."""
     variance, mass = spectrum_seeds(spectrum, n, "variance"), spectrum_seeds(spectrum, n, "mass")
     starts = [variance, mass]
-    for alpha in (1.0, 0.6) if n <= 2 else ():
-        starts.append(np.column_stack([variance[:, :2], np.full(n, alpha)]))
+    if n <= 2:
+        starts.append(np.column_stack([variance[:, :2], np.ones(n)]))
     return starts
 
 
@@ -247,22 +247,20 @@ class _Projected:
     after f(y) at the same y, so the shapes are reused."""
 
     def __init__(self, problem: Problem):
-        self.problem, self._y, self._proj, self._derivatives, self.nfev = problem, None, None, False, 0
+        self.problem, self._y, self._proj, self.nfev = problem, None, None, 0
 
-    def _at(self, y, derivatives: bool):
-        same = self._y is not None and np.array_equal(y, self._y)
-        if not same or (derivatives and not self._derivatives):
-            G = self._proj.shapes if same else None
-            self._proj = self.problem.projection(y, derivatives=derivatives, G=G)
-            self._y, self._derivatives = np.array(y, copy=True), derivatives
+    def _at(self, y):
+        if self._y is None or not np.array_equal(y, self._y):
+            self._proj = self.problem.projection(y)
+            self._y = np.array(y, copy=True)
         return self._proj
 
     def fun(self, y):
         self.nfev += 1
-        return self._at(y, False).residual
+        return self._at(y).residual
 
     def jac(self, y):
-        return self._at(y, True).jacobian()
+        return self._at(y).jacobian()  # the derivatives are computed here, once, from the shapes
 
 
 @dataclass(frozen=True, eq=False)
