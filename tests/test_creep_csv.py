@@ -155,3 +155,53 @@ def test_a_long_file_parses_quickly():
     start = time.perf_counter()
     creep = parse_creep_csv(body.encode())
     assert len(creep) == 100_000 and time.perf_counter() - start < 10.0
+
+
+# ----------------------------------------------------------------- property test (issue 10)
+from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+
+_TOKEN = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=64).map(repr),
+    st.floats(min_value=1e-9, max_value=1e4).map(lambda x: f"{x:.6g}"),
+    st.sampled_from(["", "abc", "1_0", "\u0663", "1,5", " ", "-0", "1e400", "0x10", "nan", "+inf"]),
+)
+_HEADER = st.sampled_from(["time_s,compliance_m_per_N", "time_s,compliance_m2_per_N", "t_s,D_m,C_m_per_N",
+                           "time_s,displacement_m", "time_s,x", "", "time_s,compliance_1_per_Pa,sd"])
+
+
+@st.composite
+def creep_files(draw):
+    header = draw(_HEADER)
+    width = max(1, header.count(",") + 1)
+    if draw(st.booleans()):  # a plausible curve: increasing times, rising compliance with noise
+        n = draw(st.integers(0, 40))
+        t = np.cumsum(draw(st.lists(st.floats(1e-3, 10.0), min_size=n, max_size=n)) or [0.0])[:n]
+        c = 1e-8 * np.log1p(t) * (1 + 0.01 * np.array(draw(st.lists(st.floats(-1, 1), min_size=n, max_size=n))))
+        rows = [",".join([repr(float(a)), repr(float(b))] + ["1e-10"] * (width - 2)) for a, b in zip(t, c)]
+    else:
+        rows = [",".join(draw(st.lists(_TOKEN, min_size=1, max_size=width + 1)))
+                for _ in range(draw(st.integers(0, 15)))]
+    comments = draw(st.lists(st.sampled_from(["# note", "#", "# µm ünïcode"]), max_size=2))
+    bom = "\ufeff" if draw(st.booleans()) else ""
+    return bom + "\n".join([*comments, header, *rows]) + "\n"
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(content=creep_files())
+def test_any_creep_csv_ends_in_a_documented_exit_within_a_time_bound(tmp_path, capsys, content):
+    """Every generated file: exit 0 (fitted), 1 (fitted, a check failed) or 2 (bad input,
+    one line), never a traceback, within 30 s (main() is what the script runs)."""
+    import time
+
+    from porolube.cli import main
+
+    path = tmp_path / "gen.csv"
+    path.write_text(content, encoding="utf-8")
+    start = time.perf_counter()
+    status = main(["fit", str(path), "--no-plots", "--max-elements", "2", "--out", str(tmp_path / "o")])
+    out = capsys.readouterr()
+    assert status in (0, 1, 2), (status, out.err)
+    assert "Traceback" not in out.out + out.err
+    if status == 2:
+        assert out.err.startswith("error: ") and out.err.count("\n") == 1, out.err
+    assert time.perf_counter() - start < 30.0

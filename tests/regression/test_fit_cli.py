@@ -69,10 +69,11 @@ def demo(tmp_path_factory):
     return proc, out, json.loads((out / "fit.json").read_text())
 
 
-def test_shipped_example_is_what_the_package_makes():
-    from porolube.rheology.examples import example_csv_path, example_csv_text
+def test_shipped_examples_are_what_the_package_makes():
+    from porolube.rheology.examples import EXAMPLES, example_csv_path, example_csv_text
 
-    assert example_csv_path().read_text() == example_csv_text()
+    for name in EXAMPLES:
+        assert example_csv_path(name).read_text() == example_csv_text(name), name
 
 
 def test_demo_recovers_the_stated_chain(demo):

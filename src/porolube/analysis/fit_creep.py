@@ -72,6 +72,12 @@ class CreepFitResult:
         return self.fit.success
 
     @property
+    def units(self) -> FitUnits:
+        """Suffixes and labels of the data's units."""
+        k = self.keys
+        return FitUnits(k["stiffness_suffix"], k["compliance_suffix"], k["viscosity_suffix"])
+
+    @property
     def keys(self) -> dict[str, str]:
         """Unit-suffixed names for this data's compliance column (io/names.py)."""
         return fit_keys(self.data.column)
@@ -98,7 +104,7 @@ class CreepFitResult:
     def to_dict(self) -> dict:
         """The content of ``fit.json`` (provenance is added by the writer)."""
         k = self.keys
-        record = self.fit.to_dict(FitUnits(k["stiffness_suffix"], k["compliance_suffix"], k["viscosity_suffix"]))
+        record = self.fit.to_dict(self.units)
         t = self.data.time_s[self.data.time_s > 0]
         record["data"] = {
             "column": self.data.column, "source": self.data.source, "n_rows": int(self.n_rows),
@@ -125,7 +131,7 @@ class CreepFitResult:
                    if mf.n_cells < mf.n_samples else "")
         window = "" if self.time_window_s is None else (
             f"time window {self.time_window_s[0]}:{self.time_window_s[1]} s: {len(self.data)} of {self.n_rows} rows\n")
-        return (window + self.fit.report() + "\n"
+        return (window + self.fit.report(units=self.units) + "\n"
                 f"model-free spectrum ({mf.n_active} of {len(mf)} retardation times{thinned}): over "
                 f"{lo:.3g}-{hi:.3g} rad/s (a decade inside the data band) it differs from the fit by at most {100 * diff['storage']:.3g} % in "
                 f"storage, {100 * diff['loss']:.3g} % in loss")

@@ -112,7 +112,7 @@ def plot_storage_loss(result, ax=None):
     _shade(ax, result)
     ax.set_xlabel(label("omega_rad_s"))
     ax.set_ylabel(label(k["storage"]).replace("storage K′", "stiffness"))
-    ax.legend(loc="upper left", fontsize="small")
+    ax.legend(loc="best", fontsize="small")
     return ax
 
 

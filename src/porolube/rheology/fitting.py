@@ -28,8 +28,8 @@ from porolube.rheology.mittag_leffler import creep_shape
 from porolube.rheology.models import Chain
 from porolube.rheology.monotone import Monotonicity, monotonicity
 from porolube.rheology.objectives import Objective, choose_objective, residual_factors
-from porolube.rheology.parameters import UNITS, Parameter, Parameters, chain_params, model_params  # noqa: F401
-from porolube.rheology.problem import FORM_NAMES, FORMS, Form, Problem, Theta
+from porolube.rheology.parameters import Parameter, Parameters, chain_params, model_params  # noqa: F401
+from porolube.rheology.problem import FORM_NAMES, FORMS, Form
 from porolube.rheology.sampling import log_time_weights, thin  # noqa: F401 (log_time_weights: public here too)
 from porolube.rheology.search import build_problem, distinct, search, spectrum_seeds, spectrum_starts, split_seed  # noqa: F401
 from porolube.rheology.selection import Candidate, choose, is_white, run_candidates
@@ -115,6 +115,10 @@ class Criterion:
                 **{k: _finite(getattr(self, k)) for k in keys}, "rejected": self.rejected, "notes": list(self.notes)}
 
 
+_UNIT_TEXT = {"N_per_m": "N/m", "N_per_m2": "N/m²", "Pa": "Pa", "m_per_N": "m/N", "m2_per_N": "m²/N",
+              "1_per_Pa": "1/Pa", "Ns_per_m": "N·s/m", "Ns_per_m2": "N·s/m²", "Pa_s": "Pa·s"}
+
+
 @dataclass(frozen=True)
 class FitUnits:
     """Key suffixes of a fit's record: the data's compliance unit decides them (io/names.py)."""
@@ -122,6 +126,11 @@ class FitUnits:
     stiffness: str = "N_per_m"
     compliance: str = "m_per_N"
     viscosity: str = "Ns_per_m"
+
+    def text(self) -> dict[str, str]:
+        """Units of each parameter kind as a report prints them."""
+        return {"K": _UNIT_TEXT[self.stiffness], "nu": "s", "alpha": "", "C0": _UNIT_TEXT[self.compliance],
+                "eta": _UNIT_TEXT[self.viscosity]}
 
 
 def _frozen(values) -> np.ndarray:
@@ -256,8 +265,10 @@ class ModelFit:
             record[f"static_stiffness_{s}"] = float(self.chain.static_stiffness)
         return record
 
-    def report(self, min_correlation: float = 0.1) -> str:
-        """An lmfit-style text report; correlations below ``min_correlation`` are left out."""
+    def report(self, min_correlation: float = 0.1, units: FitUnits = FitUnits()) -> str:
+        """An lmfit-style text report; correlations below ``min_correlation`` are left out;
+        ``units`` those of the data (N/m for compliance in m/N)."""
+        unit_text = units.text()
         lines = [
             "[[Fit of a creep model]]",
             f"    success          = {self.success}",
@@ -273,7 +284,7 @@ class ModelFit:
         if self.chain.has_flow:
             lines.append("    static stiffness = none (the model flows)")
         else:
-            lines.append(f"    static stiffness = {self.chain.static_stiffness:.6g} N/m")
+            lines.append(f"    static stiffness = {self.chain.static_stiffness:.6g} {unit_text['K']}")
         lines += ["[[Criteria]]", "    form                  N  k        rss          AIC          BIC  note"]
         for c in self.criteria:
             chosen = c.form == self.form and c.n_elements == self.n_elements
@@ -281,7 +292,7 @@ class ModelFit:
             lines.append(f"    {c.form:<21s} {c.n_elements}  {c.n_params:<2d} {c.rss:11.4e} {c.aic:12.2f} {c.bic:12.2f}  {note}")
         lines.append("[[Variables]]")
         for p in self.params:
-            unit = UNITS[p.kind]
+            unit = unit_text[p.kind]
             value = "inf" if p.value is None or not np.isfinite(p.value) else f"{p.value:12.6g}"
             head = f"    {p.name + ':':<10s} {value:>12s} {unit:<5s}"
             bounds = f"  [{_show(p.min)}, {_show(p.max)}]"
@@ -449,7 +460,7 @@ def fit_model(
         if progress is not None:
             progress(done[0], total, label)
 
-    candidates = run_candidates(forms, counts, build, starts_for, search, delta_bic, tick, polish_all=False)
+    candidates, skipped = run_candidates(forms, counts, build, starts_for, search, delta_bic, tick, polish_all=False)
     chosen, why = choose(candidates, delta_bic)
     if not chosen.polished:
         from porolube.rheology.selection import candidate
@@ -459,6 +470,8 @@ def fit_model(
     if progress is not None:
         progress(total, total, "done")
     selection = why if (len(forms) > 1 or len(counts) > 1) else f"{chosen.label} given"
+    if skipped:
+        selection += f"; {skipped}"
     if cells.thinned:
         selection += f"; searched on {ts.size} log-time cells of the {tp.size} samples, criteria on all samples"
     return _result(t, C, positive, chosen, candidates, selection, obj, rms_tolerance)

@@ -4,7 +4,7 @@ Rules (docs/theory.md, "Choosing the model"):
 
 * information criteria on all samples: AIC = m ln(S/m) + 2k, AICc, BIC = m ln(S/m) + k ln m;
 * a candidate is rejected only when its search did not converge, when one of two
-  or more elements carries less than ``MIN_COMPLIANCE_SHARE`` of max C, or when a
+  or more elements carries less than ``MIN_COMPLIANCE_SHARE`` of Σ 1/K_n, or when a
   free parameter (varied and not at a bound) is not identifiable: JᵀJ singular, or
   a standard error larger than the value.  An element whose ν lies outside the
   data is *not* a reason: it may stand for C₀ or for flow, and the report says so;
@@ -28,7 +28,8 @@ from porolube.rheology.models import Chain
 from porolube.rheology.problem import Form, Problem, Theta
 from porolube.rheology.search import Assessment, Local, assess, polish
 
-#: An element (of two or more) with less than this share of max C is degenerate.
+#: An element (of two or more) with less than this share of the elements' compliance Σ 1/K_n
+#: is degenerate (not of C₀ or of the flow, which may dwarf it).
 MIN_COMPLIANCE_SHARE = 0.01
 #: Lags of the whiteness test (Σ of the first L autocorrelations, L = min(10, m/10)).
 WHITE_LAGS = 10
@@ -141,11 +142,12 @@ def _rejection(problem: Problem, local: Local, ass: Assessment) -> str | None:
     if local.status <= 0:
         return "least squares did not converge within its budget"
     if problem.n > 1:
-        shares = (1.0 / local.theta.elements[:, 0]) / problem.scale
+        compliances = 1.0 / local.theta.elements[:, 0]
+        shares = compliances / compliances.sum()
         i = int(np.argmin(shares))
         if shares[i] < MIN_COMPLIANCE_SHARE:
             return (f"element with nu = {local.theta.elements[i, 1]:.3g} s carries only {100 * shares[i]:.2g} % "
-                    "of max C")
+                    "of the elements' compliance")
     if not ass.identifiable:
         return "Jacobian is singular: parameters not identifiable"
     values = np.abs(problem.to_natural(local.theta))
@@ -188,7 +190,7 @@ def run_candidates(
     forms: list[Form], counts: list[int], build: Callable[[Form, int], tuple[Problem, Problem, Theta]],
     starts_for: Callable[[Form, int, dict], list[np.ndarray]], search_fn: Callable, delta_bic: float,
     tick: Callable[[str], None], polish_all: bool,
-) -> list[Candidate]:
+) -> tuple[list[Candidate], str]:
     """Search the candidates (form, N) in order of their parameter count, with the early stops
     of the module docstring.
 
@@ -197,6 +199,7 @@ def run_candidates(
     candidates ``found`` so far (keyed by (form name, n)).  A candidate is skipped
     (and counted as done) when an accepted candidate with white residuals has no more
     parameters: its residuals are noise, which more parameters cannot lower by ΔBIC.
+    Returns the candidates and a line on those skipped ("" if none).
     """
     order = sorted(((f, n) for f in forms for n in counts), key=lambda fn: (3 * fn[1] + fn[0].spring + fn[0].dashpot,
                                                                              forms.index(fn[0])))
@@ -204,11 +207,16 @@ def run_candidates(
     out: list[Candidate] = []
     best_of_form: dict[str, float] = {}
     misses: dict[str, int] = {}
-    white_k = np.inf
+    white_k, white_label = np.inf, ""
+    skipped: list[str] = []
     for form, n in order:
         tick(f"{form.name}, N = {n}")
         search_problem, full_problem, given = build(form, n)
-        if full_problem.n_varied >= white_k or misses.get(form.name, 0) >= 2:
+        if full_problem.n_varied >= white_k:
+            skipped.append(f"{form.name}, N = {n}")
+            continue
+        if misses.get(form.name, 0) >= 2:
+            skipped.append(f"{form.name}, N = {n}")
             continue
         local = search_fn(search_problem, starts_for(form, n, found))
         cand = candidate(full_problem, local, polish_all)
@@ -217,6 +225,7 @@ def run_candidates(
         best = best_of_form.get(form.name, np.inf)
         misses[form.name] = 0 if cand.bic < best - delta_bic else misses.get(form.name, 0) + 1
         best_of_form[form.name] = min(best, cand.bic)
-        if cand.rejected is None and is_white(full_problem.residual(cand.local.theta)):
-            white_k = min(white_k, cand.k)
-    return out
+        if cand.rejected is None and is_white(full_problem.residual(cand.local.theta)) and cand.k < white_k:
+            white_k, white_label = cand.k, cand.label
+    return out, (f"not tried: {len(skipped)} candidate(s) with more parameters than {white_label} (its residuals "
+                 "are white) or past two N that did not lower BIC" if skipped else "")
