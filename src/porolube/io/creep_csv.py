@@ -209,18 +209,18 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
     step, step_column = (None, None) if load_step is None else (
         parse_load_step(load_step) if isinstance(load_step, str) else _numeric_step(load_step))
 
-    header, header_line, rows, lines, number = None, 0, [], [], 0
-    for number, raw in enumerate(text.splitlines(), start=1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        if header is None:
-            header, header_line = [f.strip() for f in line.split(",")], number
-            continue
-        rows.append(line)
-        lines.append(number)
-        if len(rows) > MAX_ROWS:
-            raise UserInputError(f"{where}line {number}: more than {MAX_ROWS} data rows; thin the data first")
+    text = text.replace("\r\n", "\n")
+    header, header_line, number, body = None, 0, 0, ""
+    position = 0
+    while position < len(text):  # the header is the first line that is neither blank nor '#'
+        end = text.find("\n", position)
+        end = len(text) if end < 0 else end
+        number += 1
+        line = text[position:end].strip()
+        position = end + 1
+        if line and not line.startswith("#"):
+            header, header_line, body = [f.strip() for f in line.split(",")], number, text[position:]
+            break
     if header is None:
         raise UserInputError(f"{where}line {number + 1}: empty file, expected a header line '{TIME},{COMPLIANCE}'")
     names = [ALIASES.get(h, h) for h in header]
@@ -254,6 +254,33 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
     i_s = None if sigma_column is None else header.index(sigma_column)
 
     width = len(header)
+    table = _plain_table(body, width)
+    if table is not None:  # plain numbers only: parsed in one pass
+        if table.shape[0] > MAX_ROWS:
+            raise UserInputError(f"{where}line {header_line + MAX_ROWS + 1}: more than {MAX_ROWS} data rows; "
+                                 "thin the data first")
+        if table.shape[0] < MIN_SAMPLES:
+            last = f" (last on line {header_line + table.shape[0]})" if table.shape[0] else ""
+            raise UserInputError(f"{where}line {header_line}: {table.shape[0]} data rows{last}, at least "
+                                 f"{MIN_SAMPLES} are needed")
+        lines = np.arange(header_line + 1, header_line + 1 + table.shape[0])
+        columns = {name: table[:, index] for name, index in
+                   [(TIME, i_t), (header[i_v], i_v)] + ([(sigma_column, i_s)] if i_s is not None else [])}
+        bad = [(name, np.flatnonzero(~np.isfinite(v))) for name, v in columns.items()]
+        for name, idx in bad:
+            if idx.size:
+                raise UserInputError(f"{where}line {lines[idx[0]]}: {name} = {columns[name][idx[0]]} is not a "
+                                     "finite number")
+        return _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where)
+    rows, lines = [], []
+    for number, raw in enumerate(body.split("\n"), start=header_line + 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        rows.append(line)
+        lines.append(number)
+        if len(rows) > MAX_ROWS:
+            raise UserInputError(f"{where}line {number}: more than {MAX_ROWS} data rows; thin the data first")
     fields = [r.split(",") for r in rows]
     for f, n in zip(fields, lines):
         if len(f) != width:
@@ -265,6 +292,43 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
     columns = {}
     for name, index in wanted:
         columns[name] = _column_values([f[index].strip() for f in fields], lines, name, where)
+    return _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where)
+
+
+_NOT_PLAIN = re.compile(r"[^0-9eE+\-.,\n]")
+
+
+def _plain_table(body: str, width: int) -> np.ndarray | None:
+    """The rows of ``body`` as an array when every line is ``width`` plain numbers, else None.
+
+    One scan for characters a plain decimal number cannot hold (or an empty field), then
+    numpy's C parser; a token it cannot read ends its parse early, so the count tells.
+    Anything else goes the line-by-line way, which names the line at fault.
+    """
+    import warnings
+
+    body = body.rstrip("\n")
+    if not body:
+        return np.zeros((0, width))
+    if _NOT_PLAIN.search(body) or any(s in body for s in (",,", ",\n", "\n,", "\n\n")) or body[0] == "," \
+            or body[-1] == ",":
+        return None
+    rows = body.count("\n") + 1
+    if body.count(",") != rows * (width - 1):
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            values = np.fromstring(body.replace("\n", ","), dtype=float, sep=",")
+        except (DeprecationWarning, ValueError):
+            return None
+    if values.size != rows * width:
+        return None
+    return values.reshape(rows, width)
+
+
+def _checked(columns: dict, lines, header, i_v, sigma_column, step, column, data, source, where) -> CreepData:
+    """Signs, order and σ of the parsed columns; the compliance from a load step."""
     t, v = columns[TIME], columns[header[i_v]]
     for name, values in ((TIME, t), (header[i_v], v)):
         bad = np.flatnonzero(values < 0)
@@ -277,7 +341,7 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
         raise UserInputError(f"{where}line {lines[i]}: time {float(t[i])!r} s {kind} the time on line {lines[i - 1]}; "
                              "times must increase")
     sigma = None
-    if i_s is not None:
+    if sigma_column is not None:
         sigma = columns[sigma_column]
         bad = np.flatnonzero(sigma <= 0)
         if bad.size:

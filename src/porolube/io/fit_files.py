@@ -21,7 +21,7 @@ import json
 import numpy as np
 
 from porolube.io.names import columns
-from porolube.io.provenance import csv_text, provenance
+from porolube.io.provenance import provenance
 
 __all__ = ["fit_output_files", "fit_provenance"]
 
@@ -34,7 +34,12 @@ def fit_provenance(result) -> dict:
 
 
 def _table(names: list[str], values: list) -> bytes:
-    return csv_text(columns(*names), [np.asarray(v, dtype=float) for v in values]).encode("utf-8")
+    """CSV bytes, header on line 1, 11 significant digits (as ``provenance.csv_text`` writes
+    them), each row formatted in one step: a million rows take a second or two."""
+    header = ",".join(columns(*names))
+    rows = np.column_stack([np.asarray(v, dtype=float) for v in values])
+    fmt = ",".join(["%.10e"] * rows.shape[1])
+    return (header + "\n" + "\n".join(map(fmt.__mod__, map(tuple, rows.tolist()))) + "\n").encode("utf-8")
 
 
 def fit_output_files(result, plots: bool = True) -> dict[str, bytes]:

@@ -43,8 +43,9 @@ DELTA_BIC = 10.0
 #: are not white, does not represent the data.
 RMS_TOLERANCE = 0.02
 #: Longer curves are searched on this many log-time cells; criteria and the final
-#: polish use every sample.
+#: polish use every sample, up to ``MAX_FIT_SAMPLES`` (then that many cells).
 MAX_SEARCH_SAMPLES = 300
+MAX_FIT_SAMPLES = 5000
 #: The model names ``fit_model`` takes.
 MODELS = ("auto",) + FORM_NAMES
 
@@ -429,6 +430,8 @@ def fit_model(
     q = residual_factors(obj, tp, Cp, sp)
     cells = thin(tp, Cp, q, MAX_SEARCH_SAMPLES)
     ts, Cs, qs = cells.t, cells.C, cells.q
+    fit_cells = thin(tp, Cp, q, MAX_FIT_SAMPLES)  # bounded work (issue 10): 1e6 rows take seconds
+    tf, Cf, qf = fit_cells.t, fit_cells.C, fit_cells.q
     spectra = {}
 
     def spectrum(form: Form):
@@ -438,7 +441,7 @@ def fit_model(
         return spectra[form]
 
     def build(form: Form, n: int):
-        full, given = build_problem(params, n, form, tp, Cp, q)
+        full, given = build_problem(params, n, form, tf, Cf, qf)
         return full.on(ts, Cs, qs), full, given
 
     def starts_for(form: Form, n: int, found: dict) -> list[np.ndarray]:
@@ -449,7 +452,7 @@ def fit_model(
         same = found.get(("chain", n))
         if same is not None and form.name != "chain":
             starts.insert(0, same.local.theta.elements)
-        given = build_problem(params, n, form, tp, Cp, q)[1].elements
+        given = build_problem(params, n, form, tf, Cf, qf)[1].elements
         return distinct(starts, given)
 
     total = len(forms) * len(counts) + 1
@@ -472,9 +475,12 @@ def fit_model(
     selection = why if (len(forms) > 1 or len(counts) > 1) else f"{chosen.label} given"
     if skipped:
         selection += f"; {skipped}"
-    if cells.thinned:
+    if fit_cells.thinned:
+        selection += (f"; searched on {ts.size} and assessed on {tf.size} log-time cells of the {tp.size} samples "
+                      "(bounded work)")
+    elif cells.thinned:
         selection += f"; searched on {ts.size} log-time cells of the {tp.size} samples, criteria on all samples"
-    return _result(t, C, positive, chosen, candidates, selection, obj, rms_tolerance)
+    return _result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance)
 
 
 def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Parameters | None = None,
@@ -495,7 +501,7 @@ def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Para
                      delta_bic=delta_bic, rms_tolerance=rms_tolerance, progress=progress)
 
 
-def _result(t, C, positive, chosen: Candidate, candidates: list[Candidate], selection: str, obj: Objective,
+def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], selection: str, obj: Objective,
             rms_tolerance: float) -> ModelFit:
     """Assemble the :class:`ModelFit`: names, standard errors, correlations, checks."""
     problem, local, ass = chosen.problem, chosen.local, chosen.assessment
@@ -550,7 +556,7 @@ def _result(t, C, positive, chosen: Candidate, candidates: list[Candidate], sele
     model_values = chain.compliance(t)
     residuals = C - model_values
     q_all = np.zeros_like(t)
-    q_all[positive] = problem.q
+    q_all[positive] = q
     rms = chosen.rms
     mono = monotonicity(t[positive], C[positive])
     if np.any(t == 0) and np.max(C[t == 0]) > 1e-3 * problem.scale and not chain.has_spring:

@@ -208,15 +208,15 @@ def run_candidates(
     best_of_form: dict[str, float] = {}
     misses: dict[str, int] = {}
     white_k, white_label = np.inf, ""
-    skipped: list[str] = []
+    past_white, past_misses = 0, 0
     for form, n in order:
         tick(f"{form.name}, N = {n}")
         search_problem, full_problem, given = build(form, n)
         if full_problem.n_varied >= white_k:
-            skipped.append(f"{form.name}, N = {n}")
+            past_white += 1
             continue
         if misses.get(form.name, 0) >= 2:
-            skipped.append(f"{form.name}, N = {n}")
+            past_misses += 1
             continue
         local = search_fn(search_problem, starts_for(form, n, found))
         cand = candidate(full_problem, local, polish_all)
@@ -227,5 +227,9 @@ def run_candidates(
         best_of_form[form.name] = min(best, cand.bic)
         if cand.rejected is None and is_white(full_problem.residual(cand.local.theta)) and cand.k < white_k:
             white_k, white_label = cand.k, cand.label
-    return out, (f"not tried: {len(skipped)} candidate(s) with more parameters than {white_label} (its residuals "
-                 "are white) or past two N that did not lower BIC" if skipped else "")
+    notes = []
+    if past_white:
+        notes.append(f"{past_white} with as many parameters as {white_label} or more (its residuals are white)")
+    if past_misses:
+        notes.append(f"{past_misses} past two N of their form that did not lower BIC by {delta_bic:g}")
+    return out, ("not tried: " + "; ".join(notes) if notes else "")
