@@ -33,7 +33,7 @@ PINNED = HERE / "fit_cli.json"
 FIT_REL = 1e-4
 RECOVERY = {"K_rel": 0.03, "nu_rel": 0.10, "alpha_abs": 0.02}
 SCRIPT = Path(sys.executable).with_name("porolube")
-FIGURES = ("creep_fit", "creep_loglog", "storage_loss", "damping")
+FIGURES = ("creep_fit", "spectra")
 
 
 def porolube(*args: str, timeout: float = 120.0) -> subprocess.CompletedProcess:

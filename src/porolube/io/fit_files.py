@@ -1,14 +1,15 @@
 """The files of a creep fit, as bytes: what ``porolube fit`` writes into its folder.
 
-=========================  =====================================================
-file                       content
-=========================  =====================================================
-``fit.json``               the fit record (:meth:`CreepFitResult.to_dict`) and provenance
-``spectra.csv``            ω, K′, K″, B and K″/K′ of the fitted model
-``spectra_model_free.csv`` the same from the model-free retardation spectrum
-``fit_curve.csv``          ``time_s``, the data column, ``model_<data column>``
-``<figure>.png``/``.pdf``  creep (linear and log–log), residuals, storage/loss, damping
-=========================  =====================================================
+==========================  ====================================================
+file                        content
+==========================  ====================================================
+``fit.json``                the fit record (:meth:`CreepFitResult.to_dict`), provenance
+``spectra.csv``             ω, K′, K″, B and K″/K′ of the fitted model
+``spectra_model_free.csv``  the same from the model-free retardation spectrum
+``fit_curve.csv``           ``time_s``, the data column, ``model_<data column>``
+``creep_fit.png``/``.pdf``  creep (linear and log–log axes) and residuals
+``spectra.png``/``.pdf``    storage and loss, damping
+==========================  ====================================================
 
 Every CSV has its header on line 1 (no preamble); provenance lives in fit.json and
 in the figures' metadata.  Column names come from :mod:`porolube.io.names` in the

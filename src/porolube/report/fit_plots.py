@@ -14,7 +14,9 @@ import numpy as np
 
 from porolube.io.names import label
 
-FIGURE_NAMES = ("creep_fit", "creep_loglog", "storage_loss", "damping")
+FIGURE_NAMES = ("creep_fit", "spectra")
+#: At most this many data points are drawn (evenly spread in log time); the fit uses all.
+MAX_DRAWN = 600
 
 
 def _axes(ax):
@@ -25,9 +27,33 @@ def _axes(ax):
     return Figure(figsize=(6.5, 4.5), layout="constrained").subplots()
 
 
+def _plain_log_labels(ax, axes: str = "x") -> None:
+    """Decade labels as plain text ("1e-03"): mathtext labels cost more to draw than the data."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    def decade(x, _pos):
+        return f"1e{int(round(np.log10(x))):+03d}".replace("+", "") if x > 0 else ""
+
+    for axis in ((ax.xaxis,) if axes == "x" else (ax.yaxis,) if axes == "y" else (ax.xaxis, ax.yaxis)):
+        axis.set_major_formatter(FuncFormatter(decade))
+        axis.set_minor_formatter(NullFormatter())
+
+
 def _model_label(result) -> str:
     fit = result.fit
     return f"{fit.form}, {fit.n_elements} element{'s' if fit.n_elements > 1 else ''}"
+
+
+def _drawn(t: np.ndarray) -> np.ndarray:
+    """Indices of at most ``MAX_DRAWN`` samples, the nearest to log-spaced times."""
+    if t.size <= MAX_DRAWN:
+        return np.arange(t.size)
+    grid = np.logspace(np.log10(t[0]), np.log10(t[-1]), MAX_DRAWN)
+    return np.unique(np.clip(np.searchsorted(t, grid), 0, t.size - 1))
+
+
+def _data_label(n_drawn: int, n: int) -> str:
+    return "data" if n_drawn == n else f"data ({n_drawn} of {n} drawn)"
 
 
 def _samples(result):
@@ -44,13 +70,15 @@ def plot_creep(result, ax=None):
     """Data and model compliance against log time (linear compliance axis)."""
     ax = _axes(ax)
     t, C = _samples(result)
-    ax.semilogx(t, C, "o", ms=2.5, mfc="none", color="C0", label="data")
+    i = _drawn(t)
+    ax.semilogx(t[i], C[i], "o", ms=2.5, mfc="none", color="C0", label=_data_label(i.size, t.size), rasterized=True)
     tt = _dense_times(t)
     ax.semilogx(tt, result.fit.chain.compliance(tt), color="C3", label=_model_label(result))
     ax.set_xlabel(label("time_s"))
     ax.set_ylabel(label(result.keys["data"]))
     ax.legend(loc="upper left", fontsize="small")
     ax.set_title("creep compliance" + ("" if result.success else " (fit failed its checks)"))
+    _plain_log_labels(ax, "x")
     return ax
 
 
@@ -58,14 +86,16 @@ def plot_creep_loglog(result, ax=None):
     """Data, model and model-free spectrum on log–log axes (early times and flow show here)."""
     ax = _axes(ax)
     t, C = _samples(result)
-    positive = C > 0
-    ax.loglog(t[positive], C[positive], "o", ms=2.5, mfc="none", color="C0", label="data")
+    i = _drawn(t)
+    i = i[C[i] > 0]
+    ax.loglog(t[i], C[i], "o", ms=2.5, mfc="none", color="C0", label=_data_label(i.size, t.size), rasterized=True)
     tt = _dense_times(t)
     ax.loglog(tt, result.fit.chain.compliance(tt), color="C3", label=_model_label(result))
     ax.loglog(tt, result.model_free.compliance(tt), "--", color="0.4", lw=1, label="model-free spectrum")
     ax.set_xlabel(label("time_s"))
     ax.set_ylabel(label(result.keys["data"]))
     ax.legend(loc="upper left", fontsize="small")
+    _plain_log_labels(ax, "both")
     return ax
 
 
@@ -83,12 +113,14 @@ def plot_residuals(result, ax=None):
         values, ylabel = r / result.data.sigma[keep], "residual (data − model)/σ"
     else:
         values, ylabel = 100 * r / np.max(fit.compliance), "residual (% of max C)"
-    ax.semilogx(t[keep], values, ".", ms=3, color="C0")
+    i = _drawn(t[keep])
+    ax.semilogx(t[keep][i], values[i], ".", ms=3, color="C0", rasterized=True)
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel(label("time_s"))
     ax.set_ylabel(ylabel)
     ax.set_title(f"{name} objective: RMS residual {fit.rms_residual:.3g}; relative RMS "
                  f"{100 * fit.relative_rms:.3g} %", fontsize="medium")
+    _plain_log_labels(ax, "x")
     return ax
 
 
@@ -113,6 +145,7 @@ def plot_storage_loss(result, ax=None):
     ax.set_xlabel(label("omega_rad_s"))
     ax.set_ylabel(label(k["storage"]).replace("storage K′", "stiffness"))
     ax.legend(loc="best", fontsize="small")
+    _plain_log_labels(ax, "both")
     return ax
 
 
@@ -127,22 +160,29 @@ def plot_damping(result, ax=None):
     ax.set_xlabel(label("omega_rad_s"))
     ax.set_ylabel(label(result.keys["damping"]))
     ax.legend(loc="upper right", fontsize="small")
+    _plain_log_labels(ax, "both")
     return ax
 
 
 def fit_figures(result) -> dict:
-    """The figures of a fit by file stem (``FIGURE_NAMES``), pyplot-free."""
+    """The figures of a fit by file stem (``FIGURE_NAMES``), pyplot-free: ``creep_fit``
+    (creep against log time, on log–log axes, and the residuals) and ``spectra``
+    (storage and loss, damping).  Two figures of several panels: each costs one render
+    per format."""
     from matplotlib.figure import Figure
 
-    creep = Figure(figsize=(6.5, 6), layout="constrained")
-    a, b = creep.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
-    plot_creep(result, a)
-    plot_residuals(result, b)
-    a.set_xlabel("")
-    figures = {"creep_fit": creep}
-    for stem, draw in (("creep_loglog", plot_creep_loglog), ("storage_loss", plot_storage_loss),
-                       ("damping", plot_damping)):
-        fig = Figure(figsize=(6.5, 4.5), layout="constrained")
-        draw(result, fig.subplots())
-        figures[stem] = fig
-    return figures
+    # fixed margins: a constrained layout measures every tick label first, which costs
+    # more than the drawing
+    creep = Figure(figsize=(11, 7.5))
+    grid = creep.add_gridspec(2, 2, height_ratios=[3, 1.3], left=0.08, right=0.98, bottom=0.08, top=0.95,
+                              wspace=0.22, hspace=0.3)
+    linear = creep.add_subplot(grid[0, 0])
+    plot_creep(result, linear)
+    plot_creep_loglog(result, creep.add_subplot(grid[0, 1]))
+    plot_residuals(result, creep.add_subplot(grid[1, :]))
+    spectra = Figure(figsize=(11, 4.5))
+    spectra.subplots_adjust(left=0.08, right=0.98, bottom=0.12, top=0.95, wspace=0.25)
+    a, b = spectra.subplots(1, 2)
+    plot_storage_loss(result, a)
+    plot_damping(result, b)
+    return {"creep_fit": creep, "spectra": spectra}
