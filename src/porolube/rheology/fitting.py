@@ -39,9 +39,11 @@ from porolube.rheology.spectrum import retardation_spectrum
 MAX_ELEMENTS = 4
 #: A model with more parameters must lower BIC by more than this to be chosen (parsimony rule).
 DELTA_BIC = 10.0
-#: A fit whose RMS residual (the objective's unit) exceeds this, and whose residuals
-#: are not white, does not represent the data.
+#: A fit whose RMS residual (the objective's unit) exceeds this, whose residuals are not
+#: white, and which is more than ``MODEL_FREE_FACTOR`` times worse than the model-free
+#: spectrum (the best any sum of creep lines does), does not represent the data.
 RMS_TOLERANCE = 0.02
+MODEL_FREE_FACTOR = 1.5
 #: Longer curves are searched on this many log-time cells; criteria and the final
 #: polish use every sample, up to ``MAX_FIT_SAMPLES`` (then that many cells).
 MAX_SEARCH_SAMPLES = 300
@@ -163,6 +165,8 @@ class ModelFit:
     objective : Objective — the objective used, and why
     monotone : Monotonicity — the data's largest fall, against their noise
     nfev, starts : int — residual evaluations and local searches over all candidates
+    rms_model_free : float — RMS residual of the model-free spectrum with the same series
+        terms (the objective's unit): the floor any sum of creep lines reaches
     warnings, notes : tuple of str
     """
 
@@ -184,6 +188,7 @@ class ModelFit:
     monotone: Monotonicity
     nfev: int
     starts: int
+    rms_model_free: float = float("nan")
     warnings: tuple[str, ...] = ()
     notes: tuple[str, ...] = field(default_factory=tuple)
 
@@ -252,7 +257,8 @@ class ModelFit:
             "success": bool(self.success), "message": self.message, "form": self.form,
             "n_elements": self.n_elements, "elements": elements, "terms": terms,
             "objective": self.objective.to_dict(),
-            "rms_residual": float(self.rms_residual), "relative_rms": _finite(self.relative_rms),
+            "rms_residual": float(self.rms_residual), "rms_model_free": _finite(self.rms_model_free),
+            "relative_rms": _finite(self.relative_rms),
             "rms_fraction_of_max": float(self.rms_fraction_of_max),
             "correlations": {"names": list(self.correlation_names),
                              "matrix": [[_finite(x) for x in row] for row in np.asarray(self.correlation)]},
@@ -279,7 +285,8 @@ class ModelFit:
             f"    objective        = {self.objective.name}: {self.objective.description} ({self.objective.reason})",
             f"    data points      = {int(np.count_nonzero(self.time_s > 0))} with t > 0",
             f"    function evals   = {self.nfev}  (starts = {self.starts})",
-            f"    rms residual     = {self.rms_residual:.4g} (objective), relative {100 * self.relative_rms:.3g} %, "
+            f"    rms residual     = {self.rms_residual:.4g} (objective; the model-free spectrum "
+            f"{self.rms_model_free:.4g}), relative {100 * self.relative_rms:.3g} %, "
             f"{100 * self.rms_fraction_of_max:.3g} % of max C",
         ]
         if self.chain.has_flow:
@@ -451,7 +458,9 @@ def fit_model(
             starts.insert(0, split_seed(prev.local.theta.elements))
         same = found.get(("chain", n))
         if same is not None and form.name != "chain":
-            starts.insert(0, same.local.theta.elements)
+            # the chain of the same N has searched this N's valleys: its optimum and the
+            # spectrum's best clustering suffice
+            starts = [same.local.theta.elements, *starts[: 2 if prev is not None else 1]]
         given = build_problem(params, n, form, tf, Cf, qf)[1].elements
         return distinct(starts, given)
 
@@ -480,7 +489,12 @@ def fit_model(
                       "(bounded work)")
     elif cells.thinned:
         selection += f"; searched on {ts.size} log-time cells of the {tp.size} samples, criteria on all samples"
-    return _result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance)
+    # the yardstick of "represents the data": the model-free spectrum with the chosen form's
+    # series terms, on the samples the criteria use
+    free = retardation_spectrum(tf, Cf, weights=qf * float(np.max(Cf)), instantaneous=chosen.form.spring,
+                                flow=chosen.form.dashpot)
+    rms_free = float(free.residual_norm / float(np.max(Cf)) / np.sqrt(tf.size))
+    return _result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance, rms_free)
 
 
 def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Parameters | None = None,
@@ -502,7 +516,7 @@ def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Para
 
 
 def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], selection: str, obj: Objective,
-            rms_tolerance: float) -> ModelFit:
+            rms_tolerance: float, rms_free: float) -> ModelFit:
     """Assemble the :class:`ModelFit`: names, standard errors, correlations, checks."""
     problem, local, ass = chosen.problem, chosen.local, chosen.assessment
     n, theta, warnings = problem.n, local.theta, []
@@ -565,10 +579,11 @@ def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], s
     success, message = local.status > 0, "fit converged"
     if not success:
         message = f"least squares did not converge (status {local.status})"
-    if rms > rms_tolerance and not is_white(problem.residual(theta)):
+    if rms > rms_tolerance and not is_white(problem.residual(theta)) and rms > MODEL_FREE_FACTOR * rms_free:
         success = False
         message = (f"the model does not represent the data: RMS residual {rms:.3g} ({obj.name} objective) exceeds "
-                   f"{rms_tolerance:.3g} and the residuals are systematic")
+                   f"{rms_tolerance:.3g}, the residuals are systematic, and the model-free spectrum reaches "
+                   f"{rms_free:.3g}")
     if not mono.monotone:
         success = False
         message = (f"fit refused: the data are not monotone (C falls {100 * mono.drop:.2g} % of max C below its "
@@ -582,6 +597,6 @@ def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], s
         params=Parameters(tuple(records)), correlation=_frozen(corr), correlation_names=corr_names,
         time_s=_frozen(t), compliance=_frozen(C), residual_factors=_frozen(q_all), residuals=_frozen(residuals),
         rms_residual=float(rms), criteria=tuple(Criterion.of(c) for c in candidates), selection=selection,
-        objective=obj, monotone=mono, nfev=int(sum(c.local.nfev for c in candidates)),
+        objective=obj, monotone=mono, rms_model_free=rms_free, nfev=int(sum(c.local.nfev for c in candidates)),
         starts=int(sum(c.local.starts for c in candidates)), warnings=tuple(warnings), notes=chosen.notes,
     )

@@ -312,6 +312,13 @@ def search(problem: Problem, starts: list[np.ndarray], tick: Callable[[], None] 
     return Local(problem.clip(proj.theta), proj.cost, status, nfev, len(starts))
 
 
+def refine(problem: Problem, local: Local, max_nfev: int = 400) -> Local:
+    """Continue a search whose finish ran out of budget (a long, flat valley: noise-free data)."""
+    y, cost, status, used = _projected_solve(problem, problem.to_y(local.theta), _FINISH_TOL, max_nfev)
+    proj = problem.projection(y)
+    return Local(problem.clip(proj.theta), proj.cost, status, local.nfev + used, local.starts)
+
+
 def _elsewhere(problem: Problem, a: np.ndarray, b: np.ndarray) -> bool:
     """Two projected points in different places: some ln ν apart by 0.1, or α by 0.02."""
     mask = problem.y_vary()

@@ -26,7 +26,7 @@ import numpy as np
 
 from porolube.rheology.models import Chain
 from porolube.rheology.problem import Form, Problem, Theta
-from porolube.rheology.search import Assessment, Local, assess, polish
+from porolube.rheology.search import Assessment, Local, assess, polish, refine
 
 #: An element (of two or more) with less than this share of the elements' compliance Σ 1/K_n
 #: is degenerate (not of C₀ or of the flow, which may dwarf it).
@@ -209,6 +209,7 @@ def run_candidates(
     misses: dict[str, int] = {}
     white_k, white_label = np.inf, ""
     past_white, past_misses = 0, 0
+    best_bic = np.inf
     for form, n in order:
         tick(f"{form.name}, N = {n}")
         search_problem, full_problem, given = build(form, n)
@@ -220,11 +221,17 @@ def run_candidates(
             continue
         local = search_fn(search_problem, starts_for(form, n, found))
         cand = candidate(full_problem, local, polish_all)
+        if local.status <= 0 and cand.bic < best_bic + delta_bic:
+            # out of budget but in contention: follow the valley to its end
+            local = refine(search_problem, local)
+            cand = candidate(full_problem, local, polish_all)
         found[(form.name, n)] = cand
         out.append(cand)
         best = best_of_form.get(form.name, np.inf)
         misses[form.name] = 0 if cand.bic < best - delta_bic else misses.get(form.name, 0) + 1
         best_of_form[form.name] = min(best, cand.bic)
+        if cand.rejected is None:
+            best_bic = min(best_bic, cand.bic)
         if cand.rejected is None and is_white(full_problem.residual(cand.local.theta)) and cand.k < white_k:
             white_k, white_label = cand.k, cand.label
     notes = []
