@@ -289,6 +289,44 @@ def demo_command(
     _run_and_write(case, ("creep",), target, {"reference_case": case_name})
 
 
+# --- explore: the design explorer in the browser (issue 16) ---------------------------
+@app.command("explore")
+def explore_command(
+    case: str = typer.Option(
+        None, "--case", metavar="CASE",
+        help="starting design: a case file or a reference case (default: flexible_porous_k1e-15)",
+    ),
+    port: int = typer.Option(5006, "--port", metavar="PORT", help="TCP port (0 picks a free one)"),
+    host: str = typer.Option("127.0.0.1", "--host", metavar="ADDRESS", help="address to listen on (loopback)"),
+    export_dir: str = typer.Option(
+        "porolube-explore", "--export-dir", metavar="DIR", help="folder for the page's exports (TOML and CSV)"
+    ),
+) -> None:
+    """Start the design explorer, a local web page: move the pad and operating values, watch K', K'' and B."""
+    from porolube.explore.server import single_thread_blas
+
+    single_thread_blas()  # before NumPy is imported: small factorisations, busy cores (porolube.explore.server)
+    from pathlib import Path as _Path
+
+    from porolube.explore.export import check_export_folder
+    from porolube.explore.server import serve
+    from porolube.io.case import reference_case
+
+    if not 0 <= port <= 65535:
+        raise UserInputError(f"--port must be 0-65535, got {port}")
+    if case is None:
+        base = reference_case(DEMO_CASE)
+    elif case.endswith(".toml") or _Path(case).exists():
+        base = _load_case(case, [])
+    else:
+        base = reference_case(case)
+    check_export_folder(export_dir)
+    try:
+        serve(base, host=host, port=port, export_dir=export_dir, say=_say)
+    except KeyboardInterrupt:
+        _say("explorer stopped")
+
+
 def _internal_error(exc: BaseException) -> int:
     import tempfile
     import traceback

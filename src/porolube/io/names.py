@@ -134,6 +134,8 @@ NAMES: dict[str, Name] = _table(
     Name("max_relative_error", "largest |K*_fit − K*| / |K*| in the decade"),
     Name("max_storage_error_rel_to_storage", "largest |K′_fit − K′| / |K′| in the decade"),
     Name("max_loss_error_rel_to_loss", "largest |K″_fit − K″| / |K″| in the decade"),
+    # the design explorer's exported curves: one text column naming each curve
+    Name("curve", "curve shown"),
 )
 
 #: Prefixes that qualify a name (``direct_storage_N_per_m2``): prefix → words put before its text.
