@@ -322,7 +322,7 @@ def explore_command(
         base = reference_case(case)
     check_export_folder(export_dir)
     try:
-        serve(base, host=host, port=port, export_dir=export_dir, say=_say)
+        serve(base, host=host, port=port, export_dir=export_dir, say=_say, warn=lambda text: _say(text, err=True))
     except KeyboardInterrupt:
         _say("explorer stopped")
 

@@ -246,6 +246,7 @@ def test_page_shows_the_base_case_and_follows_a_slider(page):
     expected = run(Design.from_case(base).case(base), ("harmonic",)).steady.h_o
     assert page.current.ok and page.current.h_o_m == pytest.approx(expected, rel=1e-12)
     assert f'data-h-o="{expected!r}"' in page.status.text and 'data-state="idle"' in page.status.text
+    assert page.sliders["youngs_modulus_Pa"].disabled and not page.sliders["load_N_per_m"].disabled  # rigid pad
     loss = list(page.spectra.data["loss"])
     page.sliders["permeability_m2"].value = -13.0
     assert page.current.design.permeability_m2 == 1e-13 and page.seq == 2
@@ -327,3 +328,37 @@ def test_solver_skips_stale_requests():
     solver.stop()
     solver.join(10)
     assert delivered == [1, 29] and slow.seen == [600.0, 129.0] and solver.skipped == 27
+
+
+# --------------------------------------------------------------------------- the command
+
+
+def test_explore_command_refuses_bad_input_in_one_line(tmp_path, capsys, monkeypatch):
+    from porolube.cli import main
+    from porolube.explore import server
+
+    monkeypatch.setattr(server, "single_thread_blas", lambda: True)  # leave this process's environment alone
+    (tmp_path / "file").write_text("x")
+    for args, text in ((["--case", "flexible_porus"], "unknown reference case 'flexible_porus'"),
+                       (["--port", "70000"], "--port must be 0-65535, got 70000"),
+                       (["--export-dir", str(tmp_path / "file")], "is a file, not a folder"),
+                       (["--case", str(tmp_path / "missing.toml")], "case file not found")):
+        assert main(["explore", *args]) == 2
+        err = capsys.readouterr().err
+        assert text in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert not (tmp_path / "porolube-explore").exists()
+
+
+def test_a_host_other_than_loopback_is_warned_about(capsys, monkeypatch):
+    from porolube.cli import main
+    from porolube.explore import server
+
+    assert server.host_warning("127.0.0.1") is None and server.host_warning("localhost") is None
+    assert server.is_loopback("::1") and server.is_loopback("127.0.0.2") and not server.is_loopback("0.0.0.0")
+    monkeypatch.setattr(server, "single_thread_blas", lambda: True)
+    # 192.0.2.1 (TEST-NET-1) is no address of this machine: binding fails here, nothing is sent
+    assert main(["explore", "--host", "192.0.2.1", "--port", "0"]) == 2
+    out = capsys.readouterr()
+    lines = out.err.splitlines()
+    assert lines[0].startswith("warning: --host 192.0.2.1 is not a loopback address")
+    assert lines[1].startswith("error: --host 192.0.2.1: cannot bind") and len(lines) == 2 and out.out == ""

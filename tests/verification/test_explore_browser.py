@@ -67,9 +67,10 @@ def _env() -> dict:
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     """``porolube explore`` on a free loopback port: (url, export folder, the process's stderr lines)."""
-    exports = tmp_path_factory.mktemp("explore") / "exports"
+    work = tmp_path_factory.mktemp("explore")  # the server's working folder: it must stay empty
+    exports = work / "exports"
     proc = subprocess.Popen([str(PROGRAM), "explore", "--port", "0", "--export-dir", str(exports)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(), cwd=ROOT)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(), cwd=work)
     lines: queue.Queue = queue.Queue()
     errors: list[str] = []
     threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout], daemon=True).start()
@@ -85,6 +86,7 @@ def server(tmp_path_factory):
     proc.terminate()
     assert proc.wait(timeout=30) == 0
     assert not any("Traceback" in e for e in errors), "".join(errors)
+    assert [p.name for p in work.iterdir()] in ([], ["exports"])  # no file but the exports (issue 16 §3)
 
 
 @pytest.fixture(scope="module")
@@ -119,7 +121,7 @@ def page(tab):
 
 def _status(tab) -> dict:
     s = tab.locator(".po-status")
-    return {k: s.get_attribute(f"data-{k}") for k in ("state", "seq", "submitted", "status", "h-o")}
+    return {k: s.get_attribute(f"data-{k}") for k in ("state", "seq", "submitted", "solved", "status", "h-o")}
 
 
 def _settled(tab, after: int) -> dict:
@@ -203,6 +205,9 @@ def test_permeability_slider_changes_h_o_and_the_loss(page, server, tmp_path):
     st = _settled(page, after=int(before["seq"]))
     k = float(_shown(page, "permeability_m2").removesuffix(" m²"))
     assert 5e-15 < k < 2e-14 and st["status"] == "ok"
+    changes = int(st["submitted"]) - int(before["submitted"])
+    solves = int(st["solved"]) - int(before["solved"])
+    assert 1 <= solves < changes  # the drag's stale requests were skipped, not queued
     h_o = float(st["h-o"])
     assert abs(h_o / float(before["h-o"]) - 1) > 1e-3
     new_loss = _data(page, "current_spectra", "loss")

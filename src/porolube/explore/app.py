@@ -51,7 +51,10 @@ REFERENCE_COLORS = ("#17becf", "#7f7f7f", "#bcbd22", "#1f77b4", "#aec7e8", "#ff9
                     "#c49c94", "#f7b6d2")
 PUBLISHED_COLORS = ("#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173", "#3182bd", "#e6550d", "#31a354")
 
-#: (source column, names-table key, y axis log?) of the four spectrum figures.
+#: Controls that only a flexible pad has.
+FLEXIBLE_ONLY = ("youngs_modulus_Pa", "poisson_ratio", "prony_time_scale")
+
+#: (source column, names-table key) of the four spectrum figures.
 SPECTRA = (("storage", "storage_N_per_m2"), ("loss", "loss_N_per_m2"), ("damping", "damping_Ns_per_m2"),
            ("loss_factor", "loss_factor"))
 
@@ -370,6 +373,7 @@ class ExplorerPage:
         views = column(self.status, self.message, row(h_fig, P_fig), row(figs[0], figs[1]), row(figs[2], figs[3]),
                        self.marker_note, self.legend)
         self.root = row(controls, views, name="explorer")
+        self._sync_enabled()
         self._show_status()
 
     def _figure(self, title: str, x_label: str, y_label: str, log: bool):
@@ -456,7 +460,8 @@ class ExplorerPage:
         busy = self.seq != self.shown_seq
         u = self.current
         attrs = {"data-state": "busy" if busy else "idle", "data-seq": str(self.shown_seq),
-                 "data-submitted": str(self.seq), "data-status": u.status if u is not None else "none"}
+                 "data-submitted": str(self.seq), "data-solved": str(self.solver.solved),
+                 "data-status": u.status if u is not None else "none"}
         lines = []
         if u is not None and u.steady is not None:
             attrs |= {"data-h-o": repr(u.h_o_m), "data-min-film": repr(u.min_film_m)}
@@ -523,7 +528,13 @@ class ExplorerPage:
         if self._quiet or new is None:
             return
         self.design = self.design.with_value("kind", PAD_KINDS[int(new)])
+        self._sync_enabled()
         self._submit()
+
+    def _sync_enabled(self) -> None:
+        """A rigid pad has no skeleton: its modulus, Poisson's ratio and Prony sliders are greyed out."""
+        for field in FLEXIBLE_ONLY:
+            self.sliders[field].disabled = self.design.kind == "rigid"
 
     def _on_mesh(self, attr, old, new) -> None:
         if self._quiet or new is None:
@@ -594,6 +605,7 @@ class ExplorerPage:
         finally:
             self._quiet = False
         self.design = design
+        self._sync_enabled()
         self._submit()
 
     # ------------------------------------------------------------------ overlays

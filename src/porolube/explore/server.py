@@ -81,7 +81,8 @@ def _warm_up(explorer) -> None:
 
 
 def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | Path = "porolube-explore",
-          say: Callable[[str], None] = print, ready: Callable[[str], None] | None = None) -> None:
+          say: Callable[[str], None] = print, warn: Callable[[str], None] | None = None,
+          ready: Callable[[str], None] | None = None) -> None:
     """Serve the explorer for ``base`` until interrupted (SIGINT, or SIGTERM as KeyboardInterrupt).
 
     Parameters
@@ -90,7 +91,8 @@ def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | 
     host : str — address to bind (default loopback)
     port : int — TCP port; 0 picks a free one
     export_dir : path — where the page's exports go (created on the first export)
-    say : callable — prints a line (the URL, the warning)
+    say : callable — prints a line (the URL)
+    warn : callable, optional — prints a warning line (default: to standard error)
     ready : callable, optional — called with the URL once the server listens
 
     Raises
@@ -108,7 +110,7 @@ def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | 
 
     warning = host_warning(host)
     if warning:
-        say(warning)
+        (warn or (lambda text: print(text, file=sys.stderr, flush=True)))(warning)
     try:
         port = free_port(host) if port == 0 else port
     except OSError as exc:
