@@ -19,8 +19,8 @@ pad.  It prints per control the median and the worst update, and the pads built 
 reused (counts that do not depend on the machine's load).
 
 By default the BLAS runs one thread, as ``porolube explore`` does
-(:func:`porolube.explore.server.single_thread_blas`); ``--blas-threads default`` leaves
-the BLAS its own choice, for comparison.
+(:func:`porolube.explore.server.one_blas_thread`; none where OPENBLAS_NUM_THREADS or the
+like is set); ``--blas-threads default`` leaves the BLAS its own choice, for comparison.
 """
 from __future__ import annotations
 
@@ -43,14 +43,20 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mesh", choices=("coarse", "default"), default="coarse")
     parser.add_argument("--updates", type=int, default=20)
-    parser.add_argument("--blas-threads", default="1", help="'1' (as porolube explore) or 'default'")
+    parser.add_argument("--blas-threads", choices=("1", "default"), default="1",
+                        help="'1' (as porolube explore) or 'default' (the BLAS's own choice)")
     parser.add_argument("--case", default="flexible_porous_k1e-15")
     args = parser.parse_args(argv)
-    if args.blas_threads != "default":
-        if "numpy" in sys.modules:  # pragma: no cover - run as a script
-            raise SystemExit("set the BLAS threads before NumPy is imported")
-        for key in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-            os.environ[key] = args.blas_threads
+    import contextlib
+
+    from porolube.explore.server import one_blas_thread
+
+    with one_blas_thread() if args.blas_threads == "1" else contextlib.nullcontext():
+        return _bench(args)
+
+
+def _bench(args) -> int:
+    from threadpoolctl import threadpool_info
 
     from porolube.explore.state import Band
     from porolube.explore.update import Explorer
@@ -62,7 +68,7 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     first = explorer.update(start, band)
     print(f"{args.case}, {args.mesh} mesh {start.mesh_cells(explorer.base)}, {band.n_points} frequencies, "
-          f"BLAS threads: {os.environ.get('OPENBLAS_NUM_THREADS', 'default')}, "
+          f"BLAS threads: {sorted({i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'})}, "
           f"load average {os.getloadavg()[0]:.1f}")
     print(f"first update (imports, first pad): {time.perf_counter() - t0:.2f} s, status {first.status}")
     print(f"{'control':16s} {'updates':>7s} {'median s':>9s} {'worst s':>8s} {'pad reused':>10s}  statuses")

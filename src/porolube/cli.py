@@ -303,9 +303,6 @@ def explore_command(
     ),
 ) -> None:
     """Start the design explorer, a local web page: move the pad and operating values, watch K', K'' and B."""
-    from porolube.explore.server import single_thread_blas
-
-    single_thread_blas()  # before NumPy is imported: small factorisations, busy cores (porolube.explore.server)
     from pathlib import Path as _Path
 
     from porolube.explore.export import check_export_folder

@@ -33,6 +33,7 @@ from porolube.analysis.harmonic import harmonic_analysis
 from porolube.analysis.run import run
 from porolube.coupled.models import model_for
 from porolube.errors import UserInputError
+from porolube.explore import server
 from porolube.explore.export import CURVE_COLUMNS, check_export_folder, next_stem, write_export
 from porolube.explore.overlays import PUBLISHED, chains_from_record, published_chains, published_curves
 from porolube.explore.state import CONTROLS, Band, Design
@@ -42,6 +43,13 @@ from porolube.io.case import case_hash, load_case, reference_case
 
 SHARED_PUBLISHED = Path("/work/shared/published.json")
 BAND = Band(1e-3, 1e3, 25)  # a short band: these tests check the wiring, not the spectra
+
+
+@pytest.fixture(scope="module", autouse=True)
+def one_blas_thread():
+    """One BLAS thread, as the explorer's server runs: only speed changes (tenfold on busy cores)."""
+    with server.one_blas_thread():
+        yield
 
 
 def _fresh(case, band=BAND):
@@ -333,11 +341,9 @@ def test_solver_skips_stale_requests():
 # --------------------------------------------------------------------------- the command
 
 
-def test_explore_command_refuses_bad_input_in_one_line(tmp_path, capsys, monkeypatch):
+def test_explore_command_refuses_bad_input_in_one_line(tmp_path, capsys):
     from porolube.cli import main
-    from porolube.explore import server
 
-    monkeypatch.setattr(server, "single_thread_blas", lambda: True)  # leave this process's environment alone
     (tmp_path / "file").write_text("x")
     for args, text in ((["--case", "flexible_porus"], "unknown reference case 'flexible_porus'"),
                        (["--port", "70000"], "--port must be 0-65535, got 70000"),
@@ -349,13 +355,11 @@ def test_explore_command_refuses_bad_input_in_one_line(tmp_path, capsys, monkeyp
     assert not (tmp_path / "porolube-explore").exists()
 
 
-def test_a_host_other_than_loopback_is_warned_about(capsys, monkeypatch):
+def test_a_host_other_than_loopback_is_warned_about(capsys):
     from porolube.cli import main
-    from porolube.explore import server
 
     assert server.host_warning("127.0.0.1") is None and server.host_warning("localhost") is None
     assert server.is_loopback("::1") and server.is_loopback("127.0.0.2") and not server.is_loopback("0.0.0.0")
-    monkeypatch.setattr(server, "single_thread_blas", lambda: True)
     # 192.0.2.1 (TEST-NET-1) is no address of this machine: binding fails here, nothing is sent
     assert main(["explore", "--host", "192.0.2.1", "--port", "0"]) == 2
     out = capsys.readouterr()

@@ -10,10 +10,10 @@ BLAS threads
 ------------
 Each update is a chain of small dense and banded factorisations.  On a machine whose
 cores are busy, a multi-threaded OpenBLAS spends most of its time waiting for its own
-threads: the first coarse flexible update measured 4–13 s with the default threads
-against 0.35–0.45 s with one (docs/performance.md, "Explorer").  :func:`single_thread_blas`
-therefore asks for one BLAS thread before NumPy is imported, unless the user set the
-thread count.
+threads: a coarse flexible update with a new pad measured a median of 9.4 s with the
+BLAS's default threads against 0.90 s with one, at a load average of 9–10 on two cores
+(docs/performance.md, "Explorer").  :func:`one_blas_thread` therefore runs the server's
+BLAS on one thread, unless the user set a thread count in the environment.
 
 References
 ----------
@@ -21,6 +21,7 @@ Issue 16 §1 (the command), §3 (safety: loopback by default, a warning otherwis
 """
 from __future__ import annotations
 
+import contextlib
 import ipaddress
 import os
 import socket
@@ -29,17 +30,25 @@ import threading
 from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["serve", "host_warning", "is_loopback", "single_thread_blas", "free_port"]
+__all__ = ["serve", "host_warning", "is_loopback", "one_blas_thread", "free_port"]
 
 #: Environment variables that set the BLAS / OpenMP thread counts.
 THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def single_thread_blas() -> bool:
-    """Ask for one BLAS thread (unless set by the user); True if it takes effect (NumPy not yet imported)."""
-    for key in THREAD_VARIABLES:
-        os.environ.setdefault(key, "1")
-    return "numpy" not in sys.modules
+def one_blas_thread():
+    """A context in which the BLAS libraries run one thread each (process-wide).
+
+    Does nothing where the user set a thread count (``OPENBLAS_NUM_THREADS`` …).  NumPy's
+    and SciPy's BLAS are loaded first, so both are limited.
+    """
+    if any(key in os.environ for key in THREAD_VARIABLES):
+        return contextlib.nullcontext()
+    import numpy  # noqa: F401 - load the BLAS libraries before limiting them
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
 
 
 def is_loopback(host: str) -> bool:
@@ -99,14 +108,7 @@ def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | 
     ------
     UserInputError — the port cannot be bound (in use, or not allowed)
     """
-    from bokeh.application import Application
-    from bokeh.application.handlers.function import FunctionHandler
-    from bokeh.server.server import Server
-    from tornado.ioloop import IOLoop
-
     from porolube.errors import UserInputError
-    from porolube.explore.app import ExplorerPage
-    from porolube.explore.update import Explorer
 
     warning = host_warning(host)
     if warning:
@@ -116,8 +118,21 @@ def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | 
     except OSError as exc:
         raise UserInputError(f"--host {host}: cannot bind ({exc.strerror or exc})") from None
 
-    explorer = Explorer(base)  # shared by the tabs: one pad cache, one solve at a time
+    with one_blas_thread():
+        _serve(base, host, port, export_dir, say, ready)
 
+
+def _serve(base, host, port, export_dir, say, ready) -> None:
+    from bokeh.application import Application
+    from bokeh.application.handlers.function import FunctionHandler
+    from bokeh.server.server import Server
+    from tornado.ioloop import IOLoop
+
+    from porolube.errors import UserInputError
+    from porolube.explore.app import ExplorerPage
+    from porolube.explore.update import Explorer
+
+    explorer = Explorer(base)  # shared by the tabs: one pad cache, one solve at a time
     pages: list = []
 
     def make_document(doc) -> None:
@@ -125,9 +140,6 @@ def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | 
         pages.append(page)
         page.attach(doc)
         doc.on_session_destroyed(lambda context: pages.remove(page) if page in pages else None)
-
-    # the first solve pays for imports and the first pad; do it before a page asks
-    threading.Thread(target=_warm_up, args=(explorer,), name="porolube-explore-warm-up", daemon=True).start()
 
     shown = _url_host(host)
     origins = [f"{shown}:{port}"] + ([f"localhost:{port}", f"127.0.0.1:{port}"] if is_loopback(host) else [])
@@ -140,6 +152,8 @@ def serve(base, *, host: str = "127.0.0.1", port: int = 5006, export_dir: str | 
         raise UserInputError(f"--port {port}: cannot listen on {host}:{port} ({exc.strerror or exc})") from None
     url = f"http://{shown}:{port}/"
     server.start()
+    # the first solve pays for imports and the first pad: do it before a page asks
+    threading.Thread(target=_warm_up, args=(explorer,), name="porolube-explore-warm-up", daemon=True).start()
     say(f"porolube explore: {url} (exports go to {export_dir}; Ctrl+C stops the server)")
     if ready is not None:
         ready(url)
