@@ -275,9 +275,9 @@ def test_page_failure_keeps_the_last_good_curves_grey(page):
 
 
 def test_page_pins_overlays_band_marker_and_export(page, tmp_path):
-    page._on_pin()
+    page.pin_current()
     page.sliders["load_N_per_m"].value = 800.0
-    page._on_pin()
+    page.pin_current()
     assert [c.label for c in page.pins] == ["pin 1: rigid, k = 1e-14 m²", "pin 2: rigid, k = 1e-14 m²; W = 800 N/m"]
     assert sum(line.visible for line in page.pin_lines) == 2 * 4
     page.ref_choice.value = ["rigid_nonporous"]
@@ -291,16 +291,16 @@ def test_page_pins_overlays_band_marker_and_export(page, tmp_path):
     assert page.boxes[0].left == 1.0 and page.boxes[0].right == 3.0 and "1–3 Hz" in page.marker_note.text
     page.m_lo.value = 5.0
     assert "marker band: need 0 &lt; from &lt; to" in page.message.text
-    page._on_export()
+    page.export()
     written = sorted(p.name for p in (tmp_path / "exports").iterdir())
     assert written == ["explore-001.toml", "explore-001_curves.csv", "explore-001_profiles.csv"]
     labels = {r[0] for r in list(csv.reader((tmp_path / "exports" / "explore-001_curves.csv").open()))[1:]}
     assert labels == {"current: rigid, k = 1e-14 m²; W = 800 N/m", "pin 1: rigid, k = 1e-14 m²",
                       "pin 2: rigid, k = 1e-14 m²; W = 800 N/m", "reference rigid_nonporous",
                       "published rigid_nonporous (Table 2)"}
-    page._on_clear()
+    page.clear_pins()
     assert page.pins == [] and not any(line.visible for line in page.pin_lines)
-    page._on_reset()
+    page.reset()
     assert page.design == page.base_design.with_value("mesh", "coarse")
     assert page.sliders["load_N_per_m"].value == 600.0
 

@@ -307,9 +307,9 @@ class ExplorerPage:
         self.pin_button = Button(label="pin current", name="pin", css_classes=["po-pin"], width=95)
         self.clear_button = Button(label="clear pins", name="clear", css_classes=["po-clear"], width=95)
         self.reset_button = Button(label="reset", name="reset", css_classes=["po-reset"], width=95)
-        self.pin_button.on_click(self._on_pin)
-        self.clear_button.on_click(self._on_clear)
-        self.reset_button.on_click(self._on_reset)
+        self.pin_button.on_click(self.pin_current)
+        self.clear_button.on_click(self.clear_pins)
+        self.reset_button.on_click(self.reset)
         self.ref_choice = MultiChoice(options=list(REFERENCE_OVERLAYS), value=[], title="reference cases",
                                       name="references", css_classes=["po-refs"], width=300)
         self.pub_choice = MultiChoice(options=list(published_chains()), value=[],
@@ -319,7 +319,7 @@ class ExplorerPage:
         self.pub_choice.on_change("value", self._on_published)
         self.export_button = Button(label="export case TOML + curves CSV", button_type="success", name="export",
                                     css_classes=["po-export"], width=300)
-        self.export_button.on_click(self._on_export)
+        self.export_button.on_click(self.export)
         self.export_note = Div(text=f"exports go to <code>{html.escape(str(self.export_dir))}</code>", width=300,
                                name="export_note", css_classes=["po-export-note"])
 
@@ -568,7 +568,8 @@ class ExplorerPage:
         self.marker = (lo, hi)
         self._show_marker()
 
-    def _on_pin(self) -> None:
+    def pin_current(self) -> None:
+        """Keep the current design's curves as a reference curve ("pin current")."""
         u = self.current
         if u is None or not u.ok:
             self.message.text = "nothing to pin: the current design has no spectra"
@@ -580,7 +581,8 @@ class ExplorerPage:
         self.pins.append(u.curves.relabelled(label))
         self._show_pins()
 
-    def _on_clear(self) -> None:
+    def clear_pins(self) -> None:
+        """Remove every pinned curve ("clear pins")."""
         self.pins = []
         self._show_pins()
 
@@ -591,7 +593,8 @@ class ExplorerPage:
             line.visible = (j % PIN_SLOTS) < len(self.pins)
         self._show_legend()
 
-    def _on_reset(self) -> None:
+    def reset(self) -> None:
+        """Return the controls to the starting design, at the current mesh level ("reset")."""
         self.set_design(self.base_design.with_value("mesh", self.design.mesh))
 
     def set_design(self, design: Design) -> None:
@@ -662,7 +665,8 @@ class ExplorerPage:
         out += [published_curves(n, self.band) for n in self.pub_sources if n in self.pub_choice.value]
         return out
 
-    def _on_export(self) -> None:
+    def export(self) -> None:
+        """Write the current design's case and the shown curves into the export folder ("export")."""
         u = self.current
         if u is None or u.case is None:
             self.message.text = "nothing to export: the current design is not a valid case"
