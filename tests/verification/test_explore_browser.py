@@ -14,9 +14,9 @@ tests drive its page as a person would, dragging the sliders' handles with the m
 * a screenshot of the page after an update is saved (``POROLUBE_SCREENSHOT_DIR``, default
   the test's temporary folder; docs/explore.png is one).
 
-Without Chromium (``/usr/bin/chromium``; ``.ci/run`` installs Debian's package) or the
-Python ``playwright`` package these tests skip, saying which is missing; the server-side
-tests in test_explore.py still run.
+Without Chromium (``/usr/bin/chromium``, or the path in ``POROLUBE_CHROMIUM``; ``.ci/run``
+installs Debian's package) or the Python ``playwright`` package these tests skip, saying
+which is missing; the server-side tests in test_explore.py still run.
 """
 from __future__ import annotations
 
@@ -33,10 +33,11 @@ from pathlib import Path
 
 import pytest
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+#: The browser: POROLUBE_CHROMIUM if set, else Debian's chromium.
+CHROMIUM = os.environ.get("POROLUBE_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 if not Path(CHROMIUM).exists():
-    pytest.skip("browser tests skipped: Debian's chromium is not installed (apt-get install chromium; "
-                ".ci/run does this)", allow_module_level=True)
+    pytest.skip(f"browser tests skipped: no Chromium at {CHROMIUM} (apt-get install chromium; .ci/run does "
+                "this)", allow_module_level=True)
 try:
     from playwright.sync_api import sync_playwright
 except ImportError:  # pragma: no cover - the test extra installs it
