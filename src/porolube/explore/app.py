@@ -405,10 +405,13 @@ class ExplorerPage:
         self.solver.submit(self.seq, self.design, self.band)
 
     def _deliver(self, kind: str, tag, update: DesignUpdate) -> None:
-        if self._threaded and self.doc is not None:
-            self.doc.add_next_tick_callback(lambda: self._apply(kind, tag, update))
-        else:
+        if not (self._threaded and self.doc is not None):
             self._apply(kind, tag, update)
+            return
+        try:
+            self.doc.add_next_tick_callback(lambda: self._apply(kind, tag, update))
+        except Exception:  # noqa: BLE001 - the tab was closed while its design was solving
+            self.solver.stop()
 
     def _apply(self, kind: str, tag, update: DesignUpdate) -> None:
         if kind == "design":
@@ -471,7 +474,7 @@ class ExplorerPage:
         if u is not None and u.ok:
             lines.append(f"<span class='po-verdict'>{html.escape(verdict(u))}</span>")
             lines.append(f"update {u.seconds:.2f} s ({'pad reused' if u.reused_pad else 'new pad'}; "
-                         f"{self.design.mesh} mesh, {u.band.n_points} frequencies)")
+                         f"{u.design.mesh} mesh, {u.band.n_points} frequencies)")
         state = ("<span class='po-busy' style='color:#b06000'><b>solving…</b></span>" if busy
                  else "<span class='po-idle' style='color:#2a7a2a'>up to date</span>")
         if self.solver.skipped:
@@ -525,7 +528,7 @@ class ExplorerPage:
         return callback
 
     def _on_kind(self, attr, old, new) -> None:
-        if self._quiet or new is None:
+        if self._quiet or not (isinstance(new, int) and 0 <= new < len(PAD_KINDS)):
             return
         self.design = self.design.with_value("kind", PAD_KINDS[int(new)])
         self._sync_enabled()
@@ -537,7 +540,7 @@ class ExplorerPage:
             self.sliders[field].disabled = self.design.kind == "rigid"
 
     def _on_mesh(self, attr, old, new) -> None:
-        if self._quiet or new is None:
+        if self._quiet or not (isinstance(new, int) and 0 <= new < len(MESH_LEVELS)):
             return
         self.design = self.design.with_value("mesh", MESH_LEVELS[int(new)])
         self._submit()
