@@ -680,5 +680,6 @@ class ExplorerPage:
             self.message.text = html.escape(str(exc))
             return
         names = ", ".join(p.name for p in paths)
-        self.export_note.text = (f"<span class='po-exported' data-case='{html.escape(str(paths[0]))}'>wrote {html.escape(names)}"
+        case_file = html.escape(str(paths[0]))
+        self.export_note.text = (f"<span class='po-exported' data-case='{case_file}'>wrote {html.escape(names)}"
                                  f" in <code>{html.escape(str(self.export_dir))}</code></span>")
