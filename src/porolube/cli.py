@@ -112,7 +112,10 @@ def _load_case(case_file: str, settings: list[str]):
 
 def _print_failure(result) -> None:
     f = result.failure
-    label = {"check": "check failed", "solver": "solver failed", "interrupted": "interrupted"}[f.kind]
+    if f.kind == "interrupted":
+        _say(f"interrupted: {f.message}", err=True)
+        return
+    label = {"check": "check failed", "solver": "solver failed"}[f.kind]
     _say(f"{label}: {f.step}: {f.message}", err=True)
     for key, value in f.diagnostics.items():
         if isinstance(value, (int, float, str, bool)) or value is None:
@@ -166,11 +169,21 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> No
     if interrupted and result.steady is None and result.load_curve is None:
         _say("interrupted before anything was computed; nothing written", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    files = write_outputs(result, target, plots=plots)
-    _say(f"{result.summary()}; {len(files)} files in {target}")
+    try:
+        files = write_outputs(result, target, plots=plots)
+    except KeyboardInterrupt:
+        # interrupted while drawing the figures: keep the data files, without figures, marked
+        from porolube.io.folder import held_signals
+
+        result = result.with_failure("interrupted", "stopped by SIGINT or SIGTERM while the figures were drawn: "
+                                     "the data files are written, the figures are not", kind="interrupted")
+        with held_signals():
+            files = write_outputs(result, target, plots=False)
+        interrupted = True
+    _say(f"{result.summary(failure=False)}; {len(files)} files in {target}")
     if result.failure is not None:
         _print_failure(result)
-    raise typer.Exit(result.exit_status)
+    raise typer.Exit(EXIT_INTERRUPTED if interrupted else result.exit_status)
 
 
 # --- fit: fractional Kelvin–Voigt fits of a creep CSV ---------------------------------

@@ -174,8 +174,15 @@ class RunResult:
         """0 when complete, else that of the first failure (1 check, 3 solver, 130 interrupted)."""
         return 0 if not self.failures else self.failures[0].exit_status
 
-    def summary(self) -> str:
-        """One line: the case, h_o, K and B, the fit or the direct spectra, and the status."""
+    def with_failure(self, step: str, message: str, kind: str = "solver", diagnostics: dict | None = None
+                     ) -> "RunResult":
+        """This result with one more failure recorded (e.g. writing its figures was interrupted)."""
+        from dataclasses import replace
+
+        return replace(self, failures=self.failures + (StepFailure(step, message, kind, dict(diagnostics or {})),))
+
+    def summary(self, failure: bool = True) -> str:
+        """One line: the case, h_o, K and B, the fit or the direct spectra, and (``failure``) what failed."""
         parts = [f"{self.case.name} ({self.case.configuration})"]
         s = self.steady
         if s is not None:
@@ -191,7 +198,8 @@ class RunResult:
             cap = self.load_curve.capacity
             parts.append("no load capacity found" if cap is None else f"load capacity {cap:.4g} N/m")
         if self.failures:
-            parts.append(f"{self.status}: {self.failures[0].step} failed ({self.failures[0].message})")
+            parts.append(f"{self.status}: {self.failures[0].step} failed"
+                         + (f" ({self.failures[0].message})" if failure else ""))
         return "; ".join(parts)
 
     def __repr__(self) -> str:

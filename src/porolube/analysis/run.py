@@ -78,8 +78,10 @@ class _Run:
         self.fields: dict = dict(case=case, analyses=analyses, inputs=dict(inputs or {}))
         self.failures: list[StepFailure] = []
         self.times: dict[str, float] = {}
+        self.current = "set-up"
 
     def timed(self, part: str, fn, *args, **kwargs):
+        self.current = part
         t0 = time.perf_counter()
         try:
             return fn(*args, **kwargs)
@@ -134,7 +136,8 @@ def run(
     try:
         _compute(r, case, analyses, progress, model_options or {})
     except KeyboardInterrupt:
-        r.fail("interrupted", "interrupted (SIGINT or SIGTERM) before the run finished", kind="interrupted")
+        r.fail("interrupted", f"stopped by SIGINT or SIGTERM during the {r.current.replace('_', ' ')} step; "
+               "what was computed before it is kept", kind="interrupted")
         raise RunInterrupted(r.result()) from None
     return r.result()
 

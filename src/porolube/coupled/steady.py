@@ -138,9 +138,11 @@ def solve_steady(
     if not rep.success:
         curve = rigid_load_curve(bearing, load, h_start=h0)
         if curve.capacity is not None and curve.capacity < load:
+            where = ("approached as the film closes, h_o → 0" if curve.film_closes
+                     else f"reached at h_o = {curve.h_o_at_capacity:.3e} m")
             raise NoSteadyStateError(
                 f"no steady state: the load {load:.4g} N/m exceeds the bearing's load capacity "
-                f"{curve.capacity:.4g} N/m (reached at h_o = {curve.h_o_at_capacity:.3e} m)",
+                f"{curve.capacity:.4g} N/m ({where})",
                 diagnostics=curve.diagnostics(),
             )
         if curve.P_at_load is None:
@@ -243,10 +245,17 @@ def rigid_load_curve(
         Ps.append(P.copy())
     W = np.asarray(loads)
     capacity = h_cap = None
+    closes = False
     if W.size >= 3:
         i = int(np.argmax(W))
         if 0 < i < W.size - 1:
             capacity, h_cap = float(W[i]), films[i]
+    per_decade = int(round(points / np.log10(span)))
+    if capacity is None and W.size > per_decade:
+        # a porous pad's W(h_o) may instead rise to an asymptote as the film closes: once the
+        # last decade of h_o adds less than 1 % to W, its supremum is the capacity
+        if W[-1] - W[-1 - per_decade] < 0.01 * W[-1]:
+            capacity, h_cap, closes = float(W[-1]), films[-1], True
     P_at = h_at = None
     above = np.flatnonzero(W >= target_load)
     if above.size and above[0] > 0:
@@ -254,7 +263,9 @@ def rigid_load_curve(
         f = (target_load - W[j - 1]) / (W[j] - W[j - 1])
         P_at, h_at = (1 - f) * Ps[j - 1] + f * Ps[j], float((1 - f) * films[j - 1] + f * films[j])
     reached = P_at is not None
-    if capacity is not None:
+    if closes:
+        message = f"load capacity ≈ {capacity:.4g} N/m, approached as the film closes (h_o → 0)"
+    elif capacity is not None:
         message = f"load capacity {capacity:.4g} N/m at h_o = {h_cap:.4e} m"
     elif W.size:
         message = f"no load capacity: W rises to {W[-1]:.4g} N/m at h_o = {films[-1]:.3e} m"
@@ -263,7 +274,7 @@ def rigid_load_curve(
     return LoadCurve(
         success=bool(W.size), message=message, load=W, h_o=np.asarray(films), min_film=np.asarray(mins),
         max_pressure=np.asarray(pmax), capacity=capacity, h_o_at_capacity=h_cap, reached=reached,
-        film_closes=False, P_at_load=P_at, h_o_at_load=h_at, iterations=len(films), factorizations=len(films),
+        film_closes=closes, P_at_load=P_at, h_o_at_load=h_at, iterations=len(films), factorizations=len(films),
     )
 
 

@@ -44,11 +44,11 @@ def check_output_folder(path: str | os.PathLike, option: str = "--out") -> Path:
     shown = str(path)
     if not shown.strip():
         raise UserInputError(f"{option}: the output folder name is empty")
-    for parent in [out, *out.parents]:
-        if parent.exists() and not parent.is_dir():
-            where = "is a file" if parent == out else f"lies under the file {parent}"
-            raise UserInputError(f"{option} {shown}: {where}, not a folder")
     try:
+        for parent in [out, *out.parents]:
+            if parent.exists() and not parent.is_dir():
+                where = "is a file" if parent == out else f"lies under the file {parent}"
+                raise UserInputError(f"{option} {shown}: {where}, not a folder")
         out.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(prefix=".porolube-write-check-", dir=out)
         os.close(fd)
@@ -56,7 +56,7 @@ def check_output_folder(path: str | os.PathLike, option: str = "--out") -> Path:
     except OSError as exc:
         if exc.errno == errno.ENAMETOOLONG:
             raise UserInputError(f"{option}: the folder name is too long for the file system ({len(shown)} "
-                                 "characters)") from None
+                                 "characters in all)") from None
         if exc.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
             raise UserInputError(f"{option} {shown}: not writable ({exc.strerror})") from None
         raise UserInputError(f"{option} {shown}: cannot write there ({exc.strerror or exc})") from None
@@ -72,8 +72,12 @@ def read_manifest(folder: str | os.PathLike) -> dict:
     return data if isinstance(data, dict) else {}
 
 
-class _HeldSignals:
-    """Hold SIGINT and SIGTERM back for a short critical section, then deliver them."""
+class held_signals:
+    """Hold SIGINT and SIGTERM back for a short critical section, then deliver them.
+
+    Used as ``with held_signals(): ...``; outside the main thread it holds nothing (signals
+    are delivered to the main thread only).
+    """
 
     def __enter__(self):
         self.received: list[int] = []
@@ -123,7 +127,7 @@ def commit_files(folder: str | os.PathLike, files: dict[str, bytes], kind: str =
             atomic_write_bytes(staging / name, data)
         old = read_manifest(out)
         old_files = [n for n in old.get("files", []) + old.get("replacing", []) if isinstance(n, str)]
-        with _HeldSignals():
+        with held_signals():
             # the manifest says a commit is under way, so a later run knows every file listed is ours
             _write_manifest(out, {"state": "committing", "kind": kind, "files": list(files),
                                   "replacing": sorted(set(old_files))})

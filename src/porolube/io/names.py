@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
+__all__ = ["Name", "NAMES", "RECORD_NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
 
 
 @dataclass(frozen=True)
@@ -124,8 +124,12 @@ NAMES: dict[str, Name] = _table(
     Name("mass_tolerance", "mass imbalance its Newton tolerance admits"),
     Name("load_imbalance", "load imbalance (relative to W + ΔW)"),
     Name("newton_iterations", "Newton iterations"),
-    # fitted chains (per-depth data: porolube run)
+    # fitted chains: per-depth data (porolube run) and a specimen's data (porolube fit)
     Name("K_f_N_per_m2", "element stiffness K_f", "N/m²", per_depth=True),
+    Name("K_f_stderr_N_per_m2", "standard error of K_f", "N/m²", per_depth=True),
+    Name("K_f_N_per_m", "element stiffness K_f", "N/m"),
+    Name("K_f_stderr_N_per_m", "standard error of K_f", "N/m"),
+    Name("static_stiffness_N_per_m", "static stiffness K(0)", "N/m"),
     Name("nu_s", "element time constant ν", "s"),
     Name("alpha", "element order α"),
     # fitted against direct, per decade of ω
@@ -134,6 +138,78 @@ NAMES: dict[str, Name] = _table(
     Name("max_relative_error", "largest |K*_fit − K*| / |K*| in the decade"),
     Name("max_storage_error_rel_to_storage", "largest |K′_fit − K′| / |K′| in the decade"),
     Name("max_loss_error_rel_to_loss", "largest |K″_fit − K″| / |K″| in the decade"),
+)
+
+#: The keys of result records that are not physical quantities (words, flags, counters,
+#: timings) and the quantities that only a record has; so that every key written has one entry.
+RECORD_NAMES: dict[str, Name] = _table(
+    *(Name(k, t) for k, t in (
+        ("schema_version", "version of the result.json layout"),
+        ("status", "complete, partial or failed"),
+        ("case", "case name"),
+        ("configuration", "SPEC §1 configuration"),
+        ("analyses", "analyses asked for"),
+        ("spectra_route", "where storage, loss and damping came from"),
+        ("step", "the step that failed"),
+        ("kind", "kind of failure"),
+        ("message", "what happened, in one line"),
+        ("success", "whether the step succeeded"),
+        ("strategy", "how the steady state was reached"),
+        ("settled", "whether C(t) settled"),
+        ("selection", "how the element count was chosen"),
+        ("rejected", "why a candidate fit was rejected"),
+        ("note", "a note"),
+        ("film_closes", "whether the film closed"),
+        ("storage_positive", "K′ > 0 at every sampled ω"),
+        ("fitted_storage_positive", "the fitted chain's K′ > 0 at every sampled ω"),
+        ("modes_stable", "every mode decays"),
+        ("branch_point_at_zero", "a fractional chain's branch point at s = 0"),
+        ("iterations", "Newton iterations"),
+        ("lu_factorizations", "LU factorisations"),
+        ("steps", "accepted time steps"),
+        ("rejected_steps", "rejected time steps"),
+        ("pad_factorizations", "pad LU factorisations"),
+        ("pad_solves", "pad solves"),
+        ("points", "points on the curve"),
+        ("solves", "complex linear solves"),
+        ("n_frequencies", "frequencies"),
+        ("n_elements", "chain elements"),
+        ("n_params", "parameters"),
+        ("n_samples", "data samples"),
+        ("n_sampled_times", "sampled times compared"),
+        ("nfev", "residual evaluations"),
+        ("starts", "local searches"),
+        ("n_modes", "modes found"),
+        ("n_impedance_poles", "impedance poles found"),
+        ("n_unconfirmed_modes", "modes not confirmed"),
+        ("n_unconfirmed_impedance_poles", "impedance poles not confirmed"),
+        ("aaa_degree", "degree of the AAA approximant"),
+        ("aaa_relative_error", "AAA fit's relative error"),
+        ("rms_residual", "weighted RMS residual, relative"),
+        ("rss", "residual sum of squares"),
+        ("aic", "Akaike information criterion"),
+        ("aicc", "corrected AIC"),
+        ("bic", "Bayesian information criterion"),
+        ("max_mass_imbalance", "largest per-step mass imbalance"),
+        ("max_load_imbalance", "largest per-step load imbalance"),
+        ("max_relative_deviation", "largest relative deviation"),
+        ("alpha_stderr", "standard error of α"),
+    )),
+    *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
+        "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),
+    Name("seconds", "wall-clock time", "s"),
+    Name("t_end_s", "end of the creep record", "s"),
+    Name("after_s", "compared after", "s"),
+    Name("omega_min_rad_s", "lowest ω", "rad/s"),
+    Name("omega_max_rad_s", "highest ω", "rad/s"),
+    Name("nu_stderr_s", "standard error of ν", "s"),
+    Name("h_o_at_capacity_m", "h_o at the load capacity", "m"),
+    Name("last_h_o_m", "h_o at the last point", "m"),
+    Name("last_load_N_per_m", "W at the last point", "N/m", per_depth=True),
+    Name("last_min_film_m", "minimum film at the last point", "m"),
+    Name("nearest_mode_per_s", "mode nearest the imaginary axis", "1/s"),
+    Name("nearest_impedance_pole_per_s", "impedance pole nearest the imaginary axis", "1/s"),
+    Name("modes_per_s", "modes (Re, Im)", "1/s"),
 )
 
 #: Prefixes that qualify a name (``direct_storage_N_per_m2``): prefix → words put before its text.
@@ -152,6 +228,8 @@ def name(key: str) -> Name:
     """
     if key in NAMES:
         return NAMES[key]
+    if key in RECORD_NAMES:
+        return RECORD_NAMES[key]
     for prefix, words in PREFIXES.items():
         if key.startswith(prefix) and key[len(prefix):] in NAMES:
             base = NAMES[key[len(prefix):]]
