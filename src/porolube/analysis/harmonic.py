@@ -129,6 +129,12 @@ class HarmonicAnalysis:
     delta_W: float | None = None
     seconds: float = 0.0
 
+    def __repr__(self) -> str:
+        w = self.direct.omega
+        fit = f", fit of {self.fit.n_elements} element(s) compared" if self.fit is not None else ""
+        return (f"<HarmonicAnalysis K*(ω) at {w.size} frequencies, {w.min():.3g}–{w.max():.3g} rad/s, "
+                f"{'stable' if self.stable else 'NOT stable'}{fit}>")
+
     @property
     def stable(self) -> bool:
         """Every load-controlled mode decays (Re s < 0)."""

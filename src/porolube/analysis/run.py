@@ -160,10 +160,10 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
         return
     r.fields["steady"] = steady
     r.fields["companions"] = r.timed("companions", model.companions, steady)
+    linear = r.timed("linear", model.linear, steady)  # cheap, and every analysis reports K and B
+    r.fields["linear"] = linear
     needs_spectra = "creep" in analyses
     if needs_spectra:
-        linear = r.timed("linear", model.linear, steady)
-        r.fields["linear"] = linear
         creep = r.timed("creep", model.creep, steady, progress, linear)
         r.fields["creep"] = creep
         fit = None

@@ -64,6 +64,10 @@ class SteadyResult:
     subambient_length: float
     pore_pressure: np.ndarray | None = field(default=None, repr=False)
 
+    def __repr__(self) -> str:
+        return (f"<{type(self).__name__} h_o = {self.h_o * 1e6:.4f} µm, W = {self.load:.4g} N/m, "
+                f"min film {self.min_film * 1e6:.4f} µm, {self.x.size} film nodes: {self.message}>")
+
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json)."""
         return {
@@ -120,6 +124,10 @@ class CreepResult:
     rejected_steps: int
     newton_iterations: int
     lu_factorizations: int
+
+    def __repr__(self) -> str:
+        return (f"<{type(self).__name__} ΔW = {self.delta_W:.4g} N/m, C(t_end = {self.t[-1]:.3g} s) = "
+                f"{self.C[-1]:.4e} m²/N, {self.steps} steps ({self.rejected_steps} rejected): {self.message}>")
 
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json)."""
@@ -212,6 +220,9 @@ class LoadCurve:
     h_o_at_load: float | None
     iterations: int
     factorizations: int
+
+    def __repr__(self) -> str:
+        return f"<LoadCurve {self.load.size} points: {self.message}>"
 
     def diagnostics(self) -> dict:
         """Plain numbers for a :class:`ConvergenceError` and for result.json."""
