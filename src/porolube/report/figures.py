@@ -182,6 +182,9 @@ def figure_files(figures: dict, provenance: dict | None = None) -> dict[str, byt
                     "Comment": text}
         pdf_meta = {"Title": title, "Creator": f"porolube {prov.get('version', '')}".strip(), "Subject": text}
         files[f"{stem}.png"] = figure_bytes(fig, "png", png_meta)
+        # the layout solved for the PNG holds for the PDF too (the same figure size): keep it
+        # instead of solving it again (constrained layout is half of a figure's drawing time)
+        fig.set_layout_engine("none")
         files[f"{stem}.pdf"] = figure_bytes(fig, "pdf", pdf_meta)
     return files
 
