@@ -131,26 +131,26 @@ def pad_with(**fields) -> dict:
 @pytest.mark.parametrize(
     "data, message",
     [
-        (with_key("lubricant.viscosity", 0.0), "lubricant.viscosity: must be > 0 Pa*s, got 0.0"),
-        (with_key("lubricant.viscosity", "-0.1 Pa*s"), 'lubricant.viscosity: must be > 0 Pa*s, got "-0.1 Pa*s"'),
-        (with_key("lubricant.viscosity", "-100 cP"), 'lubricant.viscosity: must be > 0 Pa*s, got "-100 cP" (= -0.1 Pa*s)'),
-        (with_key("geometry.film_ratio", 1.0), "geometry.film_ratio: must be > 1, got 1.0"),
-        (with_key("geometry.film_ratio", 0.5), "geometry.film_ratio: must be > 1, got 0.5"),
-        (with_key("geometry.inlet_film", 0), "geometry.inlet_film: must be > 0 m, got 0"),
-        (with_key("geometry.inlet_film", "-40 um"), 'geometry.inlet_film: must be > 0 m, got "-40 um" (= -4e-05 m)'),
-        (with_key("geometry.length", -0.025), "geometry.length: must be > 0 m, got -0.025"),
+        (with_key("lubricant.viscosity", 0.0), "lubricant.viscosity: must be in [1e-06, 1e+06] Pa*s, got 0.0"),
+        (with_key("lubricant.viscosity", "-0.1 Pa*s"), 'lubricant.viscosity: must be in [1e-06, 1e+06] Pa*s, got "-0.1 Pa*s"'),
+        (with_key("lubricant.viscosity", "-100 cP"), 'lubricant.viscosity: must be in [1e-06, 1e+06] Pa*s, got "-100 cP" (= -0.1 Pa*s)'),
+        (with_key("geometry.film_ratio", 1.0), "geometry.film_ratio: must be in (1, 1000], got 1.0"),
+        (with_key("geometry.film_ratio", 0.5), "geometry.film_ratio: must be in (1, 1000], got 0.5"),
+        (with_key("geometry.inlet_film", 0), "geometry.inlet_film: must be ≥ 1e-08 m, got 0"),
+        (with_key("geometry.inlet_film", "-40 um"), 'geometry.inlet_film: must be ≥ 1e-08 m, got "-40 um" (= -4e-05 m)'),
+        (with_key("geometry.length", -0.025), "geometry.length: must be in [1e-05, 100] m, got -0.025"),
         (with_key("geometry.pad_height", 0.0), "geometry.pad_height: must be > 0 m, got 0.0"),
         (with_key("operation.load", 0), "operation.load: must be > 0 N/m, got 0"),
-        (with_key("operation.speed", -0.02), "operation.speed: must be > 0 m/s, got -0.02"),
+        (with_key("operation.speed", -0.02), "operation.speed: must be in [1e-09, 1000] m/s, got -0.02"),
         (with_key("perturbation.load_fraction", 0.0), "perturbation.load_fraction: must be in (0, 0.5], got 0.0"),
         (with_key("perturbation.load_fraction", 0.51), "perturbation.load_fraction: must be in (0, 0.5], got 0.51"),
         (pad_with(permeability=-1e-16), "pad.permeability: must be ≥ 0 m^2, got -1e-16"),
-        (pad_with(poisson_ratio=0.5), "pad.poisson_ratio: must be in [0, 0.5), got 0.5"),
-        (pad_with(poisson_ratio=-0.1), "pad.poisson_ratio: must be in [0, 0.5), got -0.1"),
-        (pad_with(youngs_modulus="0 MPa"), 'pad.youngs_modulus: must be > 0 Pa, got "0 MPa" (= 0 Pa)'),
-        (pad_with(slip_coefficient=0.0), "pad.slip_coefficient: must be > 0, got 0.0"),
-        (pad_with(prony=[{"g": 0.1, "k": 0.1, "tau": 0.0}]), "pad.prony[0].tau: must be > 0 s, got 0.0"),
-        (pad_with(prony=[{"g": 0.1, "k": 0.1, "tau": "-2 s"}]), 'pad.prony[0].tau: must be > 0 s, got "-2 s"'),
+        (pad_with(poisson_ratio=0.5), "pad.poisson_ratio: must be in [0, 0.49999], got 0.5"),
+        (pad_with(poisson_ratio=-0.1), "pad.poisson_ratio: must be in [0, 0.49999], got -0.1"),
+        (pad_with(youngs_modulus="0 MPa"), 'pad.youngs_modulus: must be in [1000, 1e+12] Pa, got "0 MPa" (= 0 Pa)'),
+        (pad_with(slip_coefficient=0.0), "pad.slip_coefficient: must be in [0.01, 10], got 0.0"),
+        (pad_with(prony=[{"g": 0.1, "k": 0.1, "tau": 0.0}]), "pad.prony[0].tau: must be ≥ 1e-12 s, got 0.0"),
+        (pad_with(prony=[{"g": 0.1, "k": 0.1, "tau": "-2 s"}]), 'pad.prony[0].tau: must be ≥ 1e-12 s, got "-2 s"'),
         (pad_with(prony=[{"g": 1.0, "k": 0.1, "tau": 1.0}]), "pad.prony[0].g: must be in [0, 1), got 1.0"),
         (pad_with(prony=[{"g": 0.1, "k": -0.1, "tau": 1.0}]), "pad.prony[0].k: must be in [0, 1), got -0.1"),
         (
@@ -174,7 +174,8 @@ def pad_with(**fields) -> dict:
             with_key("numerics.first_dx", "1 mm"),
             "numerics.first_dx: must be ≤ the uniform cell size 0.0003125 m, got 0.001 m",
         ),
-        (with_key("numerics.nx", 1), "numerics.nx: must be ≥ 2, got 1"),
+        (with_key("numerics.nx", 1), "numerics.nx: must be ≥ 6 for a rigid pad (coarser film meshes err by more "
+                                        "than 6 % in h_o), got 1"),
     ],
 )
 def test_impossible_values_are_rejected_naming_the_key(data, message):
@@ -192,8 +193,9 @@ def test_boundary_values_are_allowed():
     assert case.pad.prony == () and case.pad.relaxed_shear_modulus == case.pad.shear_modulus
     dry = parse_case({"pad": {"kind": "flexible", "permeability": 0, "saturated": False}})
     assert dry.configuration == "flexible/dry"
-    # Σg just below 1 is allowed: the long-time modulus is small but positive.
-    near = parse_case(pad_with(prony=[{"g": 0.999, "k": 0.0, "tau": 1.0}]))
+    # Σg just below 1 is allowed: the long-time modulus is small but positive (and carries a
+    # light load in small strain, see test_case_ranges.py)
+    near = parse_case({**pad_with(prony=[{"g": 0.999, "k": 0.0, "tau": 1.0}]), "operation": {"load": 1.0}})
     assert near.pad.relaxed_shear_modulus == pytest.approx(1e-3 * near.pad.shear_modulus, rel=1e-9)
 
 
@@ -270,7 +272,7 @@ def test_file_errors_are_prefixed_with_the_file(tmp_path):
     path.write_text('[pad]\nkind = "rigid"\npermeability = "1e-14 m^2"\n[lubricant]\nviscosity = "-1 Pa*s"\n')
     with pytest.raises(UserInputError) as info:
         load_case(path)
-    assert str(info.value) == f'{path}: lubricant.viscosity: must be > 0 Pa*s, got "-1 Pa*s"'
+    assert str(info.value) == f'{path}: lubricant.viscosity: must be in [1e-06, 1e+06] Pa*s, got "-1 Pa*s"'
 
 
 def test_name_defaults_to_the_file_stem(tmp_path):
@@ -330,7 +332,7 @@ def test_overrides_on_raw_data_and_files(tmp_path):
         ("pad.permeability=", "--set 'pad.permeability=': expected KEY=VALUE, e.g. pad.permeability=\"1e-14 m^2\""),
         ("pad.prony[7].tau=1", "--set pad.prony[7].tau: pad.prony has 4 items (indices 0 to 3)"),
         ("geometry.length.x=1", "--set geometry.length.x: geometry.length is not a table"),
-        ("pad..x=1", "--set pad..x: bad key '' (write KEY=VALUE with a dotted key, e.g. pad.permeability=...)"),
+        ("pad..x=1", "--set pad..x: bad key '' (write KEY=VALUE with a dotted ASCII key, e.g. pad.permeability=...)"),
         ("pad.permeability=-1", "pad.permeability: must be ≥ 0 m^2, got -1 (from --set)"),
         ("geometry.lenght=1 mm",
          "geometry.lenght: unknown key (valid: length, pad_height, inlet_film, film_ratio); "

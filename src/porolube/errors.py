@@ -3,7 +3,10 @@
 A :class:`UserInputError` is a mistake in a case file, CSV or flag: the CLI
 prints its message as one line and exits non-zero, never a traceback.  A
 :class:`ConvergenceError` is a solver that did not converge: it carries its
-diagnostics, and nothing that looks like a complete result is written.
+diagnostics, and nothing that looks like a complete result is written.  An
+:class:`InputWarning` is a setting that was read but does not apply to the
+configuration (a Young's modulus on a rigid pad): the run goes on without it and
+the CLI prints the warning as one line.
 """
 from __future__ import annotations
 
@@ -16,6 +19,10 @@ class PorolubeError(Exception):
 
 class UserInputError(PorolubeError, ValueError):
     """Bad user input; the message is one line naming the key, line or range."""
+
+
+class InputWarning(UserWarning):
+    """A setting the case gave that its configuration ignores; the message is one line naming the key."""
 
 
 class ConvergenceError(PorolubeError, RuntimeError):

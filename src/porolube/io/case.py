@@ -12,9 +12,16 @@ numerics.  The pad's kind and permeability are required because together
 they name the configuration (SPEC §1); a case that forgot them should not
 silently become the rigid, nonporous bearing.
 
+Every numeric key has a range the solvers handle; keys that depend on each other
+(the load and the film mesh, the Prony times and the creep's end, ...) are checked
+together (:mod:`porolube.io.ranges`).  ``docs/case-files.md`` lists every key, its
+unit, default, range and the reason for the range.
+
 Any mistake raises :class:`porolube.errors.UserInputError` with one line that
 names the key, the reason and the allowed range; a raw pydantic
-``ValidationError`` never leaves this module.
+``ValidationError`` never leaves this module.  A setting the configuration
+ignores (a Young's modulus on a rigid pad, say) is not an error: the reader warns
+with one :class:`porolube.errors.InputWarning` per such key.
 
 References
 ----------
@@ -22,22 +29,25 @@ SPEC §1 (configurations), §2 (reference parameters), §3 (geometry), §5 (pad)
 """
 from __future__ import annotations
 
-import copy
-import difflib
 import json
 import re
-import tomllib
+import warnings
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args, get_origin
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StringConstraints, ValidationError
 from pydantic import field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from porolube.errors import UserInputError
+from porolube.errors import InputWarning, UserInputError
+from porolube.io import ranges
+from porolube.io.case_errors import one_line, suggest
+from porolube.io.case_file import parse_toml, read_capped
+from porolube.io.overrides import apply_to_data, depth, override_tag, parse_setting
 from porolube.io.provenance import sha256_bytes
-from porolube.io.units import UnitTag, format_quantity, quantity, show_value
+from porolube.io.units import UnitTag, format_quantity, printable, quantity, show_value
 
 __all__ = [
     "Geometry",
@@ -49,10 +59,13 @@ __all__ = [
     "Numerics",
     "Output",
     "Case",
+    "CaseInputs",
     "REFERENCE_PRONY",
     "REFERENCE_PERMEABILITIES",
     "REFERENCE_CASES",
+    "MAX_CASE_BYTES",
     "load_case",
+    "load_case_with_inputs",
     "parse_case",
     "apply_overrides",
     "case_hash",
@@ -62,11 +75,23 @@ __all__ = [
 #: Version of the case schema; part of :func:`case_hash`.
 SCHEMA_VERSION = 1
 
+#: Largest case file read (bytes); a case file is a few kilobytes.
+MAX_CASE_BYTES = 1 << 20
+#: Deepest nesting of tables and arrays in a case (a Prony term's value is at 4).
+MAX_CASE_DEPTH = 6
+#: Most Prony terms (each adds history variables to every pad integration point).
+MAX_PRONY_TERMS = 20
+
 
 class _Section(BaseModel):
     """A frozen case-file section that rejects unknown keys."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+def _range_error(field: str, reason: str) -> PydanticCustomError:
+    """A cross-field check's error, naming ``field`` (see :func:`porolube.io.case_errors.one_line`)."""
+    return PydanticCustomError("range", "{reason}", {"field": field, "reason": reason})
 
 
 # --------------------------------------------------------------------------- physics
@@ -77,27 +102,39 @@ class Geometry(_Section):
 
     Attributes
     ----------
-    length : float — pad length L (m)
-    pad_height : float — pad height H (m)
-    inlet_film : float — initial inlet film thickness h_i (m)
-    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o (dimensionless, > 1)
+    length : float — pad length L (m), in [1e-5, 100]
+    pad_height : float — pad height H (m), in [1e-4 L, L]
+    inlet_film : float — initial inlet film thickness h_i (m), in [1e-8, 0.1 L)
+    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o (dimensionless), in (1, 1000],
+        with the tilt m = h_i (1 − 1/a) ≥ 1e-6 L
     """
 
-    length: quantity("length", gt=0) = Field(25e-3, description="pad length L")
-    pad_height: quantity("length", gt=0) = Field(6.25e-3, description="pad height H")
-    inlet_film: quantity("length", gt=0) = Field(40e-6, description="initial inlet film thickness h_i")
-    film_ratio: quantity("dimensionless", gt=1) = Field(2.2, description="initial inlet/outlet ratio a = h_i/h_o")
+    length: quantity("length", ge=1e-5, le=100.0) = Field(
+        25e-3, description="pad length L; 10 µm to 100 m (the solver is scale-free; this catches unit slips)")
+    pad_height: quantity("length", gt=0) = Field(
+        6.25e-3, description="pad height H; 1e-4 L to L (deeper pads need a mesh graded through y)")
+    inlet_film: quantity("length", ge=1e-8) = Field(
+        40e-6, description="initial inlet film thickness h_i; 10 nm (continuum film) to 0.1 L (thin film)")
+    film_ratio: quantity("dimensionless", gt=1, le=1000.0) = Field(
+        2.2, description="initial inlet/outlet ratio a = h_i/h_o; (1, 1000], tilt m = h_i (1 - 1/a) ≥ 1e-6 L")
 
     @model_validator(mode="after")
     def _thin_film(self) -> "Geometry":
         # Reynolds' equation needs h << L; a bare number meant in µm would otherwise pass as metres.
-        if not self.inlet_film < 0.1 * self.length:
-            raise PydanticCustomError(
-                "thin_film",
-                "{reason}",
-                {"field": "inlet_film", "reason": f"must be < 0.1 × geometry.length = {0.1 * self.length:g} m "
-                 f"(thin-film lubrication), got {self.inlet_film:g} m"},
-            )
+        L = self.length
+        if not self.inlet_film < ranges.THIN_FILM * L:
+            raise _range_error("inlet_film", f"must be < {ranges.THIN_FILM:g} × geometry.length = "
+                                             f"{ranges.THIN_FILM * L:g} m (thin-film lubrication), got "
+                                             f"{self.inlet_film:g} m")
+        if not 1e-4 * L <= self.pad_height <= L:
+            raise _range_error("pad_height", f"must be in [1e-4, 1] × geometry.length = [{1e-4 * L:g}, {L:g}] m "
+                                             f"(a thinner layer acts as the rigid pad; a deeper one is carried by "
+                                             f"its glued walls and needs a graded mesh), got {self.pad_height:g} m")
+        if not self.tilt >= ranges.MIN_TILT_PER_LENGTH * L:
+            raise _range_error("film_ratio", f"gives the tilt m = h_i (1 - 1/a) = {self.tilt:.3g} m, below "
+                                             f"{ranges.MIN_TILT_PER_LENGTH:g} × geometry.length = "
+                                             f"{ranges.MIN_TILT_PER_LENGTH * L:g} m (a parallel film carries no "
+                                             f"load), got {self.film_ratio!r}")
         return self
 
     @property
@@ -116,12 +153,15 @@ class Operation(_Section):
 
     Attributes
     ----------
-    load : float — load per unit depth W (N/m)
-    speed : float — slider velocity U (m/s)
+    load : float — load per unit depth W (N/m), > 0; its range follows from the film
+        (see :mod:`porolube.io.ranges`: thin at the lightest load, resolved at the heaviest)
+    speed : float — slider velocity U (m/s), in [1e-9, 1000]
     """
 
-    load: quantity("load_per_depth", gt=0) = Field(600.0, description="load per unit depth W")
-    speed: quantity("speed", gt=0) = Field(0.02, description="slider velocity U")
+    load: quantity("load_per_depth", gt=0) = Field(
+        600.0, description="load per unit depth W; the film must stay thin (light) and resolved (heavy)")
+    speed: quantity("speed", ge=1e-9, le=1e3) = Field(
+        0.02, description="slider velocity U; 1 nm/s to 1 km/s (U enters through the load range)")
 
 
 class Lubricant(_Section):
@@ -129,10 +169,11 @@ class Lubricant(_Section):
 
     Attributes
     ----------
-    viscosity : float — dynamic viscosity μ (Pa·s)
+    viscosity : float — dynamic viscosity μ (Pa·s), in [1e-6, 1e6]
     """
 
-    viscosity: quantity("viscosity", gt=0) = Field(0.1, description="dynamic viscosity μ")
+    viscosity: quantity("viscosity", ge=1e-6, le=1e6) = Field(
+        0.1, description="dynamic viscosity μ; 1e-6 to 1e6 Pa·s (μ enters through the load range)")
 
 
 class PronyTerm(_Section):
@@ -142,12 +183,13 @@ class PronyTerm(_Section):
     ----------
     g : float — shear weight g_i (dimensionless, in [0, 1))
     k : float — bulk weight k_i (dimensionless, in [0, 1))
-    tau : float — relaxation time τ_i (s, > 0)
+    tau : float — relaxation time τ_i (s), ≥ 1e-12 and, on a flexible pad, ≤ 0.1 × the creep's end
     """
 
     g: quantity("dimensionless", ge=0, lt=1) = Field(description="shear weight g_i")
     k: quantity("dimensionless", ge=0, lt=1) = Field(description="bulk weight k_i")
-    tau: quantity("time", gt=0) = Field(description="relaxation time τ_i")
+    tau: quantity("time", ge=1e-12) = Field(
+        description="relaxation time τ_i; 1e-12 s to 0.1 × the creep's end (it must relax within the test)")
 
 
 #: The reference Prony series (SPEC §2): identical shear and bulk weights.
@@ -162,22 +204,44 @@ class Pad(_Section):
     Attributes
     ----------
     kind : {"rigid", "flexible"} — whether the pad deforms (required)
-    permeability : float — Darcy permeability k (m², ≥ 0; 0 = nonporous) (required)
+    permeability : float — Darcy permeability k (m²): 0 (nonporous) or in [1e-30, 0.01 h_i²] (required)
     saturated : bool — pores full of lubricant (default); ``False`` is the dry,
         compressible viscoelastic pad with no pore pressure (flexible pads only)
-    slip_coefficient : float — Beavers–Joseph slip coefficient α_BJ (dimensionless, > 0)
-    youngs_modulus : float — instantaneous Young's modulus E0 (Pa)
-    poisson_ratio : float — instantaneous Poisson's ratio ν0 (dimensionless, in [0, 0.5))
-    prony : tuple of PronyTerm — relaxation series (Σg < 1, Σk < 1)
+    slip_coefficient : float — Beavers–Joseph slip coefficient α_BJ (dimensionless), in [0.01, 10]
+    youngs_modulus : float — instantaneous Young's modulus E0 (Pa), in [1e3, 1e12]; on a flexible
+        pad the relaxed modulus must also carry the load in small strain
+    poisson_ratio : float — instantaneous Poisson's ratio ν0 (dimensionless), in [0, 0.49999]
+    prony : tuple of PronyTerm — relaxation series (at most 20 terms, Σg < 1, Σk < 1)
     """
 
     kind: Literal["rigid", "flexible"] = Field(description="rigid or flexible")
-    permeability: quantity("area", ge=0) = Field(description="Darcy permeability k (0 = nonporous)")
+    permeability: quantity("area", ge=0) = Field(
+        description="Darcy permeability k; 0 (nonporous) or 1e-30 m^2 to 0.01 h_i^2 (Darcy flow along the pad neglected)")
     saturated: StrictBool = Field(True, description="pores full of lubricant (false = dry pad)")
-    slip_coefficient: quantity("dimensionless", gt=0) = Field(0.1, description="Beavers-Joseph slip coefficient α_BJ")
-    youngs_modulus: quantity("pressure", gt=0) = Field(15.0e6, description="instantaneous Young's modulus E0")
-    poisson_ratio: quantity("dimensionless", ge=0, lt=0.5) = Field(0.3, description="instantaneous Poisson's ratio ν0")
+    slip_coefficient: quantity("dimensionless", ge=0.01, le=10.0) = Field(
+        0.1, description="Beavers-Joseph slip coefficient α_BJ; 0.01 to 10 (measured values 0.1 to 4)")
+    youngs_modulus: quantity("pressure", ge=1e3, le=1e12) = Field(
+        15.0e6, description="instantaneous Young's modulus E0; 1 kPa to 1 TPa, and (W + ΔW)/L ≤ 0.2 E∞")
+    poisson_ratio: quantity("dimensionless", ge=0, le=0.49999) = Field(
+        0.3, description="instantaneous Poisson's ratio ν0; 0 to 0.49999 (use k = 0 for incompressible)")
     prony: tuple[PronyTerm, ...] = Field(REFERENCE_PRONY, description="Prony series, ABAQUS convention")
+
+    @field_validator("permeability")
+    @classmethod
+    def _zero_or_measurable(cls, k: float) -> float:
+        # below 1e-30 m² the film sees nothing (h_o changes ∝ √k: 1e-10 relative there); say 0
+        if 0.0 < k < 1e-30:
+            raise PydanticCustomError("range", "{reason}", {"reason": f"must be 0 or ≥ 1e-30 m^2 (write 0 for an "
+                                                                      f"impermeable pad), got {k:g} m^2"})
+        return k
+
+    @field_validator("prony", mode="before")
+    @classmethod
+    def _few_terms(cls, prony: Any) -> Any:
+        if isinstance(prony, (list, tuple)) and len(prony) > MAX_PRONY_TERMS:
+            raise PydanticCustomError("prony_terms", "{reason}", {
+                "reason": f"at most {MAX_PRONY_TERMS} Prony terms, got {len(prony)}"})
+        return prony
 
     @field_validator("prony")
     @classmethod
@@ -200,12 +264,8 @@ class Pad(_Section):
     def _dry_pad_has_no_pore_flow(self) -> "Pad":
         # A dry pad has no pore pressure (SPEC §5); a permeability would be silently ignored.
         if not self.saturated and self.permeability > 0:
-            raise PydanticCustomError(
-                "dry_pad",
-                "{reason}",
-                {"field": "permeability", "reason": "must be 0 for a dry pad (saturated = false), "
-                 f"got {self.permeability:g} m^2"},
-            )
+            raise _range_error("permeability", "must be 0 for a dry pad (saturated = false), "
+                                               f"got {self.permeability:g} m^2")
         return self
 
     @property
@@ -244,10 +304,11 @@ class Perturbation(_Section):
 
     Attributes
     ----------
-    load_fraction : float — ΔW/W (dimensionless, in (0, 0.5])
+    load_fraction : float — ΔW/W (dimensionless), in (0, 0.5] and ≥ 1e5 × numerics.newton_tol
     """
 
-    load_fraction: quantity("dimensionless", gt=0, le=0.5) = Field(0.02, description="load step ΔW/W")
+    load_fraction: quantity("dimensionless", gt=0, le=0.5) = Field(
+        0.02, description="load step ΔW/W; (0, 0.5] and ≥ 1e5 × newton_tol (the displacement must beat round-off)")
 
 
 # --------------------------------------------------------------------------- numerics
@@ -265,36 +326,43 @@ class Numerics(_Section):
 
     Attributes
     ----------
-    nx : int — cells along x, in the film and the pad
-    ny : int — cells through the pad
-    first_dx : float or None — smallest cell along x, at the side walls (m); uniform if None
-    first_dy : float or None — smallest cell through y, at the surface (m); uniform if None
-    t_start : float — first time after the load step (s)
-    t_end : float or None — end of the creep test (s); None runs until the compliance settles
-    time_tol : float or None — relative local error tolerance of adaptive time stepping;
+    nx : int — cells along x, in the film and the pad: ≥ 6 (rigid) or ≥ 12 (flexible), ≤ 20 000
+    ny : int — cells through the pad: ≥ 1 (rigid) or ≥ 4 (flexible), ≤ 20 000;
+        a porous rigid pad has (nx + 1)(ny + 1) ≤ 200 000 and nx ≤ 2000, a flexible pad ≤ 8000
+    first_dx : float or None — smallest cell along x, at the side walls (m); uniform if None;
+        at most L/nx, at least where the cells would grow by 3× (and 1e-8 L)
+    first_dy : float or None — smallest cell through y, at the surface (m); uniform if None (likewise)
+    t_start : float — first time after the load step (s), in [1e-12, 1e-3 × B/K of the plane slider]
+    t_end : float or None — end of the creep test (s), in (t_start, 1e12]; None runs until the
+        compliance settles (flexible pads: until 1e6 s)
+    time_tol : float or None — relative local error tolerance of adaptive time stepping, in [1e-8, 0.1];
         None takes the configuration's default, :meth:`time_tolerance`
-    newton_tol : float — relative tolerance of Newton iterations
-    max_newton : int — Newton iterations allowed per solve
+    newton_tol : float — relative tolerance of Newton iterations, in [1e-14, 1e-5 × ΔW/W]
+    max_newton : int — Newton iterations allowed per solve, in [10, 1000]
     cavitation : {"none", "swift_stieber"} — film cavitation model (SPEC §4)
     """
 
-    nx: StrictInt = Field(80, ge=2, description="cells along x (film and pad)")
-    ny: StrictInt = Field(24, ge=1, description="cells through the pad")
+    nx: StrictInt = Field(80, ge=1, le=20_000, description="cells along x (film and pad); ≥ 6 rigid, ≥ 12 flexible")
+    ny: StrictInt = Field(24, ge=1, le=20_000, description="cells through the pad; ≥ 1 rigid, ≥ 4 flexible")
     first_dx: quantity("length", gt=0, optional=True) = Field(
-        None, description="smallest x cell, at the walls; unset = uniform"
+        None, description="smallest x cell, at the walls; unset = uniform (rigid) or graded (flexible)"
     )
     first_dy: quantity("length", gt=0, optional=True) = Field(
-        None, description="smallest y cell, at the surface; unset = uniform"
+        None, description="smallest y cell, at the surface; unset = uniform (rigid) or H/(6 ny) (flexible)"
     )
-    t_start: quantity("time", gt=0) = Field(1e-7, description="first time after the load step")
-    t_end: quantity("time", gt=0, optional=True) = Field(
+    t_start: quantity("time", ge=1e-12) = Field(
+        1e-7, description="first time after the load step; 1e-12 s to 1e-3 × the plane slider's B/K"
+    )
+    t_end: quantity("time", gt=0, le=1e12, optional=True) = Field(
         None, description="end of the creep test; unset = until the compliance settles"
     )
-    time_tol: quantity("dimensionless", gt=0, lt=1, optional=True) = Field(
-        None, description="relative local time-step error; unset = 1e-4 (rigid pad) or 1e-3 (flexible pad)"
+    time_tol: quantity("dimensionless", ge=1e-8, le=0.1, optional=True) = Field(
+        None, description="relative local time-step error, 1e-8 to 0.1; unset = 1e-4 (rigid pad) or 1e-3 (flexible pad)"
     )
-    newton_tol: quantity("dimensionless", gt=0, lt=1) = Field(1e-10, description="relative Newton tolerance")
-    max_newton: StrictInt = Field(50, ge=1, description="Newton iterations per solve")
+    newton_tol: quantity("dimensionless", ge=1e-14, lt=1) = Field(
+        1e-10, description="relative Newton tolerance; 1e-14 (round-off) to 1e-5 × ΔW/W"
+    )
+    max_newton: StrictInt = Field(50, ge=10, le=1000, description="Newton iterations per solve, 10 to 1000")
     cavitation: Literal["none", "swift_stieber"] = Field("none", description="cavitation model")
 
     def time_tolerance(self, pad_kind: str) -> float:
@@ -311,12 +379,15 @@ class Numerics(_Section):
     @model_validator(mode="after")
     def _times_ordered(self) -> "Numerics":
         if self.t_end is not None and not self.t_end > self.t_start:
-            raise PydanticCustomError(
-                "time_order",
-                "{reason}",
-                {"field": "t_end", "reason": f"must be > t_start = {self.t_start:g} s, got {self.t_end:g} s"},
-            )
+            raise _range_error("t_end", f"must be > t_start = {self.t_start:g} s, got {self.t_end:g} s")
         return self
+
+
+def _plain_path(text: str) -> str:
+    if not text.isprintable():
+        raise PydanticCustomError("path", "{reason}", {"reason": f"a folder name cannot hold a line break or "
+                                                                 f"control character, got {show_value(text)}"})
+    return text
 
 
 class Output(_Section):
@@ -324,19 +395,27 @@ class Output(_Section):
 
     Attributes
     ----------
-    directory : str — output folder, relative to the working directory
+    directory : str — output folder, relative to the working directory (printable, ≤ 1000 characters)
     plots : bool — write figures
     vtu : bool — write VTU field files
     """
 
-    directory: Annotated[str, StringConstraints(min_length=1)] = Field("porolube-out", description="output folder")
+    directory: Annotated[str, StringConstraints(min_length=1, max_length=1000)] = Field(
+        "porolube-out", description="output folder")
     plots: StrictBool = Field(True, description="write figures")
     vtu: StrictBool = Field(False, description="write VTU field files")
+
+    @field_validator("directory")
+    @classmethod
+    def _printable(cls, directory: str) -> str:
+        # a NUL or a line break in a path would fail far from here, in the file system
+        return _plain_path(directory)
 
 
 # --------------------------------------------------------------------------- the case
 
 _NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$"
+_NAME_MAX = 100
 
 
 class Case(_Section):
@@ -353,7 +432,7 @@ class Case(_Section):
     every other section defaults to the reference study (SPEC §2).
     """
 
-    name: Annotated[str, StringConstraints(pattern=_NAME_PATTERN, max_length=100)] = Field(
+    name: Annotated[str, StringConstraints(pattern=_NAME_PATTERN, max_length=_NAME_MAX)] = Field(
         "case", description="case name"
     )
     geometry: Geometry = Geometry()
@@ -365,19 +444,11 @@ class Case(_Section):
     output: Output = Output()
 
     @model_validator(mode="after")
-    def _grading_makes_sense(self) -> "Case":
-        # pad_mesh silently falls back to uniform cells when the first cell is too big.
-        for key, first, span, n in (
-            ("first_dx", self.numerics.first_dx, self.geometry.length, self.numerics.nx),
-            ("first_dy", self.numerics.first_dy, self.geometry.pad_height, self.numerics.ny),
-        ):
-            if first is not None and not first <= span / n:
-                raise PydanticCustomError(
-                    "grading",
-                    "{reason}",
-                    {"field": f"numerics.{key}",
-                     "reason": f"must be ≤ the uniform cell size {span / n:g} m, got {first:g} m"},
-                )
+    def _within_solver_ranges(self) -> "Case":
+        # keys that depend on each other: mesh and pad kind, load and film mesh, times and relaxation
+        problem = ranges.first_problem(self)
+        if problem is not None:
+            raise _range_error(problem.key, problem.reason)
         return self
 
     @property
@@ -404,13 +475,40 @@ class Case(_Section):
 # --------------------------------------------------------------------------- reading
 
 
+@dataclass(frozen=True)
+class CaseInputs:
+    """What a case was made from, as given (for result.json).
+
+    Attributes
+    ----------
+    source : str — the case file's path as given, or ``"<dict>"``
+    source_sha256 : str or None — SHA-256 of the file's bytes (None for a mapping)
+    overrides : tuple of str — the ``--set`` settings, as given, in order
+    overrides_tag : str or None — the six hex digits appended to the name (None without overrides,
+        or when a setting gave ``name``)
+    warnings : tuple of str — the :class:`~porolube.errors.InputWarning` messages issued
+    """
+
+    source: str
+    source_sha256: str | None
+    overrides: tuple[str, ...]
+    overrides_tag: str | None
+    warnings: tuple[str, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able dict (lists for the tuples)."""
+        return {"source": self.source, "source_sha256": self.source_sha256, "overrides": list(self.overrides),
+                "overrides_tag": self.overrides_tag, "warnings": list(self.warnings)}
+
+
 def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
     """Read a TOML case file.
 
     Parameters
     ----------
-    path : str or Path — the case file
-    overrides : sequence of str — ``KEY=VALUE`` settings applied on top (see :func:`apply_overrides`)
+    path : str or Path — the case file (a regular file of at most :data:`MAX_CASE_BYTES`)
+    overrides : sequence of str — ``KEY=VALUE`` settings applied on top (see :func:`apply_overrides`);
+        unless one sets ``name``, the case name gets ``+set.<tag>`` appended
 
     Returns
     -------
@@ -419,25 +517,33 @@ def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
     Raises
     ------
     UserInputError
-        Missing or unreadable file, TOML syntax error (with its line), or an invalid case.
+        Missing, oversized or unreadable file, TOML syntax error (with its line), or an invalid case.
+
+    Warns
+    -----
+    InputWarning
+        One per setting the configuration ignores (see :func:`porolube.io.ranges.inapplicable_settings`).
+    """
+    return load_case_with_inputs(path, overrides)[0]
+
+
+def load_case_with_inputs(path: str | Path, overrides: Sequence[str] = ()) -> tuple[Case, CaseInputs]:
+    """:func:`load_case`, and a record of what the case was made from (file hash, overrides as given).
+
+    Returns
+    -------
+    (Case, CaseInputs)
     """
     path = Path(path)
-    if not path.exists():
-        raise UserInputError(f"case file not found: {path}")
-    if path.is_dir():
-        raise UserInputError(f"case file is a directory: {path}")
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserInputError(f"{path}: TOML syntax error: {exc}") from None
-    except UnicodeDecodeError:
-        raise UserInputError(f"{path}: not UTF-8 text") from None
-    except OSError as exc:
-        raise UserInputError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    shown = printable(str(path), 200)
+    raw = read_capped(path, MAX_CASE_BYTES)
+    data = parse_toml(raw, shown)
     if "name" not in data:
-        data["name"] = re.sub(r"[^A-Za-z0-9_.+-]", "_", path.stem).lstrip("_.+-") or "case"
-    return parse_case(data, overrides, source=str(path))
+        data["name"] = re.sub(r"[^A-Za-z0-9_.+-]", "_", path.stem).lstrip("_.+-")[:_NAME_MAX] or "case"
+    case, inputs = _parse(data, overrides, shown)
+    inputs = CaseInputs(str(path), sha256_bytes(raw), inputs.overrides, inputs.overrides_tag, inputs.warnings)
+    _warn(inputs.warnings)
+    return case, inputs
 
 
 def parse_case(data: Mapping[str, Any], overrides: Sequence[str] = (), source: str = "<dict>") -> Case:
@@ -446,7 +552,8 @@ def parse_case(data: Mapping[str, Any], overrides: Sequence[str] = (), source: s
     Parameters
     ----------
     data : mapping — sections as nested mappings; quantities as numbers (SI) or unit strings
-    overrides : sequence of str — ``KEY=VALUE`` settings applied first
+    overrides : sequence of str — ``KEY=VALUE`` settings applied first (the name then gets
+        ``+set.<tag>`` unless one of them sets ``name``)
     source : str — where ``data`` came from, prefixed to error messages
 
     Returns
@@ -457,53 +564,52 @@ def parse_case(data: Mapping[str, Any], overrides: Sequence[str] = (), source: s
     ------
     UserInputError
         One line naming the first offending key.
+
+    Warns
+    -----
+    InputWarning
+        One per setting the configuration ignores.
     """
-    prefix = "" if source == "<dict>" else f"{source}: "
+    case, inputs = _parse(data, overrides, source)
+    _warn(inputs.warnings)
+    return case
+
+
+def _warn(messages: Sequence[str]) -> None:
+    for message in messages:
+        warnings.warn(InputWarning(message), stacklevel=3)
+
+
+def _parse(data: Mapping[str, Any], overrides: Sequence[str] | str, source: str) -> tuple[Case, CaseInputs]:
+    """Validate; return the case and its inputs record (warnings not yet issued)."""
+    prefix = "" if source == "<dict>" else f"{printable(source, 200)}: "
     if not isinstance(data, Mapping):
         raise UserInputError(f"{prefix}a case must be a table of sections, got {show_value(data)}")
+    if depth(data) > MAX_CASE_DEPTH:
+        raise UserInputError(f"{prefix}tables and arrays nested more than {MAX_CASE_DEPTH} deep")
     overrides = _as_override_list(overrides)
+    tag = None
+    set_keys = []
     if overrides:
-        data = apply_overrides(data, overrides)
+        set_keys = [parse_setting(o)[1] for o in overrides]
+        data = apply_to_data(data, overrides)
+        if ["name"] not in set_keys and isinstance(data.get("name", "case"), str):
+            tag = override_tag(overrides)
+            data["name"] = f"{data.get('name', 'case')[: _NAME_MAX - 11]}+set.{tag}"
     try:
-        return Case.model_validate(data)
+        case = Case.model_validate(data)
     except ValidationError as exc:
-        set_keys = [_split_key(o.partition("=")[0].strip()) for o in overrides]
-        raise UserInputError(prefix + _one_line(exc, set_keys)) from None
+        raise UserInputError(prefix + one_line(Case, exc, set_keys)) from None
+    messages = []
+    for key, why in ranges.inapplicable_settings(case):
+        given = any(list(path[: len(key.split("."))]) == key.split(".") for path in set_keys)
+        messages.append(f"{prefix}{key}: does not apply ({why}); it is ignored{' (from --set)' if given else ''}")
+    return case, CaseInputs(source, None, tuple(overrides), tag, tuple(messages))
 
 
 def _as_override_list(overrides: Sequence[str] | str) -> list[str]:
     # A lone string would otherwise be iterated character by character.
     return [overrides] if isinstance(overrides, str) else list(overrides)
-
-
-# --------------------------------------------------------------------------- overrides
-
-_KEY_PART = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
-
-
-def _split_key(key: str) -> list[str | int]:
-    """``"pad.prony[1].tau"`` or ``"pad.prony.1.tau"`` → ``["pad", "prony", 1, "tau"]``."""
-    parts: list[str | int] = []
-    for part in key.split("."):
-        if part.isdigit():
-            parts.append(int(part))
-            continue
-        match = _KEY_PART.match(part)
-        if not match:
-            raise UserInputError(
-                f"--set {key}: bad key {part!r} (write KEY=VALUE with a dotted key, e.g. pad.permeability=...)"
-            )
-        parts.append(match.group(1))
-        parts.extend(int(i) for i in re.findall(r"\[(\d+)\]", match.group(2)))
-    return parts
-
-
-def _parse_value(raw: str) -> Any:
-    """A TOML value (``700``, ``true``, ``"1e-14 m^2"``, ``[...]``) or, failing that, the bare string."""
-    try:
-        return tomllib.loads(f"value = {raw}")["value"]
-    except tomllib.TOMLDecodeError:
-        return raw
 
 
 def apply_overrides(case_or_data: Case | Mapping[str, Any], overrides: Sequence[str]) -> Any:
@@ -512,7 +618,8 @@ def apply_overrides(case_or_data: Case | Mapping[str, Any], overrides: Sequence[
     ``KEY`` is dotted (``pad.permeability``; a Prony term by index,
     ``pad.prony[1].tau`` or ``pad.prony.1.tau``).  ``VALUE`` is a TOML value
     (``700``, ``true``, ``"1e-14 m^2"``, ``[{g = 0.2, k = 0.2, tau = "1 s"}]``) or
-    a bare string (``swift_stieber``, ``1e-14 m^2``).
+    a bare string without ``=`` (``swift_stieber``, ``1e-14 m^2``); see
+    :mod:`porolube.io.overrides`.
 
     Parameters
     ----------
@@ -521,7 +628,8 @@ def apply_overrides(case_or_data: Case | Mapping[str, Any], overrides: Sequence[
 
     Returns
     -------
-    Case if given a Case (validated again), else a new nested dict.
+    Case if given a Case (validated again; named ``<name>+set.<tag>`` unless a setting
+    gives ``name``), else a new nested dict.
 
     Raises
     ------
@@ -531,143 +639,7 @@ def apply_overrides(case_or_data: Case | Mapping[str, Any], overrides: Sequence[
     overrides = _as_override_list(overrides)
     if isinstance(case_or_data, Case):
         return parse_case(case_or_data.to_dict(), overrides)
-    data = copy.deepcopy(dict(case_or_data))
-    for setting in overrides:
-        key, eq, raw = setting.partition("=")
-        key, raw = key.strip(), raw.strip()
-        if not eq or not key or not raw:
-            raise UserInputError(f'--set {setting!r}: expected KEY=VALUE, e.g. pad.permeability="1e-14 m^2"')
-        path = _split_key(key)
-        if not isinstance(path[0], str):
-            raise UserInputError(f"--set {key}: a key starts with a section name")
-        node: Any = data
-        for depth, part in enumerate(path[:-1]):
-            here = _dotted(path[: depth + 1])
-            child = node[part] if _has(node, part) else None
-            if child is None:
-                if isinstance(part, int) or isinstance(path[depth + 1], int):
-                    raise UserInputError(f"--set {key}: {here} has no item {path[depth + 1]}")
-                child = {}
-            elif isinstance(child, tuple):
-                child = list(child)
-            elif isinstance(child, Mapping):
-                child = dict(child)
-            if isinstance(path[depth + 1], int):
-                if not isinstance(child, list):
-                    raise UserInputError(f"--set {key}: {here} is not an array")
-                if path[depth + 1] >= len(child):
-                    raise UserInputError(f"--set {key}: {here} has {len(child)} items (indices 0 to {len(child) - 1})")
-            elif not isinstance(child, dict):
-                raise UserInputError(f"--set {key}: {here} is not a table")
-            node[part] = child
-            node = child
-        node[path[-1]] = _parse_value(raw)
-    return data
-
-
-def _has(node: Any, part: str | int) -> bool:
-    if isinstance(part, int):
-        return isinstance(node, list) and part < len(node)
-    return isinstance(node, dict) and part in node
-
-
-def _dotted(loc: Sequence[str | int]) -> str:
-    """``("pad", "prony", 2, "tau")`` → ``"pad.prony[2].tau"``."""
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
-
-
-# --------------------------------------------------------------------------- error messages
-
-
-def _submodel(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    if get_origin(annotation) is tuple:
-        args = [a for a in get_args(annotation) if a is not Ellipsis]
-        if args and isinstance(args[0], type) and issubclass(args[0], BaseModel):
-            return args[0]
-    return None
-
-
-def _model_at(loc: Sequence[str | int]) -> type[BaseModel] | None:
-    """The section model a location inside a case refers to (None if it is not one)."""
-    model: type[BaseModel] | None = Case
-    for part in loc:
-        if isinstance(part, int):
-            continue
-        if model is None or part not in model.model_fields:
-            return None
-        model = _submodel(model.model_fields[part].annotation)
-    return model
-
-
-def _suggest(word: str, choices: Sequence[str]) -> str:
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f"; did you mean {close[0]!r}?" if close else ""
-
-
-def _describe(error: Mapping[str, Any]) -> str:
-    """The reason of one pydantic error, in words, with the allowed values."""
-    kind, loc, value, ctx = error["type"], tuple(error["loc"]), error.get("input"), error.get("ctx") or {}
-    if kind == "extra_forbidden":
-        parent = _model_at(loc[:-1])
-        valid = list(parent.model_fields) if parent else []
-        if len(loc) == 1:
-            return f"unknown section (valid: {', '.join(valid)}){_suggest(str(loc[-1]), valid)}"
-        return f"unknown key (valid: {', '.join(valid)}){_suggest(str(loc[-1]), valid)}"
-    if kind == "missing":
-        model = _model_at(loc)
-        if model is not None:
-            required = [n for n, f in model.model_fields.items() if f.is_required()]
-            return f"required section missing (it must set {', '.join(required)})"
-        return "required key missing"
-    if kind in ("model_type", "model_attributes_type", "dict_type"):
-        return f"expected a table, got {show_value(value)}"
-    if kind == "literal_error":
-        return f"expected one of {ctx.get('expected')}, got {show_value(value)}{_suggest(str(value), _literals(loc))}"
-    if kind.startswith("int_"):
-        return f"expected an integer, got {show_value(value)}"
-    if kind.startswith("bool_"):
-        return f"expected true or false, got {show_value(value)}"
-    if kind.startswith("string_type"):
-        return f"expected a string, got {show_value(value)}"
-    if kind == "string_pattern_mismatch":
-        return f"expected letters, digits and _ . + - (starting with a letter or digit), got {show_value(value)}"
-    if kind in ("tuple_type", "list_type"):
-        return f"expected an array, got {show_value(value)}"
-    bounds = {"greater_than": ">", "greater_than_equal": "≥", "less_than": "<", "less_than_equal": "≤"}
-    if kind in bounds:
-        bound = next(iter(ctx.values()))
-        return f"must be {bounds[kind]} {bound}, got {show_value(value)}"
-    return str(error["msg"])
-
-
-def _literals(loc: Sequence[str | int]) -> list[str]:
-    parent = _model_at(loc[:-1])
-    if parent is None or loc[-1] not in parent.model_fields:
-        return []
-    return [str(a) for a in get_args(parent.model_fields[loc[-1]].annotation)]
-
-
-def _one_line(exc: ValidationError, set_keys: Sequence[Sequence[str | int]] = ()) -> str:
-    """One line for a ValidationError: ``key: reason (allowed range)``, first error only."""
-    errors = exc.errors(include_url=False)
-    # An unknown key is usually a misspelt known one, which then also shows up as missing.
-    first = min(errors, key=lambda e: e["type"] != "extra_forbidden")
-    loc = tuple(first["loc"])
-    field = (first.get("ctx") or {}).get("field")
-    if field:  # a cross-field check, raised on the section but about one key
-        loc += tuple(_split_key(field))
-    key = _dotted(loc) if loc else "case"
-    line = f"{key}: {_describe(first)}"
-    if any(list(loc[: len(k)]) == list(k) or list(k[: len(loc)]) == list(loc) for k in set_keys if loc):
-        line += " (from --set)"
-    if len(errors) > 1:
-        line += f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})"
-    return line
+    return apply_to_data(case_or_data, overrides)
 
 
 # --------------------------------------------------------------------------- writing and hashing
@@ -738,6 +710,9 @@ def case_hash(case: Case) -> str:
 #: Permeabilities of the reference study (m²), SPEC §2.
 REFERENCE_PERMEABILITIES: tuple[float, ...] = (1e-16, 1e-15, 1e-14, 1e-13)
 
+#: A bare number as a reference-case name writes it (ASCII only: float() would read "٣").
+_PLAIN_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
+
 #: Names accepted by :func:`reference_case`.
 REFERENCE_CASES: tuple[str, ...] = ("rigid_nonporous", "rigid_porous", "flexible_nonporous", "flexible_porous")
 
@@ -769,16 +744,18 @@ def reference_case(name: str, permeability: float | str | None = None) -> Case:
     if name not in REFERENCE_CASES:
         raise UserInputError(
             f"unknown reference case {name!r} (valid: {', '.join(REFERENCE_CASES)}, "
-            f"or <kind>_porous_k<k>){_suggest(name, REFERENCE_CASES)}"
+            f"or <kind>_porous_k<k>){suggest(name, REFERENCE_CASES)}"
         )
     kind, porosity = name.split("_")
     if porosity == "nonporous":
         if permeability not in (None, 0, 0.0):
             raise UserInputError(f"reference case {name!r} is nonporous; permeability must be 0 or omitted")
         return parse_case({"name": name, "pad": {"kind": kind, "permeability": 0.0}})
-    try:
-        k = float(permeability) if permeability is not None else REFERENCE_PERMEABILITIES[0]
-    except ValueError:
+    if permeability is None:
+        k = REFERENCE_PERMEABILITIES[0]
+    elif isinstance(permeability, str) and _PLAIN_NUMBER.fullmatch(permeability.strip()):
+        k = float(permeability)
+    else:
         k = parse_case({"pad": {"kind": kind, "permeability": permeability}}).pad.permeability
     if not k > 0:
         raise UserInputError(f"permeability: a porous reference case needs k > 0 m^2, got {permeability!r}")

@@ -5,6 +5,19 @@ unit (``"25 mm"``, ``"0.1 Pa*s"``, ``"1e-16 m^2"``).  Strings are parsed by one
 module-level pint registry and converted to the SI unit of the expected
 dimension; everything past this module works with plain SI floats.
 
+A quantity string is one number and one unit, nothing else (:func:`check_grammar`):
+
+* the number is ASCII: optional sign, digits, optional point and exponent
+  (``1.5``, ``-2e-3``, ``.5``); no decimal comma, no digit separators, no other
+  scripts' digits;
+* the unit is unit names joined by ``*``, ``/`` or a space, each with an optional
+  integer power (``^2`` or ``**2``), with optional parentheses (``kg/(m*s)``).
+  Letters are ASCII except the micro sign (``µm``, ``μm``); powers are written
+  ``^2``, never ``²``;
+* no arithmetic (``25 mm + 1 m``, ``2*3 mm``), no ``=``, no trailing text, no
+  numeric constants in the unit (``pi``);
+* at most :data:`MAX_QUANTITY_CHARS` characters, so pint never sees a long string.
+
 The registry does its arithmetic in :class:`decimal.Decimal`, so a decimal
 prefix conversion is exact and ``"40 um"`` becomes the float nearest to 4e-5
 (binary floats would give 3.9999999999999996e-05); the one rounding to a
@@ -28,8 +41,19 @@ from porolube.errors import UserInputError
 #: The one unit registry of the package (decimal arithmetic, see the module docstring).
 UREG = pint.UnitRegistry(non_int_type=Decimal)
 
-# A quantity string must start with its number: pint would read a bare "mm" as 1 mm.
-_LEADING_NUMBER = re.compile(r"^\s*[+-]?(\d[\d_]*\.?[\d_]*|\.\d[\d_]*)([eE][+-]?\d+)?")
+#: Longest quantity string handed to pint (pint's parser is slow on long input).
+MAX_QUANTITY_CHARS = 100
+
+# The number at the start of a quantity string: ASCII digits only (re.ASCII), at most
+# 30 mantissa digits and a 3-digit exponent, so Decimal never meets an absurd exponent.
+_NUMBER = re.compile(r"\s*([+-]?(?:[0-9]{1,30}(?:\.[0-9]{0,30})?|\.[0-9]{1,30})(?:[eE][+-]?[0-9]{1,3})?)", re.ASCII)
+# Tokens of the unit part: names (ASCII letters, the micro signs, _), powers, *, /, ( and ).
+_UNIT_TOKEN = re.compile(
+    r"\s*(?:(?P<name>[A-Za-z\u00b5\u03bc][A-Za-z0-9_\u00b5\u03bc]*(?<![0-9])|%)"
+    r"|(?P<power>(?:\^|\*\*)[+-]?[0-9]{1,2}(?![0-9.]))|(?P<op>[*/])|(?P<open>\()|(?P<close>\)))"
+)
+#: Dimensionless unit names a quantity may carry (others, such as pi, are numbers in disguise).
+_DIMENSIONLESS_UNITS = frozenset({"%", "percent", "ppm", "dimensionless"})
 
 
 @dataclass(frozen=True)
@@ -83,16 +107,91 @@ class QuantityError(ValueError):
     """A value that is not a quantity of the expected dimension (message without the key)."""
 
 
+def printable(text: str, limit: int = 80) -> str:
+    """``text`` made safe for a one-line message: non-printable characters (newlines,
+    line separators, controls) escaped, and cut to ``limit`` characters."""
+    out = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+    return out if len(out) <= limit else out[: limit - 3] + "..."
+
+
 def show_value(value: Any) -> str:
-    """A user's value as a case file would write it, for error messages."""
+    """A user's value as a case file would write it, for one-line error messages."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
+        if len(value) > 60:
+            return printable(json.dumps(value[:57], ensure_ascii=False)[:-1] + '..."', 80) + f" ({len(value)} characters)"
+        return printable(json.dumps(value, ensure_ascii=False))
     if isinstance(value, dict):
         return "a table"
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
+    if isinstance(value, (list, tuple)):
+        return f"an array of {len(value)} item{'' if len(value) == 1 else 's'}"
+    if isinstance(value, int) and abs(value) >= 10**30:
+        return f"an integer of {len(str(abs(value)))} digits"
+    return printable(repr(value), 60)
+
+
+def check_grammar(text: str) -> str | None:
+    """Why ``text`` is not one number followed by one unit, or None if it is.
+
+    See the module docstring for the grammar.  The reasons are short phrases for an
+    error message, e.g. ``"no arithmetic: one number and one unit"``.
+    """
+    if len(text) > MAX_QUANTITY_CHARS:
+        return f"longer than {MAX_QUANTITY_CHARS} characters"
+    odd = next((c for c in text if not (c.isascii() or c in "\u00b5\u03bc")), None)
+    if odd is not None:
+        return (f"character {printable(odd)!r} is not allowed: write the number in ASCII digits and "
+                f"powers as ^2 (e.g. m^2)")
+    if not text.isprintable():
+        return "contains a control character"
+    number = _NUMBER.match(text)
+    if number is None or not re.search(r"[0-9]", number.group(1)):
+        return "a quantity starts with its number"
+    rest = text[number.end():]
+    if re.match(r"\s*[,;]", rest):
+        return "a decimal comma or list: write one number with a decimal point (1.5, not 1,5)"
+    if "=" in rest:
+        return "'=' is not part of a quantity"
+    if re.match(r"[eE_.0-9]", rest):
+        return "not a number (digits, one point and an exponent such as e-3; no digit separators)"
+    expect_operand, last, depth, pos = True, "start", 0, 0
+    while pos < len(rest):
+        if not rest[pos:].strip():
+            break
+        token = _UNIT_TOKEN.match(rest, pos)
+        if token is None:
+            return "no arithmetic or trailing text: one number and one unit (e.g. 25 mm, 0.1 Pa*s, 1e-14 m^2)"
+        kind, value = token.lastgroup, token.group(token.lastgroup)
+        if kind == "name":
+            if value not in _DIMENSIONLESS_UNITS:
+                try:
+                    dimensionless = UREG.get_dimensionality(value) == UREG.get_dimensionality("")
+                except Exception:  # an unknown unit: pint names it below
+                    dimensionless = False
+                if dimensionless:
+                    return f"{value!r} is a number, not a unit (no arithmetic)"
+            expect_operand, last = False, "name"
+        elif kind == "power":
+            if last not in ("name", "close"):
+                return "a power (^2) must follow a unit name"
+            last = "power"
+        elif kind == "op":
+            if expect_operand:
+                return "no arithmetic: one number and one unit (e.g. 25 mm, 0.1 Pa*s, 1e-14 m^2)"
+            expect_operand, last = True, "op"
+        elif kind == "open":
+            if not expect_operand and last != "start":
+                return "write * or / before a parenthesis"
+            depth, last = depth + 1, "open"
+        else:
+            if expect_operand or depth == 0:
+                return "unbalanced parentheses"
+            depth, last = depth - 1, "close"
+        pos = token.end()
+    if depth or (expect_operand and last != "start"):
+        return "the unit is incomplete"
+    return None
 
 
 def to_si(value: Any, dimension: Dimension) -> float:
@@ -116,17 +215,24 @@ def to_si(value: Any, dimension: Dimension) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise QuantityError(f"{expected}, got {show_value(value)}")
     if isinstance(value, str):
-        if not _LEADING_NUMBER.match(value):
-            raise QuantityError(f"{expected}, got {show_value(value)} (a quantity starts with its number)")
+        problem = check_grammar(value)
+        if problem is not None:
+            raise QuantityError(f"{expected}, got {show_value(value)} ({problem})")
         try:
-            quantity = UREG.Quantity(value)
+            quantity = UREG.Quantity(value.strip())
         except Exception as exc:  # pint raises many kinds of parse errors
-            raise QuantityError(f"{expected}, got {show_value(value)} ({exc})") from None
+            raise QuantityError(f"{expected}, got {show_value(value)} ({printable(str(exc))})") from None
         if quantity.dimensionality != dimension.dimensionality:
             raise QuantityError(f"{expected}, got {show_value(value)}")
-        si = float(quantity.to(dimension.si_unit).magnitude)
+        try:
+            si = float(quantity.to(dimension.si_unit).magnitude)
+        except (ArithmeticError, ValueError):  # decimal.Overflow and the like
+            si = math.inf
     else:
-        si = float(value)
+        try:
+            si = float(value)
+        except OverflowError:  # an integer beyond the float range
+            si = math.inf
     if not math.isfinite(si):
         raise QuantityError(f"must be finite, got {show_value(value)}")
     return si + 0.0  # -0.0 -> 0.0, so equal cases hash equally

@@ -1,0 +1,345 @@
+"""What the solvers can handle: the allowed ranges of case values and the checks across keys.
+
+Every number here was measured by running the solvers at the edges; the measurements
+and the reason for each limit are in ``docs/case-files.md``.  Most limits are
+dimensionless groups, because that is what the physics needs: the film must stay thin
+against the pad length, the pressure peak must be resolved by the film mesh, the pad's
+strain must stay small, the creep test must outlast the slowest relaxation.
+
+The checks are pure functions of a validated :class:`porolube.io.case.Case`; each
+returns ``None`` or a :class:`Problem` naming one key.  :func:`first_problem` runs
+them in order; :func:`inapplicable_settings` lists the settings that a configuration
+ignores (the case reader warns about each one it was given).
+
+References
+----------
+SPEC §1 (configurations), §2 (reference values), §3–§4 (film), §5 (pad), §7 (creep);
+docs/case-files.md (every range and why).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable
+
+__all__ = [
+    "Problem",
+    "first_problem",
+    "inapplicable_settings",
+    "film_nodes",
+    "plane_slider_time",
+    "creep_end",
+    "FLEXIBLE_T_END",
+]
+
+# --------------------------------------------------------------------------- limits (SI or ratios)
+
+#: Film thinner than this fraction of L (Reynolds' equation, SPEC §4).
+THIN_FILM = 0.1
+#: The tilt m = h_i (1 − 1/a) at least this fraction of L (the plane-slider start brackets h_o/m in e^±12).
+MIN_TILT_PER_LENGTH = 1e-6
+#: Film cells between the plane slider's pressure peak and the outlet (h_o error ≤ 1.5 % on uniform grids).
+PEAK_CELLS = 3
+#: Smallest plane-slider h_o/m the closed-form start of the steady solver brackets (e^−12 = 6.1e-6, margin).
+MIN_OUTLET_PER_TILT = 1e-5
+#: Largest k/h_i²: the tangential Darcy velocity, O(k/h²) of the film's, is neglected (SPEC §4).
+MAX_PERMEABILITY_PER_FILM2 = 1e-2
+#: Largest mean film pressure over the relaxed Young's modulus (small strain, SPEC §5).
+MAX_STRAIN = 0.2
+#: The slowest Prony time and the consolidation time at most this fraction of the creep's end.
+MAX_RELAXATION_PER_T_END = 0.1
+#: The first creep step at most this fraction of the plane slider's time constant B/K.
+MAX_T_START_PER_TAU = 1e-3
+#: Newton tolerance at most this fraction of ΔW/W (the creep displacement must stand above it).
+MAX_NEWTON_TOL_PER_LOAD_FRACTION = 1e-5
+#: Largest ratio of neighbouring cells on a graded mesh (h_o error ≤ 3.3 % at the largest).
+MAX_GROWTH = 3.0
+#: Smallest first cell as a fraction of its span (the mesh finds its walls within 1e-9 of the span).
+MIN_FIRST_CELL = 1e-8
+#: Fewest cells along x and through y, per pad kind (h_o error ≤ 6 % at the reference point).
+MIN_CELLS = {"rigid": (6, 1), "flexible": (12, 4)}
+#: Most film cells of a porous rigid pad, whose condensed pad matrix is dense (nx + 1)².
+MAX_NX_RIGID_POROUS = 2000
+#: Most pad mesh vertices (nx + 1)(ny + 1): a porous rigid pad (sparse Darcy), a flexible pad
+#: (dense modal basis of order ~ the vertex count).
+MAX_VERTICES = {"rigid": 200_000, "flexible": 8_000}
+#: End of a flexible creep test when numerics.t_end is unset (s); porolube.coupled.flexible_run uses it.
+FLEXIBLE_T_END = 1e6
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A value outside what the solvers handle.
+
+    Attributes
+    ----------
+    key : str — the dotted key to name, e.g. ``"operation.load"``
+    reason : str — the rest of the one-line message (the allowed range and the value)
+    """
+
+    key: str
+    reason: str
+
+
+# --------------------------------------------------------------------------- derived quantities
+
+
+def film_nodes(case: Any) -> Any:
+    """The film's x nodes (m) the solver will build for ``case`` (the pad mesh's top vertices).
+
+    A flexible pad is always graded toward the walls (``default_first_dx`` when
+    numerics.first_dx is unset); a rigid pad is uniform unless first_dx is set.
+    """
+    import numpy as np
+
+    from porolube.pad.mesh import graded_nodes
+
+    L, num = case.geometry.length, case.numerics
+    first = num.first_dx
+    if first is None and case.pad.kind == "flexible":
+        from porolube.coupled.flexible import default_first_dx
+
+        first = default_first_dx(L, num.nx)
+    if first is None:
+        return np.linspace(0.0, L, num.nx + 1)
+    return graded_nodes(0.0, L, num.nx, first, "both")
+
+
+def _plane_slider_film(case: Any, load: float) -> float:
+    from porolube.film.closed_form import wedge_outlet_film
+
+    g = case.geometry
+    return wedge_outlet_film(load, g.tilt, g.length, case.lubricant.viscosity, case.operation.speed)
+
+
+def plane_slider_time(case: Any) -> float:
+    """Time constant τ = B/K (s) of the rigid impermeable plane slider at the case's load.
+
+    B = 2LW/(mU) and K = −dW/dh_o (SPEC §10): the rigid pads' creep time; flexible pads
+    respond earlier still.
+    """
+    from porolube.film.closed_form import wedge_stiffness
+
+    g, W = case.geometry, case.operation.load
+    h = _plane_slider_film(case, W)
+    damping = 2.0 * g.length * W / (g.tilt * case.operation.speed)
+    return damping / wedge_stiffness(h, g.tilt, g.length, case.lubricant.viscosity, case.operation.speed)
+
+
+def creep_end(case: Any) -> float | None:
+    """The end of the creep test (s): numerics.t_end, or the flexible default; None for a rigid
+    pad without t_end (it runs to 1e4 × its time constant)."""
+    if case.numerics.t_end is not None:
+        return float(case.numerics.t_end)
+    return FLEXIBLE_T_END if case.pad.kind == "flexible" else None
+
+
+def _relaxed_youngs_modulus(pad: Any) -> float:
+    """E∞ (Pa) that carries the steady load: 3 G∞ for the incompressible saturated
+    nonporous pad (only shear acts, SPEC §1), else 9 K∞ G∞ / (3 K∞ + G∞)."""
+    G, K = pad.relaxed_shear_modulus, pad.relaxed_bulk_modulus
+    if pad.saturated and pad.permeability == 0.0:
+        return 3.0 * G
+    return 9.0 * K * G / (3.0 * K + G)
+
+
+def _constrained_modulus(pad: Any) -> float:
+    """Relaxed constrained (oedometric) modulus K∞ + 4 G∞/3 (Pa) of the drained skeleton."""
+    return pad.relaxed_bulk_modulus + 4.0 * pad.relaxed_shear_modulus / 3.0
+
+
+# --------------------------------------------------------------------------- the checks
+
+
+def _mesh(case: Any) -> Problem | None:
+    num, kind = case.numerics, case.pad.kind
+    rigid_nonporous = kind == "rigid" and not case.pad.porous
+    nx_min, ny_min = MIN_CELLS[kind]
+    if num.nx < nx_min:
+        return Problem("numerics.nx", f"must be ≥ {nx_min} for a {kind} pad (coarser film meshes err by more "
+                                      f"than 6 % in h_o), got {num.nx}")
+    if not rigid_nonporous and num.ny < ny_min:
+        return Problem("numerics.ny", f"must be ≥ {ny_min} for a {kind} pad (coarser pad meshes err by more "
+                                      f"than 6 % in h_o), got {num.ny}")
+    if kind == "rigid" and case.pad.porous and num.nx > MAX_NX_RIGID_POROUS:
+        return Problem("numerics.nx", f"must be ≤ {MAX_NX_RIGID_POROUS} for a porous rigid pad (its condensed pad "
+                                      f"matrix is dense, (nx + 1)² entries), got {num.nx}")
+    vertices = (num.nx + 1) * (num.ny + 1)
+    limit = MAX_VERTICES[kind]
+    if not rigid_nonporous and vertices > limit:
+        key = "numerics.nx" if num.nx / 80 >= num.ny / 24 else "numerics.ny"
+        return Problem(key, f"the {kind} pad mesh would have (nx + 1)(ny + 1) = {vertices} vertices, more than "
+                            f"{limit} (memory and time; nx = {num.nx}, ny = {num.ny})")
+    for axis, first, span, n, ends in (
+        ("x", num.first_dx, case.geometry.length, num.nx, 2),
+        ("y", num.first_dy, case.geometry.pad_height, num.ny, 1),
+    ):
+        if first is None:
+            continue
+        key = f"numerics.first_d{axis}"
+        if not first <= span / n:
+            return Problem(key, f"must be ≤ the uniform cell size {span / n:g} m, got {first:g} m")
+        lowest = max(MIN_FIRST_CELL * span, _first_cell_at_growth(span / ends, n // ends, MAX_GROWTH))
+        if not first >= lowest:
+            return Problem(key, f"must be ≥ {lowest:.3g} m for n{axis} = {n} (smaller first cells make neighbouring "
+                                f"cells grow by more than {MAX_GROWTH:g}×, or fall below {MIN_FIRST_CELL:g} of the "
+                                f"span), got {first:g} m")
+    return None
+
+
+def _first_cell_at_growth(span: float, n: int, ratio: float) -> float:
+    """First cell f of n cells growing by ``ratio`` that fill ``span``: f (r^n − 1)/(r − 1) = span."""
+    if n <= 1:
+        return 0.0
+    log_power = n * math.log(ratio)
+    if log_power > 700.0:  # r^n overflows: f is far below any floor
+        return 0.0
+    return span * (ratio - 1.0) / math.expm1(log_power)
+
+
+def _permeability(case: Any) -> Problem | None:
+    k, h_i = case.pad.permeability, case.geometry.inlet_film
+    if k > MAX_PERMEABILITY_PER_FILM2 * h_i**2:
+        return Problem("pad.permeability", f"must be ≤ {MAX_PERMEABILITY_PER_FILM2:g} × geometry.inlet_film² = "
+                                           f"{MAX_PERMEABILITY_PER_FILM2 * h_i**2:.3g} m^2 (the film model neglects "
+                                           f"Darcy flow along the pad, O(k/h²)), got {k:g} m^2")
+    return None
+
+
+def _load_window(case: Any) -> Problem | None:
+    from porolube.film.closed_form import wedge_load
+
+    g, W = case.geometry, case.operation.load
+    mu, U, m, L = case.lubricant.viscosity, case.operation.speed, g.tilt, g.length
+    # light load: the plane slider's inlet film h_o + m must stay thin against L
+    thin = THIN_FILM * L - m
+    lightest = wedge_load(thin, m, L, mu, U)
+    if not W >= lightest:
+        return Problem("operation.load", f"must be ≥ {lightest:.4g} N/m for this geometry, speed and viscosity "
+                                         f"(a lighter load lifts the film above {THIN_FILM:g} × geometry.length: "
+                                         f"not a thin film), got {W:g} N/m")
+    # heavy load (W + ΔW): the pressure peak, at L (1 − h_o/m) on the plane slider, must lie
+    # PEAK_CELLS film cells from the outlet, and h_o/m stay where the solver's start brackets it
+    x = film_nodes(case)
+    outlet_cells = x[-1] - x[-1 - PEAK_CELLS]
+    eta = max(outlet_cells / L, MIN_OUTLET_PER_TILT)
+    heaviest = wedge_load(eta * m, m, L, mu, U) / (1.0 + case.perturbation.load_fraction)
+    if not W <= heaviest:
+        return Problem("operation.load", f"must be ≤ {heaviest:.4g} N/m for this geometry, speed, viscosity and "
+                                         f"film mesh (the pressure peak next to the outlet would be resolved by "
+                                         f"fewer than {PEAK_CELLS} cells; refine numerics.first_dx or nx), "
+                                         f"got {W:g} N/m")
+    return None
+
+
+def _strain(case: Any) -> Problem | None:
+    if case.pad.kind != "flexible":
+        return None
+    E = _relaxed_youngs_modulus(case.pad)
+    pressure = case.operation.load * (1.0 + case.perturbation.load_fraction) / case.geometry.length
+    if not pressure <= MAX_STRAIN * E:
+        return Problem("pad.youngs_modulus", f"the relaxed modulus E∞ = {E:.3g} Pa is too soft for the load: the "
+                                             f"mean film pressure (W + ΔW)/L = {pressure:.3g} Pa must be ≤ "
+                                             f"{MAX_STRAIN:g} E∞ (small strain), got E0 = "
+                                             f"{case.pad.youngs_modulus:g} Pa")
+    return None
+
+
+def _times(case: Any) -> Problem | None:
+    num = case.numerics
+    tau = plane_slider_time(case)
+    if not num.t_start <= MAX_T_START_PER_TAU * tau:
+        return Problem("numerics.t_start", f"must be ≤ {MAX_T_START_PER_TAU:g} × the plane slider's time constant "
+                                           f"B/K = {MAX_T_START_PER_TAU * tau:.3g} s (a later first step misses the "
+                                           f"start of the creep), got {num.t_start:g} s")
+    end = creep_end(case)
+    if case.pad.kind != "flexible" or end is None:
+        return None
+    longest = MAX_RELAXATION_PER_T_END * end
+    end_text = f"numerics.t_end = {end:g} s" if num.t_end is not None else f"the default end {end:g} s"
+    for i, term in enumerate(case.pad.prony):
+        if term.tau > longest:
+            return Problem(f"pad.prony[{i}].tau", f"must be ≤ {MAX_RELAXATION_PER_T_END:g} × {end_text} = "
+                                                  f"{longest:g} s (the creep must outlast the relaxation the "
+                                                  f"steady state assumes complete; or raise numerics.t_end), "
+                                                  f"got {term.tau:g} s")
+    pad = case.pad
+    if pad.saturated and pad.porous:
+        consolidation = case.lubricant.viscosity * case.geometry.pad_height**2 / (
+            pad.permeability * _constrained_modulus(pad))
+        if consolidation > longest:
+            return Problem("pad.permeability", f"the pad consolidates in μH²/(k M∞) = {consolidation:.3g} s, more "
+                                               f"than {MAX_RELAXATION_PER_T_END:g} × {end_text} (the creep would "
+                                               f"end before the drained state the steady state assumes; raise "
+                                               f"numerics.t_end or k), got {pad.permeability:g} m^2")
+    return None
+
+
+def _newton(case: Any) -> Problem | None:
+    from porolube.io.case import Numerics
+
+    tol, f = case.numerics.newton_tol, case.perturbation.load_fraction
+    if tol <= MAX_NEWTON_TOL_PER_LOAD_FRACTION * f:
+        return None
+    if tol == Numerics.model_fields["newton_tol"].default:
+        return Problem("perturbation.load_fraction", f"must be ≥ {tol / MAX_NEWTON_TOL_PER_LOAD_FRACTION:g} = "
+                                                     f"numerics.newton_tol / {MAX_NEWTON_TOL_PER_LOAD_FRACTION:g} (the "
+                                                     f"creep displacement must stand above the Newton tolerance), "
+                                                     f"got {f:g}")
+    return Problem("numerics.newton_tol", f"must be ≤ {MAX_NEWTON_TOL_PER_LOAD_FRACTION:g} × "
+                                          f"perturbation.load_fraction = {MAX_NEWTON_TOL_PER_LOAD_FRACTION * f:g} (the "
+                                          f"creep displacement must stand above the Newton tolerance), got {tol:g}")
+
+
+#: The cross-key checks, in the order they are tried (the first problem is reported).
+CHECKS: tuple[Callable[[Any], Problem | None], ...] = (_mesh, _permeability, _load_window, _strain, _newton, _times)
+
+
+def first_problem(case: Any) -> Problem | None:
+    """The first cross-key problem of a case whose keys are each valid, or None."""
+    for check in CHECKS:
+        problem = check(case)
+        if problem is not None:
+            return problem
+    return None
+
+
+# --------------------------------------------------------------------------- settings that do not apply
+
+
+def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
+    """Settings ``case`` holds away from their defaults that its configuration ignores.
+
+    Returns
+    -------
+    list of (key, why) — e.g. ``("pad.youngs_modulus", "a rigid pad does not deform")``.
+    A setting equal to its default is never listed (it changes nothing either way, and
+    a case written by ``to_toml_text`` spells every default out).
+    """
+    from porolube.io.case import Numerics, Output, Pad
+
+    pad, num = case.pad, case.numerics
+    out: list[tuple[str, str]] = []
+
+    def differs(model: Any, section: type, field: str) -> bool:
+        return getattr(model, field) != section.model_fields[field].default
+
+    if pad.kind == "rigid":
+        for field in ("youngs_modulus", "poisson_ratio", "prony"):
+            if differs(pad, Pad, field):
+                out.append((f"pad.{field}", "a rigid pad does not deform"))
+        if not pad.saturated:
+            out.append(("pad.saturated", "a rigid pad has no skeleton to be dry; a nonporous rigid pad is used"))
+    if not pad.porous and differs(pad, Pad, "slip_coefficient"):
+        out.append(("pad.slip_coefficient", "the Beavers-Joseph slip acts only on a porous pad (k > 0)"))
+    if pad.kind == "rigid" and not pad.porous:
+        from porolube.io.case import Geometry
+
+        if differs(case.geometry, Geometry, "pad_height"):
+            out.append(("geometry.pad_height", "a rigid nonporous pad is not meshed through its depth"))
+        for field in ("ny", "first_dy"):
+            if differs(num, Numerics, field):
+                out.append((f"numerics.{field}", "a rigid nonporous pad is not meshed through its depth"))
+        if differs(case.output, Output, "vtu"):
+            out.append(("output.vtu", "a rigid nonporous pad has no pad fields to write"))
+    return out
