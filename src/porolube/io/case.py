@@ -103,7 +103,7 @@ class Geometry(_Section):
     Attributes
     ----------
     length : float — pad length L (m), in [1e-5, 100]
-    pad_height : float — pad height H (m), in [1e-4 L, L]
+    pad_height : float — pad height H (m), in [1e-4 L, L] (unchecked and unused for a rigid nonporous pad)
     inlet_film : float — initial inlet film thickness h_i (m), in [1e-8, 0.1 L)
     film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o (dimensionless), in (1, 1000],
         with the tilt m = h_i (1 − 1/a) ≥ 1e-6 L
@@ -126,10 +126,6 @@ class Geometry(_Section):
             raise _range_error("inlet_film", f"must be < {ranges.THIN_FILM:g} × geometry.length = "
                                              f"{ranges.THIN_FILM * L:g} m (thin-film lubrication), got "
                                              f"{self.inlet_film:g} m")
-        if not 1e-4 * L <= self.pad_height <= L:
-            raise _range_error("pad_height", f"must be in [1e-4, 1] × geometry.length = [{1e-4 * L:g}, {L:g}] m "
-                                             f"(a thinner layer acts as the rigid pad; a deeper one is carried by "
-                                             f"its glued walls and needs a graded mesh), got {self.pad_height:g} m")
         if not self.tilt >= ranges.MIN_TILT_PER_LENGTH * L:
             raise _range_error("film_ratio", f"gives the tilt m = h_i (1 - 1/a) = {self.tilt:.3g} m, below "
                                              f"{ranges.MIN_TILT_PER_LENGTH:g} × geometry.length = "
@@ -183,13 +179,14 @@ class PronyTerm(_Section):
     ----------
     g : float — shear weight g_i (dimensionless, in [0, 1))
     k : float — bulk weight k_i (dimensionless, in [0, 1))
-    tau : float — relaxation time τ_i (s), ≥ 1e-12 and, on a flexible pad, ≤ 0.1 × the creep's end
+    tau : float — relaxation time τ_i (s), ≥ 1e-12; on a flexible pad its retardation time
+        τ_i/(1 − Σw) at most 0.01 × the creep's end (the creep must settle)
     """
 
     g: quantity("dimensionless", ge=0, lt=1) = Field(description="shear weight g_i")
     k: quantity("dimensionless", ge=0, lt=1) = Field(description="bulk weight k_i")
     tau: quantity("time", ge=1e-12) = Field(
-        description="relaxation time τ_i; 1e-12 s to 0.1 × the creep's end (it must relax within the test)")
+        description="relaxation time τ_i; ≥ 1e-12 s, τ_i/(1 - Σw) ≤ 0.01 × the creep's end (it must settle)")
 
 
 #: The reference Prony series (SPEC §2): identical shear and bulk weights.
@@ -328,7 +325,7 @@ class Numerics(_Section):
     ----------
     nx : int — cells along x, in the film and the pad: ≥ 6 (rigid) or ≥ 12 (flexible), ≤ 20 000
     ny : int — cells through the pad: ≥ 1 (rigid) or ≥ 4 (flexible), ≤ 20 000;
-        a porous rigid pad has (nx + 1)(ny + 1) ≤ 200 000 and nx ≤ 2000, a flexible pad ≤ 8000
+        a porous rigid pad has (nx + 1)(ny + 1) ≤ 110 000 and nx ≤ 2000, a flexible pad ≤ 8000
     first_dx : float or None — smallest cell along x, at the side walls (m); uniform if None;
         at most L/nx, at least where the cells would grow by 3× (and 1e-8 L)
     first_dy : float or None — smallest cell through y, at the surface (m); uniform if None (likewise)

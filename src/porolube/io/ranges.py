@@ -28,6 +28,7 @@ __all__ = [
     "inapplicable_settings",
     "film_nodes",
     "plane_slider_time",
+    "plane_slider_error",
     "creep_end",
     "FLEXIBLE_T_END",
 ]
@@ -36,33 +37,42 @@ __all__ = [
 
 #: Film thinner than this fraction of L (Reynolds' equation, SPEC §4).
 THIN_FILM = 0.1
+#: Pad height H as a fraction of L: thinner acts as the rigid pad, deeper is held by its glued walls.
+MIN_PAD_HEIGHT_PER_LENGTH, MAX_PAD_HEIGHT_PER_LENGTH = 1e-4, 1.0
 #: The tilt m = h_i (1 − 1/a) at least this fraction of L (the plane-slider start brackets h_o/m in e^±12).
 MIN_TILT_PER_LENGTH = 1e-6
-#: Film cells between the plane slider's pressure peak and the outlet (h_o error ≤ 1.5 % on uniform grids).
-PEAK_CELLS = 3
+#: Largest relative h_o error of the impermeable plane slider on the case's film mesh, at W and
+#: W + ΔW, against its closed form (the heavier the load, the sharper the outlet pressure peak).
+MAX_FILM_ERROR = 0.03
 #: Smallest plane-slider h_o/m the closed-form start of the steady solver brackets (e^−12 = 6.1e-6, margin).
 MIN_OUTLET_PER_TILT = 1e-5
 #: Largest k/h_i²: the tangential Darcy velocity, O(k/h²) of the film's, is neglected (SPEC §4).
 MAX_PERMEABILITY_PER_FILM2 = 1e-2
 #: Largest mean film pressure over the relaxed Young's modulus (small strain, SPEC §5).
 MAX_STRAIN = 0.2
-#: The slowest Prony time and the consolidation time at most this fraction of the creep's end.
-MAX_RELAXATION_PER_T_END = 0.1
+#: The slowest Prony retardation time τ_i/(1 − Σw) at most this fraction of the creep's end
+#: (a retarded exponential changes by < 1e-4 per decade, the creep's settling test, after ~92 τ).
+MAX_RETARDATION_PER_T_END = 1e-2
+#: The consolidation time μH²/(k M∞) at most this fraction of the creep's end (Terzaghi: the
+#: per-decade change falls below 1e-4 after ~37 consolidation times).
+MAX_CONSOLIDATION_PER_T_END = 2e-2
 #: The first creep step at most this fraction of the plane slider's time constant B/K.
 MAX_T_START_PER_TAU = 1e-3
 #: Newton tolerance at most this fraction of ΔW/W (the creep displacement must stand above it).
 MAX_NEWTON_TOL_PER_LOAD_FRACTION = 1e-5
-#: Largest ratio of neighbouring cells on a graded mesh (h_o error ≤ 3.3 % at the largest).
-MAX_GROWTH = 3.0
+#: Largest ratio of neighbouring cells on a graded mesh: along x the film's (the plane slider errs
+#: by 2.4 % at 2.5 for nx ≥ 12, 3.3 % at 3), through y the pad's (≤ 2.5 % at 3, flexible 20 × 6).
+MAX_GROWTH = {"x": 2.5, "y": 3.0}
 #: Smallest first cell as a fraction of its span (the mesh finds its walls within 1e-9 of the span).
 MIN_FIRST_CELL = 1e-8
 #: Fewest cells along x and through y, per pad kind (h_o error ≤ 6 % at the reference point).
 MIN_CELLS = {"rigid": (6, 1), "flexible": (12, 4)}
 #: Most film cells of a porous rigid pad, whose condensed pad matrix is dense (nx + 1)².
 MAX_NX_RIGID_POROUS = 2000
-#: Most pad mesh vertices (nx + 1)(ny + 1): a porous rigid pad (sparse Darcy), a flexible pad
-#: (dense modal basis of order ~ the vertex count).
-MAX_VERTICES = {"rigid": 200_000, "flexible": 8_000}
+#: Most pad mesh vertices (nx + 1)(ny + 1): a porous rigid pad (sparse Darcy; 640 × 160 runs a
+#: whole case in ~1 min, 200 000 vertices took 200–300 s for the steady state alone), a flexible
+#: pad (dense modal basis of order ~ the vertex count: 160 × 48 peaked at 3.5 GB, creep 342 s).
+MAX_VERTICES = {"rigid": 110_000, "flexible": 8_000}
 #: End of a flexible creep test when numerics.t_end is unset (s); porolube.coupled.flexible_run uses it.
 FLEXIBLE_T_END = 1e6
 
@@ -151,6 +161,20 @@ def _constrained_modulus(pad: Any) -> float:
 # --------------------------------------------------------------------------- the checks
 
 
+def _pad_depth(case: Any) -> Problem | None:
+    if case.pad.kind == "rigid" and not case.pad.porous:
+        return None  # the depth of a rigid impermeable pad plays no part
+    L, height = case.geometry.length, case.geometry.pad_height
+    low, high = MIN_PAD_HEIGHT_PER_LENGTH * L, MAX_PAD_HEIGHT_PER_LENGTH * L
+    if not low <= height <= high:
+        return Problem("geometry.pad_height", f"must be in [{MIN_PAD_HEIGHT_PER_LENGTH:g}, "
+                                              f"{MAX_PAD_HEIGHT_PER_LENGTH:g}] × geometry.length = [{low:g}, "
+                                              f"{high:g}] m (a thinner layer acts as the rigid pad; a deeper one is "
+                                              f"carried by its glued walls and needs a mesh graded through y), got "
+                                              f"{height:g} m")
+    return None
+
+
 def _mesh(case: Any) -> Problem | None:
     num, kind = case.numerics, case.pad.kind
     rigid_nonporous = kind == "rigid" and not case.pad.porous
@@ -179,10 +203,11 @@ def _mesh(case: Any) -> Problem | None:
         key = f"numerics.first_d{axis}"
         if not first <= span / n:
             return Problem(key, f"must be ≤ the uniform cell size {span / n:g} m, got {first:g} m")
-        lowest = max(MIN_FIRST_CELL * span, _first_cell_at_growth(span / ends, n // ends, MAX_GROWTH))
+        growth = MAX_GROWTH[axis]
+        lowest = max(MIN_FIRST_CELL * span, _first_cell_at_growth(span / ends, n // ends, growth))
         if not first >= lowest:
             return Problem(key, f"must be ≥ {lowest:.3g} m for n{axis} = {n} (smaller first cells make neighbouring "
-                                f"cells grow by more than {MAX_GROWTH:g}×, or fall below {MIN_FIRST_CELL:g} of the "
+                                f"cells grow by more than {growth:g}×, or fall below {MIN_FIRST_CELL:g} of the "
                                 f"span), got {first:g} m")
     return None
 
@@ -218,18 +243,50 @@ def _load_window(case: Any) -> Problem | None:
         return Problem("operation.load", f"must be ≥ {lightest:.4g} N/m for this geometry, speed and viscosity "
                                          f"(a lighter load lifts the film above {THIN_FILM:g} × geometry.length: "
                                          f"not a thin film), got {W:g} N/m")
-    # heavy load (W + ΔW): the pressure peak, at L (1 − h_o/m) on the plane slider, must lie
-    # PEAK_CELLS film cells from the outlet, and h_o/m stay where the solver's start brackets it
-    x = film_nodes(case)
-    outlet_cells = x[-1] - x[-1 - PEAK_CELLS]
-    eta = max(outlet_cells / L, MIN_OUTLET_PER_TILT)
-    heaviest = wedge_load(eta * m, m, L, mu, U) / (1.0 + case.perturbation.load_fraction)
+    # heavy load: h_o/m must stay where the solver's closed-form start brackets it, and the
+    # film mesh must resolve the outlet pressure peak at W and W + ΔW (the plane slider on the
+    # case's own film nodes against its closed form; a few tridiagonal Newton solves)
+    heavy = W * (1.0 + case.perturbation.load_fraction)
+    heaviest = wedge_load(MIN_OUTLET_PER_TILT * m, m, L, mu, U) / (1.0 + case.perturbation.load_fraction)
     if not W <= heaviest:
-        return Problem("operation.load", f"must be ≤ {heaviest:.4g} N/m for this geometry, speed, viscosity and "
-                                         f"film mesh (the pressure peak next to the outlet would be resolved by "
-                                         f"fewer than {PEAK_CELLS} cells; refine numerics.first_dx or nx), "
-                                         f"got {W:g} N/m")
+        return Problem("operation.load", f"must be ≤ {heaviest:.4g} N/m for this geometry, speed and viscosity "
+                                         f"(the plane slider's outlet film would fall below {MIN_OUTLET_PER_TILT:g} × "
+                                         f"the tilt), got {W:g} N/m")
+    x = film_nodes(case)
+    for load, which in ((heavy, "W + ΔW"), (W, "W")):
+        error = plane_slider_error(case, x, load)
+        if not abs(error) <= MAX_FILM_ERROR:
+            shown = "does not converge" if math.isinf(error) else f"errs by {100 * abs(error):.2g} % in h_o"
+            num = case.numerics
+            mesh_changed = num.first_dx is not None or num.nx != type(num).model_fields["nx"].default
+            load_default = W == type(case.operation).model_fields["load"].default
+            key = ("numerics.first_dx" if num.first_dx is not None else "numerics.nx") if (
+                mesh_changed and load_default) else "operation.load"
+            got = f"{num.first_dx:g} m" if key == "numerics.first_dx" else (
+                f"{num.nx}" if key == "numerics.nx" else f"{W:g} N/m")
+            return Problem(key, f"the film mesh does not resolve the load: the impermeable plane slider on it "
+                                f"{shown} at {which} = {load:.4g} N/m (at most {100 * MAX_FILM_ERROR:g} %; refine "
+                                f"numerics.nx or numerics.first_dx, or lower the load), got {got}")
     return None
+
+
+def plane_slider_error(case: Any, x: Any, load: float) -> float:
+    """Relative h_o error of the impermeable plane slider on film nodes ``x`` (m) at ``load`` (N/m),
+    against its closed form (SPEC §10); ``inf`` if Newton does not converge."""
+    from porolube.coupled.rigid import RigidBearing
+    from porolube.coupled.steady import solve_steady
+    from porolube.errors import NoSteadyStateError
+    from porolube.film.reynolds import FilmProperties, film_grid
+
+    g = case.geometry
+    mu, U = case.lubricant.viscosity, case.operation.speed
+    film = FilmProperties(viscosity=mu, speed=U, slip_length=0.0)
+    bearing = RigidBearing(grid=film_grid(x), film=film, tilt=g.tilt, length=g.length)
+    try:
+        h_o = solve_steady(bearing, load, tol=1e-10, max_iter=50).h_o
+    except NoSteadyStateError:
+        return math.inf
+    return h_o / _plane_slider_film(case, load) - 1.0
 
 
 def _strain(case: Any) -> Problem | None:
@@ -255,24 +312,34 @@ def _times(case: Any) -> Problem | None:
     end = creep_end(case)
     if case.pad.kind != "flexible" or end is None:
         return None
-    longest = MAX_RELAXATION_PER_T_END * end
-    end_text = f"numerics.t_end = {end:g} s" if num.t_end is not None else f"the default end {end:g} s"
-    for i, term in enumerate(case.pad.prony):
-        if term.tau > longest:
-            return Problem(f"pad.prony[{i}].tau", f"must be ≤ {MAX_RELAXATION_PER_T_END:g} × {end_text} = "
-                                                  f"{longest:g} s (the creep must outlast the relaxation the "
-                                                  f"steady state assumes complete; or raise numerics.t_end), "
-                                                  f"got {term.tau:g} s")
+    # the creep must outlast every relaxation the steady state assumes complete: the slowest
+    # retardation τ_i/(1 − Σw) of the skeleton (w = g, and k where the volume can change) and the
+    # consolidation of a saturated porous pad, each against its own settling factor
     pad = case.pad
+    weights = sum(t.g for t in pad.prony)
+    if not (pad.saturated and not pad.porous):  # the incompressible pad relaxes in shear only
+        weights = max(weights, sum(t.k for t in pad.prony))
+    slowest = [(f"pad.prony[{i}].tau", term.tau / (1.0 - weights), MAX_RETARDATION_PER_T_END,
+                "retardation time τ/(1 - Σw)") for i, term in enumerate(pad.prony)]
     if pad.saturated and pad.porous:
         consolidation = case.lubricant.viscosity * case.geometry.pad_height**2 / (
             pad.permeability * _constrained_modulus(pad))
-        if consolidation > longest:
-            return Problem("pad.permeability", f"the pad consolidates in μH²/(k M∞) = {consolidation:.3g} s, more "
-                                               f"than {MAX_RELAXATION_PER_T_END:g} × {end_text} (the creep would "
-                                               f"end before the drained state the steady state assumes; raise "
-                                               f"numerics.t_end or k), got {pad.permeability:g} m^2")
-    return None
+        slowest.append(("pad.permeability", consolidation, MAX_CONSOLIDATION_PER_T_END,
+                        "consolidation time μH²/(k M∞)"))
+    if not slowest:
+        return None
+    key, longest, factor, what = max(slowest, key=lambda item: item[1] / item[2])
+    needed = longest / factor
+    if needed <= end:
+        return None
+    if num.t_end is not None:
+        return Problem("numerics.t_end", f"must be ≥ {1 / factor:g} × the slowest {what} ({key}: {longest:.4g} s) "
+                                         f"= {needed:.4g} s, or the creep cannot settle into the relaxed state the "
+                                         f"steady state assumes, got {end:g} s")
+    value = f"{pad.permeability:g} m^2" if key == "pad.permeability" else f"{case.pad.prony[int(key[10:-5])].tau:g} s"
+    return Problem(key, f"gives a {what} of {longest:.4g} s: the creep would need {1 / factor:g} × that = "
+                        f"{needed:.4g} s to settle, beyond its default end {end:g} s (set numerics.t_end ≥ "
+                        f"{needed:.4g} s), got {value}")
 
 
 def _newton(case: Any) -> Problem | None:
@@ -292,7 +359,7 @@ def _newton(case: Any) -> Problem | None:
 
 
 #: The cross-key checks, in the order they are tried (the first problem is reported).
-CHECKS: tuple[Callable[[Any], Problem | None], ...] = (_mesh, _permeability, _load_window, _strain, _newton, _times)
+CHECKS: tuple[Callable[[Any], Problem | None], ...] = (_pad_depth, _mesh, _permeability, _load_window, _strain, _newton, _times)
 
 
 def first_problem(case: Any) -> Problem | None:
