@@ -74,5 +74,6 @@ def parse_toml(raw: bytes, shown: str) -> dict[str, Any]:
         raise UserInputError(f"{shown}: TOML syntax error: {printable(str(exc), 200)}") from None
     except RecursionError:
         raise UserInputError(f"{shown}: TOML nested too deeply") from None
-    except ValueError as exc:  # e.g. an integer of more than 4300 digits
-        raise UserInputError(f"{shown}: TOML value error: {printable(str(exc), 200)}") from None
+    except ValueError as exc:  # Python refuses to read an integer of more than 4300 digits
+        reason = "an integer of more than 4300 digits" if "digits" in str(exc) else printable(str(exc), 200)
+        raise UserInputError(f"{shown}: TOML value error: {reason}") from None

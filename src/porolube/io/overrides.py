@@ -47,7 +47,7 @@ def split_key(key: str) -> list[str | int]:
         match = _KEY_PART.match(part)
         if not match:
             raise UserInputError(
-                f"--set {printable(key)}: bad key {printable(part)!r} "
+                f"--set {printable(key)}: bad key '{printable(part)}' "
                 "(write KEY=VALUE with a dotted ASCII key, e.g. pad.permeability=...)"
             )
         parts.append(match.group(1))
@@ -63,10 +63,23 @@ def dotted(loc: Sequence[str | int]) -> str:
     return printable(out, 120)
 
 
+#: Most tables, arrays and values :func:`depth` walks (a case has a few dozen).
+MAX_NODES = 100_000
+
+
 def depth(value: Any) -> int:
-    """Nesting depth of tables and arrays (a scalar is 0), without recursion."""
-    deepest, stack = 0, [(value, 0)]
+    """Nesting depth of tables and arrays (a scalar is 0), without recursion.
+
+    Raises
+    ------
+    UserInputError
+        More than :data:`MAX_NODES` items (a case is small; this also ends a cycle).
+    """
+    deepest, stack, seen = 0, [(value, 0)], 0
     while stack:
+        seen += 1
+        if seen > MAX_NODES:
+            raise UserInputError(f"a case holds at most {MAX_NODES} values, tables and arrays")
         node, level = stack.pop()
         children = node.values() if isinstance(node, Mapping) else node if isinstance(node, (list, tuple)) else None
         if children is None:
@@ -84,16 +97,17 @@ def _parse_value(key: str, raw: str) -> Any:
     except tomllib.TOMLDecodeError:
         if "=" in raw:
             raise UserInputError(
-                f"--set {key}: the value {printable(raw)!r} contains '=' (one setting is KEY=VALUE; "
+                f"--set {key}: the value '{printable(raw)}' contains '=' (one setting is KEY=VALUE; "
                 f"quote a string that holds '=')"
             ) from None
         return raw
     except RecursionError:
         raise UserInputError(f"--set {key}: the value is nested too deeply") from None
-    except ValueError as exc:  # e.g. an integer of more than 4300 digits
-        raise UserInputError(f"--set {key}: the value is not a TOML value ({printable(str(exc))})") from None
+    except ValueError as exc:  # Python refuses to read an integer of more than 4300 digits
+        reason = "an integer of more than 4300 digits" if "digits" in str(exc) else printable(str(exc))
+        raise UserInputError(f"--set {key}: the value is not a TOML value ({reason})") from None
     if set(value) != {"value"}:  # "1 \n b = 2" cannot get here (no line breaks), but keep the guard
-        raise UserInputError(f"--set {key}: expected one value, got {printable(raw)!r}")
+        raise UserInputError(f"--set {key}: expected one value, got '{printable(raw)}'")
     if depth(value["value"]) > MAX_VALUE_DEPTH:
         raise UserInputError(f"--set {key}: the value is nested too deeply (more than {MAX_VALUE_DEPTH} levels)")
     return value["value"]
@@ -111,14 +125,14 @@ def parse_setting(setting: str) -> tuple[str, list[str | int], Any]:
     if not isinstance(setting, str):
         raise UserInputError(f"--set: expected KEY=VALUE text, got {type(setting).__name__}")
     if len(setting) > MAX_SETTING_CHARS:
-        raise UserInputError(f"--set {printable(setting, 40)!r}: longer than {MAX_SETTING_CHARS} characters")
+        raise UserInputError(f"--set '{printable(setting, 40)}': longer than {MAX_SETTING_CHARS} characters")
     if not setting.isprintable():
-        raise UserInputError(f"--set {printable(setting)!r}: contains a line break or control character")
+        raise UserInputError(f"--set '{printable(setting)}': contains a line break or control character")
     key, eq, raw = setting.partition("=")
     key, raw = key.strip(), raw.strip()
     if not eq or not key or not raw:
         raise UserInputError(
-            f'--set {printable(setting)!r}: expected KEY=VALUE, e.g. pad.permeability="1e-14 m^2"'
+            f'--set \'{printable(setting)}\': expected KEY=VALUE, e.g. pad.permeability="1e-14 m^2"'
         )
     path = split_key(key)
     if not isinstance(path[0], str):

@@ -198,7 +198,7 @@ def _mesh(case: Any) -> Problem | None:
         ("x", num.first_dx, case.geometry.length, num.nx, 2),
         ("y", num.first_dy, case.geometry.pad_height, num.ny, 1),
     ):
-        if first is None:
+        if first is None or (axis == "y" and rigid_nonporous):  # a rigid impermeable pad has no y mesh
             continue
         key = f"numerics.first_d{axis}"
         if not first <= span / n:

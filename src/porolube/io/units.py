@@ -126,8 +126,9 @@ def show_value(value: Any) -> str:
         return "a table"
     if isinstance(value, (list, tuple)):
         return f"an array of {len(value)} item{'' if len(value) == 1 else 's'}"
-    if isinstance(value, int) and abs(value) >= 10**30:
-        return f"an integer of {len(str(abs(value)))} digits"
+    if isinstance(value, int) and abs(value) >= 10**30:  # str() of a huge int is slow, or refused
+        digits = int(abs(value).bit_length() * 0.30102999566398120)
+        return f"an integer of {digits + (abs(value) >= 10**digits)} digits"
     return printable(repr(value), 60)
 
 
