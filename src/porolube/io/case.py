@@ -582,8 +582,10 @@ def _parse(data: Mapping[str, Any], overrides: Sequence[str] | str, source: str)
     prefix = "" if source == "<dict>" else f"{printable(source, 200)}: "
     if not isinstance(data, Mapping):
         raise UserInputError(f"{prefix}a case must be a table of sections, got {show_value(data)}")
-    if depth(data) > MAX_CASE_DEPTH:
-        raise UserInputError(f"{prefix}tables and arrays nested more than {MAX_CASE_DEPTH} deep")
+    try:
+        depth(data, MAX_CASE_DEPTH)
+    except UserInputError as exc:
+        raise UserInputError(f"{prefix}{exc}") from None
     overrides = _as_override_list(overrides)
     tag = None
     set_keys = []

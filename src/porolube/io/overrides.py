@@ -56,37 +56,56 @@ def split_key(key: str) -> list[str | int]:
 
 
 def dotted(loc: Sequence[str | int]) -> str:
-    """``("pad", "prony", 2, "tau")`` → ``"pad.prony[2].tau"`` (non-printable characters escaped)."""
+    """``("pad", "prony", 2, "tau")`` → ``"pad.prony[2].tau"``; a part that is not a bare key
+    (empty, spaces, dots) is quoted as TOML quotes it, and non-printable characters are escaped."""
     out = ""
     for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        if isinstance(part, int):
+            out += f"[{part}]"
+            continue
+        text = str(part) if _BARE_KEY.fullmatch(str(part)) else json.dumps(str(part), ensure_ascii=False)
+        out += f".{text}" if out else text
     return printable(out, 120)
+
+
+_BARE_KEY = re.compile(r"[A-Za-z0-9_-]+", re.ASCII)
 
 
 #: Most tables, arrays and values :func:`depth` walks (a case has a few dozen).
 MAX_NODES = 100_000
 
 
-def depth(value: Any) -> int:
+def depth(value: Any, limit: int | None = None) -> int:
     """Nesting depth of tables and arrays (a scalar is 0), without recursion.
+
+    Parameters
+    ----------
+    value : any — nested mappings and lists
+    limit : int, optional — raise as soon as a table or array lies deeper than this
 
     Raises
     ------
     UserInputError
-        More than :data:`MAX_NODES` items (a case is small; this also ends a cycle).
+        Deeper than ``limit`` (naming the first such key), or more than :data:`MAX_NODES`
+        items (a case is small; this also ends a cycle).
     """
-    deepest, stack, seen = 0, [(value, 0)], 0
+    deepest, stack, seen = 0, [(value, 0, ())], 0
     while stack:
         seen += 1
         if seen > MAX_NODES:
-            raise UserInputError(f"a case holds at most {MAX_NODES} values, tables and arrays")
-        node, level = stack.pop()
-        children = node.values() if isinstance(node, Mapping) else node if isinstance(node, (list, tuple)) else None
-        if children is None:
+            raise UserInputError(f"case: holds more than {MAX_NODES} values, tables and arrays")
+        node, level, path = stack.pop()
+        if isinstance(node, Mapping):
+            children = [(child, (*path, str(key))) for key, child in node.items()]
+        elif isinstance(node, (list, tuple)):
+            children = [(child, (*path, i)) for i, child in enumerate(node)]
+        else:
             deepest = max(deepest, level)
             continue
+        if limit is not None and level + 1 > limit:
+            raise UserInputError(f"{dotted(path) or 'case'}: tables and arrays nested more than {limit} deep")
         deepest = max(deepest, level + 1)
-        stack.extend((child, level + 1) for child in children)
+        stack.extend((child, level + 1, where) for child, where in children)
     return deepest
 
 
@@ -108,8 +127,10 @@ def _parse_value(key: str, raw: str) -> Any:
         raise UserInputError(f"--set {key}: the value is not a TOML value ({reason})") from None
     if set(value) != {"value"}:  # "1 \n b = 2" cannot get here (no line breaks), but keep the guard
         raise UserInputError(f"--set {key}: expected one value, got '{printable(raw)}'")
-    if depth(value["value"]) > MAX_VALUE_DEPTH:
-        raise UserInputError(f"--set {key}: the value is nested too deeply (more than {MAX_VALUE_DEPTH} levels)")
+    try:
+        depth(value["value"], MAX_VALUE_DEPTH)
+    except UserInputError:
+        raise UserInputError(f"--set {key}: the value is nested too deeply (more than {MAX_VALUE_DEPTH} levels)") from None
     return value["value"]
 
 
