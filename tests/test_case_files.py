@@ -414,6 +414,7 @@ def test_hash_ignores_how_values_are_written():
         "output.plots=false",
     ],
 )
+@pytest.mark.filterwarnings("ignore::porolube.errors.InputWarning")  # a Prony time on a rigid pad is ignored
 def test_hash_changes_when_any_value_changes(setting):
     base = reference_case("rigid_nonporous")
     changed = apply_overrides(base, [setting])
@@ -491,3 +492,15 @@ def test_case_is_frozen():
     with pytest.raises(ValidationError):
         case.geometry.length = 1.0  # type: ignore[misc]
     assert hash(case) == hash(reference_case("rigid_nonporous"))
+
+
+def test_the_case_file_reference_lists_every_key():
+    # docs/case-files.md is the reference: every key of every section has a row
+    text = (Path(__file__).resolve().parents[1] / "docs" / "case-files.md").read_text(encoding="utf-8")
+    for section, info in Case.model_fields.items():
+        if section == "name":
+            assert "| `name` |" in text
+            continue
+        assert f"`[{section}]`" in text, section
+        for key in info.annotation.model_fields:
+            assert f"| `{key}`" in text, f"{section}.{key}"

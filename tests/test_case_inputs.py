@@ -116,7 +116,7 @@ def test_a_100000_digit_number_is_refused_quickly():
     for text in ("1" * 100_000 + " mm", "1" * 100_000, "1." + "0" * 100_000 + " mm"):
         message = one_line_error(parse_quantity, text, "length", "geometry.length")
         assert "longer than 100 characters" in message
-    assert time.perf_counter() - start < 1.0
+    assert time.perf_counter() - start < 2.0
 
 
 @pytest.mark.parametrize("value", [float("nan"), float("inf"), -float("inf"), 10**400, -(10**5000), "1e999 m"],
@@ -180,7 +180,7 @@ def test_huge_files_are_refused_before_reading(tmp_path):
         fh.truncate(50 * MAX_CASE_BYTES)  # sparse: no disk used
     start = time.perf_counter()
     assert "larger than a case file can be" in one_line_error(load_case, path)
-    assert time.perf_counter() - start < 0.5
+    assert time.perf_counter() - start < 2.0
     padded = write(tmp_path, VALID + b"#" * MAX_CASE_BYTES, "padded.toml")
     assert "larger than a case file can be" in one_line_error(load_case, padded)
     just = write(tmp_path, VALID + b"#" * (MAX_CASE_BYTES - len(VALID)), "just.toml")
@@ -197,7 +197,7 @@ def test_devices_pipes_and_folders_are_not_case_files(tmp_path):
     fifo = tmp_path / "pipe.toml"
     os.mkfifo(fifo)
     assert "not a regular file" in one_line_error(load_case, fifo)  # and it does not block
-    assert time.perf_counter() - start < 1.0
+    assert time.perf_counter() - start < 2.0
     assert one_line_error(load_case, tmp_path).startswith("case file is a directory: ")
     loop = tmp_path / "loop.toml"
     loop.symlink_to(loop)

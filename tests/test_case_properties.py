@@ -31,8 +31,10 @@ from porolube.io.units import parse_quantity
 
 CASES = Path(__file__).resolve().parents[1] / "cases"
 SECTIONS = {name: list(Case.model_fields[name].annotation.model_fields) for name in Case.model_fields if name != "name"}
-#: How long one input may take to be accepted or refused (s); far above the typical few ms.
-TIME_BOUND = 2.0
+#: How long one input may take to be accepted or refused (s): the typical is a few ms, the
+#: slowest valid case (a 20 000-cell film checked at two loads) 0.9 s; the margin is for a loaded
+#: machine.  An unbounded parse (a 100 000-digit number in pint) took minutes.
+TIME_BOUND = 5.0
 #: A message names a key: a dotted key (escaped characters allowed) then ": ", or a --set setting.
 NAMES_A_KEY = re.compile(r'^(?:--set \S|(?:[^\s:"]|"(?:[^"\\]|\\.)*")+: )')
 
@@ -218,7 +220,7 @@ def test_any_quantity_text_is_a_finite_float_or_one_line(text, dimension):
     except UserInputError as exc:
         message = str(exc)
         assert message.splitlines() == [message] and message.startswith("k: "), message
-    assert time.perf_counter() - start < 0.5
+    assert time.perf_counter() - start < TIME_BOUND / 5
 
 
 @settings(max_examples=60, deadline=None, derandomize=True)

@@ -4,7 +4,11 @@
 module             its one job
 =================  ==================================================
 ``case``           TOML case files → a frozen, validated, SI ``Case``
-``units``          pint at the boundary: quantity strings → SI floats
+``case_file``      reading a case file safely (capped, regular files, BOM, TOML)
+``case_errors``    one-line messages for case-file mistakes
+``ranges``         what the solvers handle: checks across keys, ignored settings
+``overrides``      ``--set KEY=VALUE``: parsing, applying, the name tag
+``units``          pint at the boundary: "number unit" strings → SI floats
 ``provenance``     provenance records and atomic file writes
 ``creep_csv``      creep-test CSV → a frozen ``CreepData`` (line-numbered errors)
 =================  ==================================================

@@ -226,7 +226,7 @@ class Pad(_Section):
     @field_validator("permeability")
     @classmethod
     def _zero_or_measurable(cls, k: float) -> float:
-        # below 1e-30 m² the film sees nothing (h_o changes ∝ √k: 1e-10 relative there); say 0
+        # below 1e-30 m² the film sees nothing (h_o changes ∝ √k: ~5e-10 relative there); say 0
         if 0.0 < k < 1e-30:
             raise PydanticCustomError("range", "{reason}", {"reason": f"must be 0 or ≥ 1e-30 m^2 (write 0 for an "
                                                                       f"impermeable pad), got {k:g} m^2"})

@@ -61,7 +61,7 @@ MAX_T_START_PER_TAU = 1e-3
 #: Newton tolerance at most this fraction of ΔW/W (the creep displacement must stand above it).
 MAX_NEWTON_TOL_PER_LOAD_FRACTION = 1e-5
 #: Largest ratio of neighbouring cells on a graded mesh: along x the film's (the plane slider errs
-#: by 2.4 % at 2.5 for nx ≥ 12, 3.3 % at 3), through y the pad's (≤ 2.5 % at 3, flexible 20 × 6).
+#: by 2.4 % at 2.5 for nx ≥ 12, 3.3 % at 3), through y the pad's (≤ 0.4 % from uniform at 3, ny = 6).
 MAX_GROWTH = {"x": 2.5, "y": 3.0}
 #: Smallest first cell as a fraction of its span (the mesh finds its walls within 1e-9 of the span).
 MIN_FIRST_CELL = 1e-8
