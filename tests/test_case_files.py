@@ -174,8 +174,8 @@ def pad_with(**fields) -> dict:
             with_key("numerics.first_dx", "1 mm"),
             "numerics.first_dx: must be ≤ the uniform cell size 0.0003125 m, got 0.001 m",
         ),
-        (with_key("numerics.nx", 1), "numerics.nx: must be ≥ 6 for a rigid pad (coarser film meshes err by more "
-                                        "than 6 % in h_o), got 1"),
+        (with_key("numerics.nx", 1), "numerics.nx: must be ≥ 6 for a rigid pad (the h_o error reaches ~6 % there "
+                                        "and grows fast below: docs/case-files.md), got 1"),
     ],
 )
 def test_impossible_values_are_rejected_naming_the_key(data, message):

@@ -180,11 +180,11 @@ def _mesh(case: Any) -> Problem | None:
     rigid_nonporous = kind == "rigid" and not case.pad.porous
     nx_min, ny_min = MIN_CELLS[kind]
     if num.nx < nx_min:
-        return Problem("numerics.nx", f"must be ≥ {nx_min} for a {kind} pad (coarser film meshes err by more "
-                                      f"than 6 % in h_o), got {num.nx}")
+        return Problem("numerics.nx", f"must be ≥ {nx_min} for a {kind} pad (the h_o error reaches ~6 % there "
+                                      f"and grows fast below: docs/case-files.md), got {num.nx}")
     if not rigid_nonporous and num.ny < ny_min:
-        return Problem("numerics.ny", f"must be ≥ {ny_min} for a {kind} pad (coarser pad meshes err by more "
-                                      f"than 6 % in h_o), got {num.ny}")
+        return Problem("numerics.ny", f"must be ≥ {ny_min} for a {kind} pad (the h_o error reaches ~6 % there "
+                                      f"and grows fast below: docs/case-files.md), got {num.ny}")
     if kind == "rigid" and case.pad.porous and num.nx > MAX_NX_RIGID_POROUS:
         return Problem("numerics.nx", f"must be ≤ {MAX_NX_RIGID_POROUS} for a porous rigid pad (its condensed pad "
                                       f"matrix is dense, (nx + 1)² entries), got {num.nx}")
