@@ -223,7 +223,7 @@ def test_unreadable_file_is_one_line(tmp_path):
 
 def test_keys_and_values_with_line_breaks_stay_one_line(tmp_path):
     path = write(tmp_path, b'"a\\nb" = 1\n' + VALID)
-    assert one_line_error(load_case, path).startswith(f"{path}: a\\nb: unknown section")
+    assert one_line_error(load_case, path).startswith(f'{path}: "a\\nb": unknown section')
     path = write(tmp_path, VALID + b'[output]\ndirectory = "x\\u2028y"\n')
     message = one_line_error(load_case, path)
     assert message.startswith(f"{path}: output.directory: a folder name cannot hold a line break")
