@@ -91,6 +91,8 @@ def test_a_complete_run_exits_0_and_records_its_inputs(tmp_path):
     record = json.loads((out / "result.json").read_text())
     assert record["status"] == "complete"
     assert record["inputs"]["overrides"] == ["operation.load=700 N/m", "output.plots=false"]
+    assert record["case"].startswith("rigid_porous_k1e-14+set.")  # the name shows it was overridden
+    assert len(record["inputs"]["source_sha256"]) == 64
     assert record["inputs"]["resolved_case"]["operation"]["load"] == 700.0
     # the resolved case runs again, unchanged, to the same numbers
     again = tmp_path / "again"

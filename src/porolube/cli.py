@@ -99,15 +99,16 @@ class _Progress:
 
 
 def _load_case(case_file: str, settings: list[str]):
-    from porolube.io.case import load_case
+    """(Case, CaseInputs); each InputWarning (a setting that does not apply) as one line."""
+    from porolube.io.case import load_case_with_inputs
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        case = load_case(case_file, settings)
+        case, inputs = load_case_with_inputs(case_file, settings)
     for w in caught:
         if issubclass(w.category, UserWarning):
             _say(f"warning: {w.message}", err=True)
-    return case
+    return case, inputs
 
 
 def _print_failure(result) -> None:
@@ -148,11 +149,11 @@ def run_command(
     if load_curve:
         analyses.append("load_curve")
     analyses = resolve_analyses(analyses)
-    case = _load_case(case_file, settings or [])
+    case, case_inputs = _load_case(case_file, settings or [])
     target = check_output_folder(out if out is not None else case.output.directory,
                                  "--out" if out is not None else "output.directory")
     _STATE["out"] = target
-    inputs = {"case_file": str(case_file), "overrides": list(settings or []), "analyses": list(analyses)}
+    inputs = {**case_inputs.to_dict(), "analyses": list(analyses)}
     _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
 
 

@@ -42,6 +42,7 @@ from porolube.coupled.records import CreepResult, LoadCurve, SteadyResult
 from porolube.coupled.rigid import RigidBearing, rigid_bearing_from_case
 from porolube.coupled.steady import rigid_load_curve, solve_steady
 from porolube.errors import UserInputError
+from porolube.io.ranges import FLEXIBLE_T_END
 
 __all__ = ["BearingModel", "RigidModel", "FlexibleModel", "MODELS", "model_for"]
 
@@ -192,7 +193,7 @@ class FlexibleModel(_BearingModelBase):
         return flexible_creep(
             self.bearing, steady, self.case.load_step,
             t_start=n.t_start,
-            t_end=n.t_end if n.t_end is not None else 1e6,
+            t_end=n.t_end if n.t_end is not None else FLEXIBLE_T_END,
             time_tol=self._time_tolerance(),
             newton_tol=n.newton_tol,
             max_newton=n.max_newton,
