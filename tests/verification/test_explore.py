@@ -267,7 +267,7 @@ def test_page_failure_keeps_the_last_good_curves_grey(page):
     page.sliders["permeability_m2"].value = -12.0
     assert page.current.status == "no_steady_state"
     assert "No steady state" in page.message.text and "Traceback" not in page.message.text
-    assert "the steady branch from light loads reached" in page.message.text
+    assert "Load capacity ≈ 257 N/m" in page.message.text  # the rigid W(h_o) maximum (issue 10)
     assert list(page.spectra.data["storage"]) == good and page.last_good.ok
     assert all(r.glyph.line_color == "#b5b5b5" for r in page.current_lines)
     page.sliders["permeability_m2"].value = -14.0

@@ -21,11 +21,12 @@ SPEC §1 (configurations), §2 (reference parameters), §3 (geometry); issue 16.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
-from porolube.errors import UserInputError
+from porolube.errors import InputWarning, UserInputError
 
 __all__ = [
     "MESH_LEVELS", "COARSE_MESH", "Design", "Band", "Control", "CONTROLS",
@@ -153,7 +154,11 @@ class Design:
         # parse_case takes None for an unset option as "not given"
         data = {s: ({k: v for k, v in body.items() if v is not None} if isinstance(body, dict) else body)
                 for s, body in data.items()}
-        return parse_case(data)
+        with warnings.catch_warnings():
+            # a design holds every control's value whatever the pad kind (the page greys out
+            # those a rigid pad ignores), so the case reader's "does not apply" notes are expected
+            warnings.simplefilter("ignore", InputWarning)
+            return parse_case(data)
 
     def differences(self, other: "Design") -> dict[str, object]:
         """The fields in which this design differs from ``other``: field → this design's value."""
