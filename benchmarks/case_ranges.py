@@ -42,16 +42,16 @@ def _unchecked(case, section: str, **values):
 
 
 def _steady(case) -> float:
-    from porolube.coupled.flexible import solve_flexible_steady
-    from porolube.coupled.flexible_run import build_flexible_bearing
-    from porolube.coupled.run import build_bearing
+    from porolube.coupled.flexible_steady import solve_flexible_steady
+    from porolube.coupled.flexible import flexible_bearing_from_case
+    from porolube.coupled.rigid import rigid_bearing_from_case
     from porolube.coupled.steady import solve_steady
 
     num = case.numerics
     if case.pad.kind == "flexible":
-        return solve_flexible_steady(build_flexible_bearing(case), case.operation.load, tol=num.newton_tol,
+        return solve_flexible_steady(flexible_bearing_from_case(case), case.operation.load, tol=num.newton_tol,
                                      max_iter=num.max_newton).h_o
-    bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, num)
+    bearing = rigid_bearing_from_case(case)
     return solve_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton).h_o
 
 
@@ -127,10 +127,10 @@ def grading() -> None:
 
 
 def creep() -> None:
-    from porolube.coupled.run import run_rigid
+    from porolube import run as run_case
 
     def fit(case) -> str:
-        run = run_rigid(case)
+        run = run_case(case)
         element = run.fit_one.chain.elements[0]
         return (f"steps {run.creep.steps}, K_f/K − 1 = {element.K_f / run.linear.stiffness - 1:+.2e}, "
                 f"ν/τ − 1 = {element.nu / run.linear.tau - 1:+.2e}")
@@ -151,11 +151,11 @@ def creep() -> None:
 
 
 def relaxation() -> None:
-    from porolube.coupled.flexible_run import run_flexible
+    from porolube import run as run_case
     from porolube.io.case import PronyTerm
 
     def settle(case) -> str:
-        run = run_flexible(case)
+        run = run_case(case)
         return f"settled at {run.creep.t[-1]:.3g} s, C(end) = {run.creep.C[-1]:.4e} m²/N"
 
     for tau in (1e-12, 5e3, 1e5, 1e9):
@@ -191,13 +191,13 @@ def material() -> None:
 
 
 def cost(nx: int, ny: int) -> None:
-    from porolube.coupled.flexible import solve_flexible_steady
+    from porolube.coupled.flexible_steady import solve_flexible_steady
     from porolube.coupled.flexible_creep import flexible_creep
-    from porolube.coupled.flexible_run import build_flexible_bearing
+    from porolube.coupled.flexible import flexible_bearing_from_case
 
     case = _case("flexible", 1e-15, nx=nx, ny=ny)
     t0 = time.perf_counter()
-    bearing = build_flexible_bearing(case)
+    bearing = flexible_bearing_from_case(case)
     t1 = time.perf_counter()
     steady = solve_flexible_steady(bearing, W)
     t2 = time.perf_counter()

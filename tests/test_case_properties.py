@@ -20,9 +20,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from porolube.coupled.flexible import solve_flexible_steady
-from porolube.coupled.flexible_run import build_flexible_bearing
-from porolube.coupled.run import build_bearing
+from porolube.coupled.flexible_steady import solve_flexible_steady
+from porolube.coupled.flexible import flexible_bearing_from_case
+from porolube.coupled.rigid import rigid_bearing_from_case
 from porolube.coupled.steady import solve_steady
 from porolube.errors import InputWarning, NoSteadyStateError, UserInputError
 from porolube.film.closed_form import wedge_load
@@ -270,10 +270,10 @@ def test_a_valid_case_solves_or_says_there_is_no_steady_state(data):
     num = case.numerics
     try:
         if case.pad.kind == "flexible":
-            result = solve_flexible_steady(build_flexible_bearing(case), case.operation.load,
+            result = solve_flexible_steady(flexible_bearing_from_case(case), case.operation.load,
                                            tol=num.newton_tol, max_iter=num.max_newton)
         else:
-            bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, num)
+            bearing = rigid_bearing_from_case(case)
             result = solve_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
     except NoSteadyStateError as exc:
         assert str(exc).splitlines() == [str(exc)]

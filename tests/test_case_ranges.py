@@ -15,9 +15,10 @@ import warnings
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible import solve_flexible_steady
-from porolube.coupled.flexible_run import build_flexible_bearing, run_flexible
-from porolube.coupled.run import build_bearing, run_rigid
+from porolube.coupled.flexible_steady import solve_flexible_steady
+from porolube import run as run_case
+from porolube.coupled.flexible import flexible_bearing_from_case
+from porolube.coupled.rigid import rigid_bearing_from_case
 from porolube.coupled.steady import solve_steady
 from porolube.errors import InputWarning, NoSteadyStateError, UserInputError
 from porolube.film.closed_form import wedge_load, wedge_outlet_film, wedge_stiffness
@@ -52,10 +53,10 @@ def refused(key: str, kind="rigid", k=0.0, **sections) -> str:
 def steady(case: Case):
     num = case.numerics
     if case.pad.kind == "flexible":
-        result = solve_flexible_steady(build_flexible_bearing(case), case.operation.load,
+        result = solve_flexible_steady(flexible_bearing_from_case(case), case.operation.load,
                                        tol=num.newton_tol, max_iter=num.max_newton)
     else:
-        bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, num)
+        bearing = rigid_bearing_from_case(case)
         result = solve_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
     assert result.load == pytest.approx(case.operation.load, rel=1e-8)
     assert np.all(np.isfinite(result.h)) and result.min_film > 0
@@ -165,7 +166,7 @@ def film_error(numerics: dict, load: float) -> float:
     """h_o error of the rigid impermeable pad on the film mesh ``numerics`` at ``load``, solved
     here with the solver and compared with the closed form (independently of the case check)."""
     case = case_of(numerics=numerics)
-    bearing = build_bearing(case.geometry, case.lubricant, case.operation, case.pad, case.numerics)
+    bearing = rigid_bearing_from_case(case)
     try:
         return solve_steady(bearing, load).h_o / wedge_outlet_film(load, TILT, L, MU, U) - 1
     except NoSteadyStateError:
@@ -288,7 +289,7 @@ def test_prony_time_edges_creep_and_settle():
     # retards over τ/(1 − Σg) = 1e4 s, and 100 × that is the default end 1e6 s of a flexible
     # creep: it settles just inside
     terms = [{"g": 0.25, "k": 0.25, "tau": 1e-12 * IN}, {"g": 0.25, "k": 0.25, "tau": 5e3 * OUT}]
-    run = run_flexible(case_of("flexible", 0.0, pad={"prony": terms}, numerics=COARSE))
+    run = run_case(case_of("flexible", 0.0, pad={"prony": terms}, numerics=COARSE))
     assert run.creep.settled and run.fit.success
     assert max(e.nu for e in run.fit.chain.elements) > 1e3  # the slow term is in the record
     refused("pad.prony[0].tau", "flexible", 0.0, pad={"prony": [{**terms[0], "tau": 1e-12 * OUT}, terms[1]]})
@@ -302,7 +303,7 @@ def test_consolidation_edge_creeps_and_settles():
     pad = case_of("flexible", 1e-15).pad
     modulus = pad.relaxed_bulk_modulus + 4 * pad.relaxed_shear_modulus / 3
     k_edge = MU * H**2 / (0.02 * 1e6 * modulus)
-    run = run_flexible(case_of("flexible", k_edge / OUT, numerics=COARSE))
+    run = run_case(case_of("flexible", k_edge / OUT, numerics=COARSE))
     assert run.creep.settled and run.fit.success
     assert "consolidation time" in refused("pad.permeability", "flexible", k_edge * OUT)
     # a longer test admits it, naming numerics.t_end when that is what is short
@@ -314,7 +315,7 @@ def test_consolidation_edge_creeps_and_settles():
 
 
 def creep_fit(case: Case):
-    run = run_rigid(case)
+    run = run_case(case)
     element = run.fit_one.chain.elements[0]
     return run, element.K_f / run.linear.stiffness - 1.0
 
@@ -379,7 +380,7 @@ def test_latest_start_creeps():
     # 1e-3 × the plane slider's B/K (B = 2LW/(mU)); the fitted ν stays within 1.2 % of τ
     h = plane_slider(case_of())
     tau = 2 * L * W / (TILT * U) / wedge_stiffness(h, TILT, L, MU, U)
-    run = run_rigid(case_of(numerics={"t_start": 1e-3 * tau * OUT}))
+    run = run_case(case_of(numerics={"t_start": 1e-3 * tau * OUT}))
     assert run.creep.settled
     assert run.fit_one.chain.elements[0].nu == pytest.approx(run.linear.tau, rel=0.015)
     assert "misses the start" in refused("numerics.t_start", numerics={"t_start": 1e-3 * tau / OUT})

@@ -146,9 +146,11 @@ class CreepResult:
         }
 
 
-#: An excursion within the last decade larger than this multiple of the settling tolerance
-#: means the response is still moving (an overshoot), whatever D(t/10) says.
-OVERSHOOT_FACTOR = 100.0
+#: An excursion within the last decade larger than this fraction of D(t) means the response is
+#: still moving (an overshoot), whatever D(t/10) says.  Real overshoots are tens of per cent (the
+#: dry pad's creep falls back by ~40 %, saturated pads' by 16–19 %); samples scatter at the
+#: Newton tolerance by 0.14 % of D at the smallest load step the case checks admit (ΔW/W = 1e-5).
+OVERSHOOT_FRACTION = 0.01
 
 
 def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
@@ -156,11 +158,11 @@ def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
 
     The response changed by at most tol·D(t) over the last decade of time,
     |D(t) − D(t/10)| ≤ tol·D(t) (D(t/10) interpolated linearly in log t), and no sample of
-    that decade lies further than OVERSHOOT_FACTOR·tol·D(t) from D(t).  For a monotone
-    response the second condition follows from the first; it keeps an overshoot (the dry
-    pad's creep rises and falls back) from being called settled near its extremum, while a
-    response whose samples scatter at the Newton tolerance (a very small ΔW: measured
-    5e-5 of D at ΔW = 2e-4 W on the rigid pad) still settles.
+    that decade lies further than max(OVERSHOOT_FRACTION, tol)·D(t) from D(t).  For a
+    monotone response the second condition follows from the first; it keeps an overshoot (the
+    dry pad's creep rises and falls back) from being called settled near its extremum, while a
+    response whose samples scatter at the Newton tolerance (a very small ΔW: measured 5e-5 of
+    D at ΔW = 2e-4 W and 1.4e-3 at ΔW = 1e-5 W on the rigid pad) still settles.
 
     Parameters
     ----------
@@ -179,7 +181,7 @@ def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
     recent = t >= t[-1] / 10.0
     then = np.interp(np.log(t[-1] / 10.0), np.log(t[1:]), D[1:])
     excursion = float(np.max(np.abs(D[recent] - D[-1])))
-    return bool(abs(then - D[-1]) <= tol * D[-1] and excursion <= OVERSHOOT_FACTOR * tol * D[-1])
+    return bool(abs(then - D[-1]) <= tol * D[-1] and excursion <= max(OVERSHOOT_FRACTION, tol) * D[-1])
 
 
 @dataclass(frozen=True, eq=False)

@@ -343,8 +343,7 @@ def _times(case: Any) -> Problem | None:
 
 
 def _newton(case: Any) -> Problem | None:
-    from porolube.io.case import Numerics
-
+    Numerics = type(case.numerics)  # the section's own model (no import of io.case: it imports this)
     tol, f = case.numerics.newton_tol, case.perturbation.load_fraction
     if tol <= MAX_NEWTON_TOL_PER_LOAD_FRACTION * f:
         return None
@@ -383,8 +382,8 @@ def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
     A setting equal to its default is never listed (it changes nothing either way, and
     a case written by ``to_toml_text`` spells every default out).
     """
-    from porolube.io.case import Numerics, Output, Pad
-
+    # the sections' own models give the defaults (no import of io.case, which imports this module)
+    Numerics, Output, Pad, Geometry = (type(case.numerics), type(case.output), type(case.pad), type(case.geometry))
     pad, num = case.pad, case.numerics
     out: list[tuple[str, str]] = []
 
@@ -400,8 +399,6 @@ def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
     if not pad.porous and differs(pad, Pad, "slip_coefficient"):
         out.append(("pad.slip_coefficient", "the Beavers-Joseph slip acts only on a porous pad (k > 0)"))
     if pad.kind == "rigid" and not pad.porous:
-        from porolube.io.case import Geometry
-
         if differs(case.geometry, Geometry, "pad_height"):
             out.append(("geometry.pad_height", "a rigid nonporous pad is not meshed through its depth"))
         for field in ("ny", "first_dy"):
