@@ -32,11 +32,11 @@ def column():
     return PoroviscoelasticPad(pad_mesh(1e-3, H_COL, 1, 4), MIXED, CONFINED)
 
 
-def _confined_creep_error(pad, per_block):
+def _confined_creep_error(pad, per_block, order=1):
     w, M0 = _confined_modulus_weights(MIXED)
     load = np.full(pad.n_top, P0)
     state, jump = pad.instantaneous_jump(pad.initial_state(), load)
-    res = pad.run(state, geometric_steps(1e-3, 60.0, per_block), load)
+    res = pad.run(state, geometric_steps(1e-3, 60.0, per_block), load, order=order)
     J = creep_compliance_fraction(w, MIXED.prony.tau, res.times)
     strain = res.displacement.mean(axis=1) / (-P0 * H_COL / M0)
     return np.max(np.abs(strain - J) / J), jump, M0, res
@@ -57,6 +57,16 @@ def test_confined_creep_second_order_in_time(column):
     coarse = _confined_creep_error(column, per_block=10)[0]
     fine = _confined_creep_error(column, per_block=20)[0]
     assert 1.75 < np.log2(coarse / fine) < 2.25
+
+
+@pytest.mark.parametrize("order, expected", [(1, 2), (2, 2), (3, 3)])
+def test_confined_creep_order_of_the_prony_update(column, order, expected):
+    """The dry column has no flow, so only the Prony update orders the error: the strain linear
+    in each step is second order (BDF orders 1 and 2 keep it), the quadratic through the
+    previous step (order 3) third order.  Measured slopes 1.91, 1.97 and 2.94, 2.99."""
+    e = [_confined_creep_error(column, per_block, order=order)[0] for per_block in (10, 20, 40)]
+    slopes = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    assert np.all(np.abs(slopes - expected) < 0.25), (e, slopes)
 
 
 def test_confined_relaxation_closed_form(column):

@@ -82,3 +82,35 @@ def test_terzaghi_first_order_in_time(column):
     order_p = np.log2(coarse[1] / fine[1])
     assert 0.75 < order_u < 1.25
     assert 0.75 < order_p < 1.25
+
+
+@pytest.fixture(scope="module")
+def fine_column():
+    # 1 × 160 cells: the spatial error is below the BDF time error for T ≥ 1e-2
+    return PoroviscoelasticPad(pad_mesh(1e-3, H, 1, 160, first_dy=1e-3 * H), MATERIAL, COLUMN)
+
+
+def _settlement_error(pad, per_block, order, T_min=1e-2):
+    G, K = MATERIAL.shear_modulus, MATERIAL.bulk_modulus
+    M = K + 4 * G / 3
+    tc = H**2 / (MATERIAL.mobility * M)
+    depth = -pad.ops.basis_p.doflocs[1]
+    res = pad.run(pad.initial_state(), geometric_steps(1e-7 * tc, 10.0 * tc, per_block), np.full(pad.n_top, P0),
+                  order=order)
+    err = []
+    for t, d in zip(res.times[1:], res.displacement[1:]):
+        if t / tc >= T_min * (1 - 1e-9):
+            s_ref = _terzaghi(t / tc, depth, M)[1]
+            err.append(np.max(np.abs(d + s_ref)) / s_ref)
+    return np.max(err)
+
+
+@pytest.mark.parametrize("order", [2, 3])
+def test_terzaghi_bdf_orders(fine_column, order):
+    """Variable-step BDF2 and BDF3 for the pore flow (runs of equal steps doubling per run, so
+    each run starts with a step ratio of 2): halving every step divides the worst settlement
+    error for T ≥ 1e-2 by 2^order (measured slopes 1.91, 1.92 and 2.89, 3.15; asserted ± 0.35)."""
+    e = [_settlement_error(fine_column, per_block, order) for per_block in (5, 10, 20)]
+    slopes = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    assert np.all(np.abs(slopes - order) < 0.35), (e, slopes)
+    assert e[-1] < (3e-4 if order == 2 else 3e-5)  # measured 1.85e-4, 1.25e-5

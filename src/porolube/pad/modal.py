@@ -42,7 +42,6 @@ import scipy.sparse as sp
 
 from porolube.errors import ConvergenceError
 from porolube.pad.linalg import BandedCholesky, band_solve
-from porolube.pad.prony import algorithmic_fraction
 
 
 def same_weights(material) -> bool:
@@ -148,8 +147,21 @@ class ModalPieces:
         return self.basis.W
 
     def to_modal(self, x: np.ndarray) -> np.ndarray:
-        """Vᵀ x = Wᵀ L⁻¹ x."""
-        return self.W.T @ band_solve(self.cb, x)
+        """Vᵀ x = Wᵀ L⁻¹ x (through the reflectors while W is not formed)."""
+        lx = band_solve(self.cb, x)
+        if self.basis._W is not None:
+            return self.W.T @ lx
+        return self.basis.wt(lx.reshape(lx.shape[0], -1)).reshape(lx.shape)
+
+    def project(self, fields: np.ndarray) -> np.ndarray:
+        """ξ(x) = [Vᵀ Cᵀ x; E x; S_B x] of full displacement vectors x (rows of ``fields``, n_u each).
+
+        The modal step reads a displacement-like field only through these n_pf + 2 n_top numbers
+        (:class:`porolube.pad.stepping.ModalCreepStepper`).
+        """
+        red = np.atleast_2d(fields) @ self.Tu            # rows: Tuᵀ x (x vanishes on the fixed DOFs)
+        eta = self.to_modal(np.ascontiguousarray((self.C.T @ red.T)))
+        return np.hstack([eta.T, (self.top_u @ red.T).T, (self.SB @ red.T).T])
 
     def from_modal(self, y: np.ndarray) -> np.ndarray:
         """V y = L⁻ᵀ W y."""
@@ -251,11 +263,13 @@ def modal_interface(md: ModalPieces, s: complex, phi: complex,
 
 
 class ModalStepper:
-    """Backward-Euler steps of a drained, same-weight pad through its modal reduction.
+    """Steps of a drained, same-weight pad through its modal reduction, with full fields.
 
     Exactly the pad's own step (the same discrete equations; equal to round-off), with no
-    sparse factorisation per step size: the interface matrix of a Δt costs a few dense
+    sparse factorisation per step size: the interface matrix of a step costs a few dense
     products, the offset none, and the state update one solve with the fixed factor of K_r.
+    A step's rule (:class:`porolube.pad.stepping.StepRule`: backward Euler, or BDF2 as a
+    backward-Euler flow term of length Δ from the base state û) gives β = φ(Δt) Δ.
 
     Parameters
     ----------
@@ -265,51 +279,51 @@ class ModalStepper:
 
     def __init__(self, pad, md: ModalPieces):
         self.pad, self.md = pad, md
-        self._per_dt: dict[float, tuple[np.ndarray, np.ndarray, float]] = {}
+        self._per_dt: dict[tuple[float, float], tuple[np.ndarray, np.ndarray, float]] = {}
 
-    def phi(self, dt: float) -> float:
-        """Algorithmic modulus fraction of the step: K_step = φ K₀ (g_i = k_i)."""
-        pr = self.pad.material.prony
-        return float(algorithmic_fraction(pr.g, pr.tau, dt)) if pr.n_terms else 1.0
+    def phi(self, rule) -> float:
+        """Algorithmic modulus fraction of a step's rule: K_step = φ K₀ (g_i = k_i)."""
+        return self.pad.step_fraction(rule)
 
-    def matrix(self, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
-        """(interface matrix (2 n_top, n_top), Y = ∂y/∂P (n_pf, n_top), φ) of the step Δt, cached."""
-        hit = self._per_dt.get(dt)
+    def matrix(self, rule) -> tuple[np.ndarray, np.ndarray, float]:
+        """(interface matrix (2 n_top, n_top), Y = ∂y/∂P (n_pf, n_top), φ) of a step's rule, cached."""
+        hit = self._per_dt.get(rule.key)
         if hit is None:
-            phi = self.phi(dt)
-            Y = modal_response(self.md, phi * dt)
-            disp, flux = modal_interface(self.md, 1.0 / dt, phi, Y)
+            phi = self.phi(rule)
+            Y = modal_response(self.md, phi * rule.flow_dt)
+            disp, flux = modal_interface(self.md, 1.0 / rule.flow_dt, phi, Y)
             hit = (np.vstack([disp, flux]), Y, phi)
-            self._per_dt[dt] = hit
+            self._per_dt[rule.key] = hit
         return hit
 
     def forget(self, dt_below: float | None = None) -> None:
         """Drop cached step matrices with Δt < ``dt_below`` (s), or all."""
-        for dt in [d for d in self._per_dt if dt_below is None or d < dt_below]:
-            del self._per_dt[dt]
+        for key in [k for k in self._per_dt if dt_below is None or k[0] < dt_below]:
+            del self._per_dt[key]
 
-    def offset(self, state, dt: float, history_displacement: np.ndarray) -> tuple[np.ndarray, tuple]:
+    def offset(self, state, rule, history_displacement: np.ndarray, base_u: np.ndarray) -> tuple[np.ndarray, tuple]:
         """The step's response to P = 0 ([u_y; flux], 2 n_top) and the pieces the state update reuses.
 
         ``history_displacement`` is v = Σ g_i (a_i H_i − b_i u) (full u-vector), so that the
-        step's hereditary force is −K₀ v and K_r⁻¹ f = −v on the free DOFs (no solve).
+        step's hereditary force is −K₀ v and K_r⁻¹ f = −v on the free DOFs (no solve);
+        ``base_u`` is the rule's base displacement û (uₙ for backward Euler).
         """
         md = self.md
-        _, _, phi = self.matrix(dt)
+        _, _, phi = self.matrix(rule)
         a = -(md.Tu.T @ history_displacement)
-        Bu = self.pad.ops.coupling @ state.u
+        Bu = self.pad.ops.coupling @ base_u
         g = -(md.Tp.T @ Bu)
-        beta = phi * dt
+        beta = phi * rule.flow_dt
         y0 = md.to_modal(md.C.T @ a - phi * g) / (md.theta + beta)
         disp = (md.top_u @ a - md.disp1 @ y0) / phi
         div_u = (md.SB @ a - md.div1 @ y0) / phi
-        flux = -((div_u - Bu[self.pad.ops.top_vertices]) / dt + md.lap1 @ y0)
+        flux = -((div_u - Bu[self.pad.ops.top_vertices]) / rule.flow_dt + md.lap1 @ y0)
         return np.concatenate([disp, flux]), (a, y0)
 
-    def advance(self, dt: float, P: np.ndarray, pieces: tuple) -> np.ndarray:
+    def advance(self, rule, P: np.ndarray, pieces: tuple) -> np.ndarray:
         """The full solution x = [u; p] at the end of the step for film pressure P (Pa)."""
         md = self.md
-        _, Y, phi = self.matrix(dt)
+        _, Y, phi = self.matrix(rule)
         a, y0 = pieces
         zp = md.from_modal(y0 + Y @ P)
         w = a + md.chol.solve(md.F @ P - md.C @ zp)

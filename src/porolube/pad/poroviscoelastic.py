@@ -41,14 +41,13 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
-from skfem import Basis, BilinearForm, ElementQuad1, ElementQuad2, ElementVector, FacetBasis, LinearForm, asm
-from skfem.helpers import ddot, div, dot, grad, sym_grad
 
 from porolube.errors import ConvergenceError, UserInputError
 from porolube.pad.linalg import solve_columns
 from porolube.pad.mesh import PadMesh
 from porolube.pad.modal import same_weights
-from porolube.pad.prony import algorithmic_fraction, update_coefficients
+from porolube.pad.operators import PadOperators, assemble_operators
+from porolube.pad.prony import hereditary_weights
 from porolube.pad.records import (
     DofMap,
     InterfaceOperator,
@@ -65,124 +64,6 @@ __all__ = [
     "PadRunResult", "PadState", "PoroviscoelasticPad", "SurfaceResponse", "assemble_operators",
     "geometric_steps",
 ]
-
-@dataclass(frozen=True)
-class PadOperators:
-    """Matrices assembled once per mesh (unit material coefficients).
-
-    Attributes
-    ----------
-    basis_u, basis_p : skfem Basis — Q2 vector displacement, Q1 pressure (shared quadrature)
-    deviatoric : csr_matrix — ∫ 2 [ε(u):ε(v) − ⅓ ∇·u ∇·v]  (m⁰ per unit modulus)
-    volumetric : csr_matrix — ∫ ∇·u ∇·v
-    coupling : csr_matrix — B = ∫ q ∇·u, shape (n_p, n_u) (m)
-    laplacian : csr_matrix — ∫ ∇p·∇q (unit mobility)
-    mass : csr_matrix — ∫ p q, the Q1 mass matrix (m²)
-    top_load : csr_matrix — (n_u, n_top): load vector per unit nodal pressure, −∫ ψ_j v_y ds (m)
-    top_vertices : ndarray — top vertex indices sorted by x (= their Q1 DOFs)
-    top_uy : ndarray — u_y DOFs at the top vertices
-    nodal_length : ndarray — ∫ ψ_j ds, each top node's share of the surface (m)
-    """
-
-    basis_u: Basis
-    basis_p: Basis
-    deviatoric: sp.csr_matrix
-    volumetric: sp.csr_matrix
-    coupling: sp.csr_matrix
-    laplacian: sp.csr_matrix
-    mass: sp.csr_matrix
-    top_load: sp.csr_matrix
-    top_vertices: np.ndarray
-    top_uy: np.ndarray
-    nodal_length: np.ndarray
-
-
-@BilinearForm
-def _deviatoric_form(u, v, w):
-    # plane strain: ε_zz = 0, so the 3-D deviator gives ε:ε − (tr ε)²/3
-    return 2.0 * (ddot(sym_grad(u), sym_grad(v)) - div(u) * div(v) / 3.0)
-
-
-@BilinearForm
-def _volumetric_form(u, v, w):
-    return div(u) * div(v)
-
-
-@BilinearForm
-def _coupling_form(u, q, w):
-    return q * div(u)
-
-
-@BilinearForm
-def _laplace_form(p, q, w):
-    return dot(grad(p), grad(q))
-
-
-@BilinearForm
-def _mass_form(p, q, w):
-    return p * q
-
-
-@LinearForm
-def _unit_form(q, w):
-    return q
-
-
-@BilinearForm
-def _top_load_form(p, v, w):
-    return -p * v[1]
-
-
-def assemble_operators(pad_mesh: PadMesh, intorder: int = 4) -> PadOperators:
-    """Assemble the mesh's operators once (scikit-fem; no hand-written element loops).
-
-    Parameters
-    ----------
-    pad_mesh : PadMesh — the pad mesh (boundaries top, bottom, left, right)
-    intorder : int — Gauss order (4 is exact for Q2 × Q2 on affine cells)
-
-    Returns
-    -------
-    PadOperators
-    """
-    mesh = pad_mesh.mesh
-    basis_u = Basis(mesh, ElementVector(ElementQuad2()), intorder=intorder)
-    basis_p = basis_u.with_element(ElementQuad1())
-    top_facets = mesh.boundaries["top"]
-    top_vertices = np.unique(mesh.facets[:, top_facets])
-    top_vertices = top_vertices[np.argsort(mesh.p[0, top_vertices])]
-    if not np.allclose(mesh.p[0, top_vertices], pad_mesh.x_nodes, rtol=0, atol=1e-12 * pad_mesh.length):
-        raise ValueError("top vertices do not match PadMesh.x_nodes")
-    # The facet quadrature points are mapped back to reference coordinates by a Newton
-    # iteration with an absolute tolerance (1e-12); its round-off grows with |x|, so µm
-    # cells at x = L fail where the same cells at x = 0 do not.  Each half of the surface
-    # is therefore assembled on a copy of the mesh translated to put its wall at x = 0
-    # (the forms do not depend on x, so the operators are the same).
-    mid = 0.5 * pad_mesh.length
-    x_facet = mesh.p[0, mesh.facets[:, top_facets]].mean(axis=0)
-    load, nodal = None, None
-    for facets, shift in ((top_facets[x_facet < mid], 0.0), (top_facets[x_facet >= mid], -pad_mesh.length)):
-        fb_u = FacetBasis(mesh.translated((shift, 0.0)) if shift else mesh, ElementVector(ElementQuad2()),
-                          facets=facets, intorder=intorder)
-        fb_p = fb_u.with_element(ElementQuad1())
-        part, length = asm(_top_load_form, fb_p, fb_u), asm(_unit_form, fb_p)
-        load = part if load is None else load + part
-        nodal = length if nodal is None else nodal + length
-    load = load.tocsc()[:, top_vertices].tocsr()
-    nodal_length = nodal[top_vertices]
-    return PadOperators(
-        basis_u=basis_u,
-        basis_p=basis_p,
-        deviatoric=asm(_deviatoric_form, basis_u).tocsr(),
-        volumetric=asm(_volumetric_form, basis_u).tocsr(),
-        coupling=asm(_coupling_form, basis_u, basis_p).tocsr(),
-        laplacian=asm(_laplace_form, basis_p).tocsr(),
-        mass=asm(_mass_form, basis_p).tocsr(),
-        top_load=load,
-        top_vertices=top_vertices,
-        top_uy=basis_u.nodal_dofs[1, top_vertices].copy(),
-        nodal_length=nodal_length,
-    )
 
 
 #: SuperLU settings for the pad matrices, whose sparsity is symmetric: a minimum-degree
@@ -256,6 +137,24 @@ class _Factorised:
     interface: np.ndarray | None = None
     columns: np.ndarray | None = None   # full-field response per unit nodal P, transposed (n_top × n_full)
     output: sp.csr_matrix | None = None  # rows of [u_y; flux] in terms of x_full
+    u_factor: float = 1.0               # the columns' u part is multiplied by this ("scaled": 1/φ)
+
+
+@dataclass(frozen=True, eq=False)
+class _StepContext:
+    rule: object                # StepRule (None for the instantaneous jump)
+    weights: tuple              # (a, b₊, b₀, b₋) per Prony term (hereditary_weights)
+    past: np.ndarray            # a H_n + b₀ uₙ + b₋ uₙ₋₁ per term (m, n_u): H_{n+1} = past + b₊ u_{n+1}
+    base_u: np.ndarray          # û of the rule's rate (uₙ for backward Euler)
+
+
+def _as_states(previous) -> tuple:
+    """``previous`` as a tuple of states, most recent first (None: none; one PadState: one)."""
+    if previous is None:
+        return ()
+    if isinstance(previous, PadState):
+        return (previous,)
+    return tuple(previous)
 
 
 class PoroviscoelasticPad:
@@ -295,9 +194,9 @@ class PoroviscoelasticPad:
         self._skeleton = ((material.shear_modulus * self.ops.deviatoric
                            + material.bulk_modulus * self.ops.volumetric).tocsr() if self._same_weights else None)
         self._cache: dict[tuple, _Factorised] = {}
-        # the last step offset solved by interface_operator: (state, dt, x0), so that the
-        # step that follows with the same state and dt is x0 + X·P and needs no solve
-        self._last_offset: tuple[PadState, float, object] | None = None
+        # the last step offset solved by interface_operator: (state, (Δt, Δ), x0), so that
+        # the step that follows with the same state and rule is x0 + X·P and needs no solve
+        self._last_offset: tuple[PadState, tuple, object] | None = None
         if step_method not in ("auto", "direct", "modal", "scaled"):
             raise UserInputError(f"pad step_method must be 'auto', 'direct', 'modal' or 'scaled', got {step_method!r}")
         modal_ok = (self._drained and self._same_weights and self.bcs.top != "rigid_plate")
@@ -379,7 +278,7 @@ class PoroviscoelasticPad:
         if self._plate and self._drained and bc.top_pore_pressure == "film":
             raise UserInputError("pad boundary 'top' = rigid_plate needs top_pore_pressure 'zero' or 'sealed'")
 
-    def _moduli(self, kind: str, dt: float) -> tuple[float, float]:
+    def _moduli(self, kind: str, ctx: "_StepContext | None" = None) -> tuple[float, float]:
         """(shear, bulk) coefficients multiplying the deviatoric / volumetric operators (Pa)."""
         m, pr = self.material, self.material.prony
         if kind == "steady":
@@ -387,12 +286,16 @@ class PoroviscoelasticPad:
         elif kind == "instantaneous":
             cg, ck = 1.0, 1.0
         else:
-            cg, ck = algorithmic_fraction(pr.g, pr.tau, dt), algorithmic_fraction(pr.k, pr.tau, dt)
+            # the step's algorithmic fractions w∞ + Σ w_i b₊_i (b₊ = b for a strain linear in the step)
+            b_new = ctx.weights[1]
+            cg = 1.0 - float(np.sum(pr.g)) + float(np.asarray(pr.g) @ b_new)
+            ck = 1.0 - float(np.sum(pr.k)) + float(np.asarray(pr.k) @ b_new)
         bulk = 0.0 if m.incompressible else m.bulk_modulus * ck  # bulk terms are idle when ∇·u = 0
         return m.shear_modulus * cg, bulk
 
-    def _system(self, kind: str, dt: float) -> sp.csr_matrix:
-        shear, bulk = self._moduli(kind, dt)
+    def _system(self, kind: str, ctx: "_StepContext | None" = None) -> sp.csr_matrix:
+        """The full matrix of a kind; a step's flow term takes the rule's Δ."""
+        shear, bulk = self._moduli(kind, ctx)
         B = self.ops.coupling
         if not self.material.saturated:
             # Herrmann mixed form of the compressible skeleton: −B u − M p̂/K = (history)
@@ -404,7 +307,7 @@ class PoroviscoelasticPad:
             # rows of a homogeneous, decoupled equation: scaled to G0 L after the unknown scaling
             scale = self.material.shear_modulus / self._p_scale**2
             return sp.bmat([[K, -B.T], [None, scale * self.ops.laplacian]], format="csr")
-        C = None if (kind != "step" or not self._drained) else -dt * mob * self.ops.laplacian
+        C = None if (kind != "step" or not self._drained) else -ctx.rule.flow_dt * mob * self.ops.laplacian
         if C is None:
             C = sp.csr_matrix((self.n_p, self.n_p))
         return sp.bmat([[K, -B.T], [-B, C]], format="csr")
@@ -413,22 +316,31 @@ class PoroviscoelasticPad:
         """Full right-hand side per unit nodal P (traction only; pressure enters via Dirichlet)."""
         return sp.vstack([self.ops.top_load, sp.csr_matrix((self.n_p, self.n_top))]).tocsr()
 
-    def _factorised(self, kind: str, dt: float) -> _Factorised:
-        key = (kind, float(dt))
+    def _key(self, kind: str, ctx: "_StepContext | None") -> tuple:
+        """Cache key of a matrix: the kind and, for a step, what it depends on (Δt, Δ where the pad
+        has a flow term, the quadratic Prony update's previous step)."""
+        if kind != "step":
+            return (kind,)
+        dt, flow_dt, prev = ctx.rule.key
+        return (kind, dt, flow_dt if self._drained else None, prev)
+
+    def _factorised(self, kind: str, ctx: "_StepContext | None" = None) -> _Factorised:
+        key = self._key(kind, ctx)
         hit = self._cache.get(key)
         if hit is not None:
             return hit
         if kind == "step" and self._step_method == "scaled":
             # S(Δt) = diag(I, I/φ) S(∞) diag(φ I, I): the instantaneous LU serves every step
-            base = self._factorised("instantaneous", 0.0)
-            entry = _Factorised(lu=_ScaledSolve(base.lu, self._phi(dt), self._red_is_p), load_red=base.load_red)
+            base = self._factorised("instantaneous")
+            entry = _Factorised(lu=_ScaledSolve(base.lu, self._phi(ctx), self._red_is_p), load_red=base.load_red)
             self._cache[key] = entry
             return entry
-        S = self._system(kind, dt)
+        S = self._system(kind, ctx)
         S_red = (self._Tt @ S @ self._T).tocsc()
         try:
             lu = _factorise(S_red)
         except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+            dt = ctx.rule.dt if ctx is not None else (np.inf if kind == "steady" else 0.0)
             raise ConvergenceError(
                 f"pad system matrix is singular ({kind}, dt = {dt:g} s): check the boundary conditions",
                 diagnostics={"kind": kind, "dt_s": dt, "n_unknowns": S_red.shape[0], "superlu": str(exc)},
@@ -452,40 +364,58 @@ class PoroviscoelasticPad:
         return P
 
     # ------------------------------------------------------------------ history
-    def _history_rhs(self, state: PadState, dt: float) -> np.ndarray:
+    def _context(self, state: PadState, dt: float | None, previous=None) -> "_StepContext":
+        """The rule of a step Δt (s) from ``state`` (BDF of order 1 + len(previous)), its Prony
+        weights, the fixed part of its hereditary fields and its base displacement û.
+        ``dt`` None is the instantaneous jump (a_i = b_i = 1, no rule)."""
+        pr = self.material.prony
+        prev = _as_states(previous)
+        if dt is None:
+            one = np.ones(pr.n_terms)
+            weights = (one, one, -one, np.zeros(pr.n_terms))
+            rule, base_u = None, state.u
+        else:
+            rule = self.step_rule(state, dt, prev)
+            weights = hereditary_weights(pr.tau, rule.dt, rule.prony_dt_prev)
+            base_u = state.u if rule.order == 1 else rule.base(state.u, *[p.u for p in prev])
+        a, _, b_now, b_prev = weights
+        past = a[:, None] * state.history + b_now[:, None] * state.u[None, :]
+        if rule is not None and rule.prony_dt_prev is not None:
+            past += b_prev[:, None] * prev[0].u[None, :]
+        return _StepContext(rule, weights, past, base_u)
+
+    def _history_rhs(self, ctx: "_StepContext") -> np.ndarray:
         """−f_hist: the part of the step's internal force fixed by the state (N/m per DOF)."""
         pr, m = self.material.prony, self.material
         if pr.n_terms == 0:
             return np.zeros(self.n_u)
-        a, b = update_coefficients(pr.tau, dt)
-        past = a[:, None] * state.history - b[:, None] * state.u[None, :]
         if m.saturated and not m.incompressible:
             if self._same_weights:
                 # identical shear and bulk weights (the study's series): one product with G0 D + K0 V
-                return -(self._skeleton @ self._history_displacement(state, dt))
-            f = self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, past))
-            return -(f + self.ops.volumetric @ (m.bulk_modulus * _weighted(pr.k, past)))
-        return -(self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, past)))
+                return -(self._skeleton @ self._history_displacement(ctx))
+            f = self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, ctx.past))
+            return -(f + self.ops.volumetric @ (m.bulk_modulus * _weighted(pr.k, ctx.past)))
+        return -(self.ops.deviatoric @ (m.shear_modulus * _weighted(pr.g, ctx.past)))
 
-    def _history_displacement(self, state: PadState, dt: float) -> np.ndarray:
-        """v = Σ g_i (a_i H_i − b_i u): for g_i = k_i the step's hereditary force is −K₀ v."""
+    def _history_displacement(self, ctx: "_StepContext") -> np.ndarray:
+        """v = Σ g_i (a_i H_i + b₀_i uₙ + b₋_i uₙ₋₁): for g_i = k_i the step's hereditary force is −K₀ v."""
         pr = self.material.prony
         if pr.n_terms == 0:
             return np.zeros(self.n_u)
-        a, b = update_coefficients(pr.tau, dt)
-        return _weighted(pr.g, a[:, None] * state.history - b[:, None] * state.u[None, :])
+        return _weighted(pr.g, ctx.past)
 
-    def _step_rhs(self, state: PadState, dt: float, kind: str = "step") -> np.ndarray:
-        rhs_u = self._history_rhs(state, dt)
+    def _step_rhs(self, state: PadState, ctx: "_StepContext", kind: str = "step") -> np.ndarray:
+        """The step's right-hand side; the mass row is −B û with û the rule's base displacement
+        (uₙ for backward Euler, :class:`porolube.pad.stepping.StepRule`)."""
+        rhs_u = self._history_rhs(ctx)
         if self.material.saturated:
-            return np.concatenate([rhs_u, -(self.ops.coupling @ state.u)])
+            return np.concatenate([rhs_u, -(self.ops.coupling @ ctx.base_u)])
         pr = self.material.prony
         if pr.n_terms == 0:
             return np.concatenate([rhs_u, np.zeros(self.n_p)])
         # dry: the bulk hereditary integrals enter the solid-pressure row, M p̂ = −K_alg B u − K0 B Σ k_i(…)
-        a, b = update_coefficients(pr.tau, dt)
-        past = _weighted(pr.k, a[:, None] * state.history - b[:, None] * state.u[None, :])
-        bulk = self._moduli(kind, dt)[1]
+        past = _weighted(pr.k, ctx.past)
+        bulk = self._moduli(kind, ctx)[1]
         return np.concatenate([rhs_u, (self.material.bulk_modulus / bulk) * (self.ops.coupling @ past)])
 
     # ------------------------------------------------------------------ public API
@@ -538,6 +468,20 @@ class PoroviscoelasticPad:
             self._solves += self._modal.solves
         return self._modal
 
+    def creep_stepper(self, state: PadState, reduced: bool = True):
+        """A stepper that carries this pad through a creep test from ``state``.
+
+        A modal pad (``reduced``) steps in projected modal coordinates with no full fields
+        (:class:`porolube.pad.stepping.ModalCreepStepper`); otherwise the full fields are kept
+        (:class:`porolube.pad.stepping.FieldStepper`).
+        """
+        from porolube.pad.stepping import FieldStepper, ModalCreepStepper
+
+        if reduced and self._step_method == "modal":
+            return ModalCreepStepper(self, state)
+        # a direct pad factorises per step size: drop those far below the step (each is tens of MB)
+        return FieldStepper(self, state, forget_below=1.0 / 64.0)
+
     def _modal_stepper(self):
         if self._stepper is None:
             from porolube.pad.modal import ModalStepper
@@ -577,7 +521,7 @@ class PoroviscoelasticPad:
         t : float — time stamp of the state (s)
         """
         P = self._check_pressure(P_top)
-        entry = self._factorised("steady", np.inf)
+        entry = self._factorised("steady")
         x = self._solve(entry, np.zeros(self.n_full), P)
         u, p = self.split(x)
         flux = np.zeros(self.n_top)
@@ -586,60 +530,78 @@ class PoroviscoelasticPad:
         state = PadState(u, p, np.zeros((self.material.prony.n_terms, self.n_u)), t)
         return state, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], flux, t)
 
-    def step(self, state: PadState, dt: float, P_top) -> tuple[PadState, SurfaceResponse]:
+    def step_rule(self, state: PadState, dt: float, previous=None):
+        """The time discretisation of a step Δt (s) from ``state``: backward Euler, or the
+        variable-step BDF of order 1 + k given the k states before it (``previous``: one state
+        or a sequence, most recent first; :class:`porolube.pad.stepping.StepRule`)."""
+        from porolube.pad.stepping import StepRule
+
+        prev = _as_states(previous)
+        times = [float(state.t)] + [float(p.t) for p in prev]
+        return StepRule.bdf(dt, tuple(t0 - t1 for t0, t1 in zip(times[:-1], times[1:])))
+
+    def step(self, state: PadState, dt: float, P_top, previous=None) -> tuple[PadState, SurfaceResponse]:
         """Advance one step of size ``dt`` (s) with nodal surface pressure ``P_top`` (Pa) at its end.
 
-        Backward Euler for the pore flow; exact exponential update of the Prony integrals
-        for a strain linear in the step (unconditionally stable).
+        Backward Euler for the pore flow, or the variable-step BDF of order 1 + k when the k
+        states before ``state`` are given (``previous``: one state or a sequence, most recent
+        first); the Prony integrals by their exact update for a strain linear in the step
+        (quadratic through the previous step at order 3), unconditionally stable.
 
         Returns
         -------
         (PadState, SurfaceResponse) — the state at t + dt and the surface displacement
-        there, with the consistent nodal flux averaged over the step.
+        there, with the consistent nodal flux (the rate of the step's rule).
 
         Notes
         -----
-        Right after :meth:`interface_operator` for the same ``state`` object and ``dt``, the
-        step reuses that call's solve and the operator's full-field columns (the response is
-        affine in P), so it costs no solve; it equals a fresh solve to round-off.
+        Right after :meth:`interface_operator` for the same ``state`` object, ``dt`` and
+        ``previous``, the step reuses that call's solve and the operator's full-field columns
+        (the response is affine in P), so it costs no solve; it equals a fresh solve to round-off.
         """
-        if not (np.isfinite(dt) and dt > 0):
-            raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
+        ctx = self._context(state, dt, previous)
         P = self._check_pressure(P_top)
         memo = self._last_offset
-        reuse = memo is not None and memo[0] is state and memo[1] == dt
+        reuse = memo is not None and memo[0] is state and memo[1] == ctx.rule.key
         if self._step_method == "modal":
             stepper = self._modal_stepper()
-            pieces = memo[2] if reuse else stepper.offset(state, dt, self._history_displacement(state, dt))[1]
-            x = stepper.advance(dt, P, pieces)
+            pieces = memo[2] if reuse else stepper.offset(state, ctx.rule, self._history_displacement(ctx),
+                                                          ctx.base_u)[1]
+            x = stepper.advance(ctx.rule, P, pieces)
             self._solves += 1
-            return self._finish_step(state, dt, x)
-        entry = self._factorised("step", dt)
+            return self._finish_step(state, ctx, x)
+        entry = self._factorised("step", ctx)
         if reuse and entry.columns is not None:
             # the response is affine in P: x = x0 + X·P with both already solved for this
             # state and step by interface_operator (equal to a fresh solve to round-off)
-            x = _affine(memo[2], entry.columns, P)
+            if entry.u_factor == 1.0:
+                x = _affine(memo[2], entry.columns, P)
+            else:
+                dx = _affine(np.zeros_like(memo[2]), entry.columns, P)
+                dx[: self.n_u] *= entry.u_factor
+                x = memo[2] + dx
         else:
-            x = self._solve(entry, self._step_rhs(state, dt), P)
-        return self._finish_step(state, dt, x)
+            x = self._solve(entry, self._step_rhs(state, ctx), P)
+        return self._finish_step(state, ctx, x)
 
-    def _finish_step(self, state: PadState, dt: float, x: np.ndarray) -> tuple[PadState, SurfaceResponse]:
+    def _finish_step(self, state: PadState, ctx: "_StepContext", x: np.ndarray) -> tuple[PadState, SurfaceResponse]:
         """The new state (with the Prony history update) and its surface response from x = [u; p]."""
         u, p = self.split(x)
-        a, b = update_coefficients(self.material.prony.tau, dt)
-        history = a[:, None] * state.history + b[:, None] * (u - state.u)[None, :]
-        new = PadState(u, p, history, state.t + dt)
-        return new, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], self._step_flux(state, new, dt), new.t)
+        history = ctx.past + ctx.weights[1][:, None] * u[None, :]
+        new = PadState(u, p, history, state.t + ctx.rule.dt)
+        flux = self._step_flux(ctx.base_u, new, ctx.rule.flow_dt)
+        return new, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], flux, new.t)
 
-    def _step_flux(self, old: PadState, new: PadState, dt: float) -> np.ndarray:
+    def _step_flux(self, base_u: np.ndarray, new: PadState, flow_dt: float) -> np.ndarray:
         if not self._drained:
             return np.zeros(self.n_top)
-        # reaction of the mass balance at the top pressure DOFs: ∮ψ_j w·n = −[B Δu/dt + (k/μ) L p]_j
-        rate = self.ops.coupling @ (new.u - old.u) / dt + self.material.mobility * (self.ops.laplacian @ new.p)
+        # reaction of the mass balance at the top pressure DOFs: ∮ψ_j w·n = −[B (u − û)/Δ + (k/μ) L p]_j
+        rate = self.ops.coupling @ (new.u - base_u) / flow_dt + self.material.mobility * (self.ops.laplacian @ new.p)
         return -rate[self.ops.top_vertices]
 
     def _output_matrix(self, kind: str, dt: float) -> sp.csr_matrix:
-        """Rows of [u_y; flux] in terms of x_full (the u_n part is added separately)."""
+        """Rows of [u_y; flux] in terms of x_full (the û part is added separately); ``dt`` is
+        the step of the flux's rate (Δ of the step's rule)."""
         zero = sp.csr_matrix((self.n_top, self.n_full))
         if not self._drained:
             return sp.vstack([self._out_u, zero]).tocsr()
@@ -659,68 +621,79 @@ class PoroviscoelasticPad:
             entry.output = self._output_matrix(kind, dt)
         return entry.output
 
-    def _phi(self, dt: float) -> float:
-        """Algorithmic shear-modulus fraction of a step Δt (= the bulk one when g_i = k_i)."""
+    def step_fraction(self, rule) -> float:
+        """Algorithmic shear-modulus fraction φ of a step's rule (= the bulk one when g_i = k_i):
+        g∞ + Σ g_i b₊_i (:func:`porolube.pad.prony.hereditary_weights`)."""
         pr = self.material.prony
-        return float(algorithmic_fraction(pr.g, pr.tau, dt))
+        if pr.n_terms == 0:
+            return 1.0
+        b_new = hereditary_weights(pr.tau, rule.dt, rule.prony_dt_prev)[1]
+        return 1.0 - float(np.sum(pr.g)) + float(np.asarray(pr.g) @ b_new)
 
-    def _interface_matrix(self, kind: str, dt: float) -> np.ndarray:
-        entry = self._factorised(kind, dt)
+    def _phi(self, ctx: "_StepContext") -> float:
+        return self.step_fraction(ctx.rule)
+
+    def _interface_matrix(self, kind: str, ctx: "_StepContext | None" = None) -> np.ndarray:
+        entry = self._factorised(kind, ctx)
         if entry.interface is None and kind == "step" and self._step_method == "scaled":
-            # x(Δt) = diag(I/φ, I) x(∞) per unit P (the load has no pressure rows): no solve
-            base = self._factorised("instantaneous", 0.0)
-            if base.columns is None:
-                base.columns = np.ascontiguousarray(
-                    (self._T @ solve_columns(base.lu, base.load_red.toarray()) + self._dirichlet_P.toarray()).T)
-                self._solves += self.n_top
-            phi = self._phi(dt)
-            columns = base.columns.copy()
-            columns[:, : self.n_u] /= phi
-            entry.columns = columns
-            entry.interface = np.asarray(self._output_rows(entry, kind, dt) @ columns.T)
+            # x(Δt) = diag(I/φ, I) x(∞) per unit P (the load has no pressure rows): no solve,
+            # and no copy of the columns (their u part is scaled where they are used)
+            base = self._factorised("instantaneous")
+            self._interface_matrix("instantaneous")
+            inv_phi = 1.0 / self._phi(ctx)
+            entry.columns, entry.u_factor = base.columns, inv_phi
+            # not drained: the output rows are [u_y; 0], so the matrix is the instantaneous one over φ
+            interface = base.interface.copy()
+            interface[: self.n_top] *= inv_phi
+            entry.interface = interface
         if entry.interface is None:
             # in blocks of SOLVE_BLOCK unit pressures: half the cost of one column at a time,
             # and far less than one n_top-column call (see SOLVE_BLOCK)
             X = self._T @ solve_columns(entry.lu, entry.load_red.toarray()) + self._dirichlet_P.toarray()
             self._solves += self.n_top
-            entry.interface = np.asarray(self._output_rows(entry, kind, dt) @ X)
-            if kind == "step":
+            rate_dt = ctx.rule.flow_dt if kind == "step" else (np.inf if kind == "steady" else 0.0)
+            entry.interface = np.asarray(self._output_rows(entry, kind, rate_dt) @ X)
+            if kind == "step" or (kind == "instantaneous" and self._step_method == "scaled"):
                 entry.columns = np.ascontiguousarray(X.T)  # kept for step(): x = x0 + X·P
         return entry.interface
 
-    def interface_operator(self, state: PadState, dt: float) -> InterfaceOperator:
+    def interface_operator(self, state: PadState, dt: float, previous=None) -> InterfaceOperator:
         """Affine map from the end-of-step surface pressure to the step's surface response.
 
-        ``step(state, dt, P)`` returns exactly ``op.displacement(P)`` and ``op.flux(P)``.
-        The matrix depends on ``dt`` only and is cached with its factorisation; the offset
-        costs one solve, which a following :meth:`step` with the same state and ``dt`` reuses.
+        ``step(state, dt, P, previous)`` returns exactly ``op.displacement(P)`` and ``op.flux(P)``.
+        The matrix depends on the step's rule (Δt, and for the BDF steps the step ratios) only
+        and is cached with its factorisation; the offset costs one solve, which a following
+        :meth:`step` with the same state, ``dt`` and ``previous`` reuses.
 
         Parameters
         ----------
         state : PadState — the state at the start of the step
         dt : float — the step (s), > 0
+        previous : PadState or sequence of PadState, optional — the states before ``state``
+            (most recent first): the variable-step BDF of order 1 + len(previous) instead of
+            backward Euler (:class:`porolube.pad.stepping.StepRule`)
         """
-        if not (np.isfinite(dt) and dt > 0):
-            raise UserInputError(f"time step must be positive and finite (s), got {dt!r}")
+        ctx = self._context(state, dt, previous)
+        rule = ctx.rule
         if self._step_method == "modal":
             stepper = self._modal_stepper()
-            A = stepper.matrix(float(dt))[0]
-            offset, pieces = stepper.offset(state, float(dt), self._history_displacement(state, dt))
-            self._last_offset = (state, float(dt), pieces)
-            return InterfaceOperator(A, offset, float(dt), "step")
-        A = self._interface_matrix("step", dt)
-        entry = self._factorised("step", dt)
-        x0 = self._solve(entry, self._step_rhs(state, dt), np.zeros(self.n_top))
-        self._last_offset = (state, float(dt), x0)
-        offset = self._output_rows(entry, "step", dt) @ x0
+            A = stepper.matrix(rule)[0]
+            offset, pieces = stepper.offset(state, rule, self._history_displacement(ctx), ctx.base_u)
+            self._last_offset = (state, rule.key, pieces)
+            return InterfaceOperator(A, offset, rule.dt, "step")
+        A = self._interface_matrix("step", ctx)
+        entry = self._factorised("step", ctx)
+        x0 = self._solve(entry, self._step_rhs(state, ctx), np.zeros(self.n_top))
+        self._last_offset = (state, rule.key, x0)
+        offset = self._output_rows(entry, "step", rule.flow_dt) @ x0
         if self._drained:
             sel = self.ops.top_vertices
-            offset[self.n_top:] += (self.ops.coupling @ state.u)[sel] / dt
-        return InterfaceOperator(A, offset, float(dt), "step")
+            offset[self.n_top:] += (self.ops.coupling @ ctx.base_u)[sel] / rule.flow_dt
+        return InterfaceOperator(A, offset, rule.dt, "step")
 
     def steady_operator(self) -> InterfaceOperator:
         """Linear map P → [u_y; flux] of the steady state (relaxed; drained if k > 0, undrained if k = 0)."""
-        A = self._interface_matrix("steady", np.inf)
+        A = self._interface_matrix("steady")
         return InterfaceOperator(A, np.zeros(2 * self.n_top), float("inf"), "steady")
 
     def instantaneous_operator(self) -> InterfaceOperator:
@@ -729,7 +702,7 @@ class PoroviscoelasticPad:
         The second block is the fluid volume exchanged through each node's share of the
         surface in the jump (m² per unit depth, positive into the film).
         """
-        A = self._interface_matrix("instantaneous", 0.0)
+        A = self._interface_matrix("instantaneous")
         return InterfaceOperator(A, np.zeros(2 * self.n_top), 0.0, "instantaneous")
 
     def instantaneous_jump(self, state: PadState, P_top) -> tuple[PadState, SurfaceResponse]:
@@ -739,8 +712,8 @@ class PoroviscoelasticPad:
         whole jump (a_i = b_i = 1).  The response's flux is the volume exchanged (m²).
         """
         P = self._check_pressure(P_top)
-        entry = self._factorised("instantaneous", 0.0)
-        x = self._solve(entry, self._step_rhs(state, 0.0, "instantaneous"), P)
+        entry = self._factorised("instantaneous")
+        x = self._solve(entry, self._step_rhs(state, self._context(state, None), "instantaneous"), P)
         u, p = self.split(x)
         history = state.history + (u - state.u)[None, :]
         new = PadState(u, p, history, state.t)
@@ -749,20 +722,28 @@ class PoroviscoelasticPad:
             volume = -(self.ops.coupling @ (u - state.u))[self.ops.top_vertices]
         return new, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], volume, state.t)
 
-    def run(self, state: PadState, dts, P_top: np.ndarray | Callable[[float], np.ndarray]) -> PadRunResult:
+
+    def run(self, state: PadState, dts, P_top: np.ndarray | Callable[[float], np.ndarray],
+            order: int = 1) -> PadRunResult:
         """Step through the sizes ``dts`` (s) under ``P_top`` (Pa; an array, or a function of t).
 
-        Equal steps reuse one factorisation; a geometric schedule with runs of equal steps
-        keeps the number of factorisations small.
+        ``order`` 1 is backward Euler for the pore flow; 2 and 3 are the variable-step BDF of
+        that order (its first steps of lower order, :class:`porolube.pad.stepping.StepRule`).  Equal steps reuse one factorisation; a geometric schedule with
+        runs of equal steps keeps the number of factorisations small (BDF2: two per run, the
+        first step of a run having another step ratio).
         """
+        if order not in (1, 2, 3):
+            raise UserInputError(f"pad run: order must be 1 (backward Euler), 2 or 3 (BDF), got {order!r}")
         dts = np.asarray(dts, dtype=float).reshape(-1)
         f0, s0 = self._factorizations, self._solves
         times = [state.t]
         disp = [np.asarray(state.u[self.ops.top_uy])]
         fluxes = []
+        previous: tuple = ()
         for dt in dts:
             P = P_top(state.t + dt) if callable(P_top) else P_top
-            state, resp = self.step(state, float(dt), P)
+            new, resp = self.step(state, float(dt), P, previous=previous)
+            previous, state = ((state,) + previous)[: order - 1], new
             times.append(state.t)
             disp.append(resp.displacement)
             fluxes.append(resp.flux)

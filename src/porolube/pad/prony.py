@@ -12,6 +12,7 @@ exact-exponential update of the hereditary integrals (derived in docs/theory.md,
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -164,6 +165,53 @@ def update_coefficients(tau: ArrayLike, dt: float) -> tuple[np.ndarray, np.ndarr
     # −expm1(−x)/x keeps full precision for dt ≪ τ, where 1 − e^(−x) cancels
     b = np.where(x > 0, -np.expm1(-x) / np.where(x > 0, x, 1.0), 1.0)
     return a, b
+
+
+def hereditary_weights(tau: ArrayLike, dt: float, dt_prev: float | None = None
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Weights of the hereditary update H_(n+1) = a H_n + b₊ ε_(n+1) + b₀ ε_n + b₋ ε_(n−1).
+
+    Without ``dt_prev`` the strain is linear in the step (:func:`update_coefficients`:
+    b₊ = b, b₀ = −b, b₋ = 0), which is exact for such strains and second order for smooth
+    ones.  With ``dt_prev`` it is the quadratic through ε_(n−1), ε_n, ε_(n+1), third order:
+    ε̇ = D₁ + (2s − t_n − t_(n+1)) D₂ on the step, with D₂ the second divided difference, and
+
+        ∫ e^(−(t_(n+1)−s)/τ) (2s − t_n − t_(n+1)) ds = c Δt²,
+        c = [x(1 + e^(−x)) − 2(1 − e^(−x))]/x² = Σ_(m≥3) (−1)^m (2 − m) x^(m−2)/m!,  x = Δt/τ,
+
+    so b₊ = b + κ, b₀ = −b − κ(1 + r), b₋ = κ r with κ = c Δt/(Δt + Δt_prev), r = Δt/Δt_prev.
+
+    Parameters
+    ----------
+    tau : array_like — relaxation times τ_i (s)
+    dt : float — the step Δt (s), > 0
+    dt_prev : float, optional — the step before it (s), > 0
+
+    Returns
+    -------
+    (a, b₊, b₀, b₋) : tuple of ndarray, one entry per term (dimensionless)
+
+    References
+    ----------
+    docs/theory.md, "Pad: poroviscoelastic finite elements" (Prony recursion) and "Creep
+    step" (orders).
+    """
+    a, b = update_coefficients(tau, dt)
+    if dt_prev is None:
+        return a, b, -b, np.zeros_like(b)
+    if not (np.isfinite(dt_prev) and dt_prev > 0 and dt > 0):
+        raise ValueError(f"time steps must be finite and > 0, got {dt!r}, {dt_prev!r}")
+    x = dt / np.asarray(tau, dtype=float)
+    # the closed form cancels for small x: the series to x^18 is exact to round-off below 1
+    m = np.arange(3, 21)
+    series = np.sum(((-1.0) ** m * (2.0 - m) / np.array([math.factorial(int(k)) for k in m]))[None, :]
+                    * np.minimum(x, 1.0)[:, None] ** (m - 2)[None, :], axis=1)
+    big = np.maximum(x, 1.0)
+    closed = (big * (1.0 + np.exp(-big)) + 2.0 * np.expm1(-big)) / big**2
+    c = np.where(x < 1.0, series, closed)
+    kappa = c * dt / (dt + dt_prev)
+    r = dt / dt_prev
+    return a, b + kappa, -b - kappa * (1.0 + r), kappa * r
 
 
 def algorithmic_fraction(weights: ArrayLike, tau: ArrayLike, dt: float) -> float:
