@@ -25,10 +25,10 @@ from porolube.pad.poroviscoelastic import PadMaterial
 L, H, TILT, MU, U, W = 25e-3, 6.25e-3, 40e-6 - 40e-6 / 2.2, 0.1, 0.02, 600.0
 
 
-def bearing(k=0.0, nx=16, ny=5, youngs=15e6, saturated=True):
+def bearing(k=0.0, nx=16, ny=5, youngs=15e6, saturated=True, **kw):
     material = dataclasses.replace(PadMaterial.reference(k, saturated=saturated), youngs_modulus=youngs)
     return flexible_bearing(length=L, pad_height=H, tilt=TILT, viscosity=MU, speed=U, material=material,
-                            nx=nx, ny=ny)
+                            nx=nx, ny=ny, **kw)
 
 
 @pytest.fixture(scope="module", params=[(0.0, True, "auto"), (1e-15, True, "auto"), (0.0, False, "auto"),
@@ -114,7 +114,7 @@ def test_porous_first_step_jump_shrinks_with_the_wall_cell():
 
 
 def test_integrator_choice_and_errors():
-    b = bearing(1e-15)
+    b = bearing(1e-15, setup_cache=None)  # counts its own set-up
     steady = solve_flexible_steady(b, W)
     c = flexible_creep(b, steady, 0.02 * W, t_end=1e-4, time_tol=1e-2)
     assert c.integrator == "bdf3" and c.to_dict()["integrator"] == "bdf3"  # "auto" on a modal pad

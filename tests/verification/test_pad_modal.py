@@ -72,7 +72,7 @@ def test_dof_map_rebuilds_the_full_solution(mesh):
 
 
 def test_modal_steps_make_no_factorisation_per_step_size(mesh):
-    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-14))
+    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-14), setup_cache=None)  # count its own set-up
     assert pad.step_method == "modal"
     state, _ = pad.steady_state(_pressure(pad.x_top))
     f0 = pad.counters.factorizations

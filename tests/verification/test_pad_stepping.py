@@ -100,7 +100,7 @@ def test_projected_modal_steps_equal_direct_steps(mesh, order):
     direct sparse-LU path of the same rule to ≤ 1e-10.  The flux is a difference B(u − û)/Δ
     of nearly equal fields in both paths, so it is compared on the scale Σ|c_j| |B u|/Δ of what cancels."""
     mat = PadMaterial.reference(1e-15)
-    modal = PoroviscoelasticPad(mesh, mat, step_method="modal")
+    modal = PoroviscoelasticPad(mesh, mat, step_method="modal", setup_cache=None)  # counts its own set-up
     direct = PoroviscoelasticPad(mesh, mat, operators=modal.ops, step_method="direct")
     P = _pressure(modal.x_top)
     held, _ = direct.steady_state(0.97 * P)

@@ -55,6 +55,7 @@ from porolube.film.reynolds import (
     shear_force,
     sub_ambient,
 )
+from porolube.pad.cache import SETUP_CACHE
 from porolube.pad.mesh import PadMesh, pad_mesh
 from porolube.pad.poroviscoelastic import InterfaceOperator, PadMaterial, PadState, PoroviscoelasticPad
 
@@ -142,6 +143,7 @@ def flexible_bearing(
     first_dy: float | None = None,
     cavitation: str = "none",
     operators=None,
+    setup_cache=SETUP_CACHE,
 ) -> FlexibleBearing:
     """Build a flexible-pad bearing from plain numbers (SI).
 
@@ -160,6 +162,9 @@ def flexible_bearing(
     cavitation : str — "none" or "swift_stieber"
     operators : PadOperators, optional — operators already assembled on the same mesh
         (they do not depend on the material, so sweeps over E0 or k can share them)
+    setup_cache : SetupCache or None — the pad's operators and modal set-up are looked up here
+        by value and kept for later bearings on the same mesh and moduli (sweeps over W, U, μ
+        or k; :mod:`porolube.pad.cache`); None computes them for this bearing alone
 
     Returns
     -------
@@ -181,7 +186,7 @@ def flexible_bearing(
         film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=slip),
         tilt=tilt,
         length=length,
-        pad=PoroviscoelasticPad(mesh, material, operators=operators),
+        pad=PoroviscoelasticPad(mesh, material, operators=operators, setup_cache=setup_cache),
         permeability=float(k),
         slip_coefficient=float(slip_coefficient),
         cavitation=cavitation,

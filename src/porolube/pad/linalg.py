@@ -132,6 +132,11 @@ class BandedCholesky:
         panel[self.n - j0:] = 0.0
         return np.asfortranarray(panel[:cols]), np.asfortranarray(panel[cols:cols + below])
 
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the band and its dense blocks (bytes)."""
+        return int(self.cb.nbytes + sum(a.nbytes for a in self._diag_inv) + sum(a.nbytes for a in self._sub))
+
     def solve(self, B: np.ndarray) -> np.ndarray:
         """A⁻¹ B for a vector or a dense matrix B."""
         import scipy.linalg as la

@@ -35,7 +35,7 @@ Phys. 12 (1941) 155.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -102,6 +102,17 @@ class EigenBasis:
             self._W = np.ascontiguousarray(self._apply_q(self.Z, "N"))
         return self._W
 
+    @property
+    def formed(self) -> bool:
+        """Whether W has been formed (:attr:`W`)."""
+        return self._W is not None
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the arrays (bytes)."""
+        return int(self.theta.nbytes + self.Z.nbytes + self._reflectors.nbytes + self._tau.nbytes
+                   + (self._W.nbytes if self._W is not None else 0))
+
 
 @dataclass(eq=False)
 class ModalPieces:
@@ -149,9 +160,36 @@ class ModalPieces:
     def to_modal(self, x: np.ndarray) -> np.ndarray:
         """Vᵀ x = Wᵀ L⁻¹ x (through the reflectors while W is not formed)."""
         lx = band_solve(self.cb, x)
-        if self.basis._W is not None:
+        if self.basis.formed:
             return self.W.T @ lx
         return self.basis.wt(lx.reshape(lx.shape[0], -1)).reshape(lx.shape)
+
+    def with_mobility(self, factor: float) -> "ModalPieces":
+        """The same reduction for the mobility k/μ multiplied by ``factor`` (> 0).
+
+        Λ_n and G scale with the mobility, so with c = ``factor`` the factor of Λ_n is √c L, the
+        eigenvalues of L⁻¹ M L⁻ᵀ are Θ/c with the same W, and V = L⁻ᵀ W is V/√c: r₀, disp1 and
+        div1 scale by 1/√c, r₁ and lap1 by √c, lap0 by c.  Everything else (the factor of K_r,
+        M, the load and coupling blocks) does not involve the mobility.  ``factor`` 1 returns
+        these pieces themselves.
+        """
+        c = float(factor)
+        if not (np.isfinite(c) and c > 0):
+            raise ValueError(f"mobility factor must be positive and finite, got {factor!r}")
+        if c == 1.0:
+            return self
+        rc = np.sqrt(c)
+        return replace(self, theta=self.theta / c, cb=self.cb * rc, r0=self.r0 / rc, r1=self.r1 * rc,
+                       disp1=self.disp1 / rc, div1=self.div1 / rc, lap0=self.lap0 * c, lap1=self.lap1 * rc,
+                       _stack=None)
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the dense arrays and the factors (bytes; the shared sparse operators not counted)."""
+        dense = (self.theta, self.cb, self.r0, self.r1, self.disp0, self.disp1, self.div0, self.div1,
+                 self.lap0, self.lap1, self.F)
+        return int(sum(a.nbytes for a in dense) + self.basis.nbytes + self.chol.nbytes
+                   + (self._stack.nbytes if self._stack is not None else 0))
 
     def project(self, fields: np.ndarray) -> np.ndarray:
         """ξ(x) = [Vᵀ Cᵀ x; E x; S_B x] of full displacement vectors x (rows of ``fields``, n_u each).

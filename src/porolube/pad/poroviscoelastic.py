@@ -43,6 +43,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
+from porolube.pad.cache import SETUP_CACHE, SetupCache
 from porolube.pad.linalg import solve_columns
 from porolube.pad.mesh import PadMesh
 from porolube.pad.modal import same_weights
@@ -165,11 +166,18 @@ class PoroviscoelasticPad:
     pad_mesh : PadMesh — graded structured mesh of [0, L] × [−H, 0]
     material : PadMaterial
     bcs : PadBoundaryConditions, optional — SPEC §5 by default
+    operators : PadOperators, optional — assembled on the same mesh (they do not depend on the material)
+    step_method : {"auto", "direct", "modal", "scaled"} — :attr:`step_method`
+    setup_cache : SetupCache or None — where the operators and the modal set-up are looked up
+        by value and kept for other pads on the same mesh and moduli
+        (:mod:`porolube.pad.cache`; default the package's :data:`~porolube.pad.cache.SETUP_CACHE`);
+        None computes them for this pad alone
 
     Notes
     -----
-    The model owns its factorisation cache (keyed by step size) and its work counters; the
-    states and results it returns are frozen records.
+    The model owns its factorisation cache (keyed by step rule) and its work counters (work
+    done: a set-up found in ``setup_cache`` counts nothing); the states and results it
+    returns are frozen records.
 
     References
     ----------
@@ -177,11 +185,15 @@ class PoroviscoelasticPad:
     """
 
     def __init__(self, pad_mesh: PadMesh, material: PadMaterial, bcs: PadBoundaryConditions | None = None,
-                 operators: PadOperators | None = None, step_method: str = "auto"):
+                 operators: PadOperators | None = None, step_method: str = "auto",
+                 setup_cache: SetupCache | None = SETUP_CACHE):
         self.pad_mesh = pad_mesh
         self.material = material
         self.bcs = bcs or PadBoundaryConditions()
-        self.ops = operators or assemble_operators(pad_mesh)
+        self._setup_cache = setup_cache
+        if operators is None:
+            operators = assemble_operators(pad_mesh) if setup_cache is None else setup_cache.operators(pad_mesh)
+        self.ops = operators
         self.n_u = self.ops.basis_u.N
         self.n_p = self.ops.basis_p.N
         self.n_top = self.ops.top_vertices.size
@@ -463,9 +475,13 @@ class PoroviscoelasticPad:
                                      "and bulk Prony weights and no rigid plate")
             from porolube.pad.modal import modal_pieces
 
-            self._modal = modal_pieces(self)
-            self._factorizations += 1
-            self._solves += self._modal.solves
+            if self._setup_cache is None:
+                self._modal, computed = modal_pieces(self), True
+            else:
+                self._modal, computed = self._setup_cache.modal(self, lambda: modal_pieces(self))
+            if computed:  # a cache hit did no work
+                self._factorizations += 1
+                self._solves += self._modal.solves
         return self._modal
 
     def creep_stepper(self, state: PadState, reduced: bool = True):
