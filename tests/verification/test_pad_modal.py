@@ -173,11 +173,16 @@ def test_banded_cholesky_congruence_and_half_solves(block):
         assert np.max(np.abs(chol.half_solve(v, transpose) - want[:, 0])) < 1e-12 * np.max(np.abs(want[:, 0]))
 
 
-def test_eigen_basis_factored_and_formed_agree():
-    """The factored eigenbasis (dsytrd + dstevd) diagonalises A: Wᵀ W = I, A W = W Θ to
-    round-off; Wᵀ X without W equals the formed W's, and Θ equals LAPACK's dsyevd's."""
+@pytest.mark.parametrize("driver", ["stemr", "stevd"])
+def test_eigen_basis_factored_and_formed_agree(driver, monkeypatch):
+    """The factored eigenbasis (dsytrd + the tridiagonal's eigenvectors by MRRR (dstemr, the
+    default) or divide and conquer (dstevd)) diagonalises A: Wᵀ W = I, A W = W Θ to round-off;
+    Wᵀ X without W equals the formed W's, and Θ equals LAPACK's dsyevd's.  MRRR's vectors are
+    orthogonal to O(n ε) (measured 2.3e-13 here, 1.1e-12 at the reference pad's n = 1 896),
+    divide and conquer's to O(ε)."""
     from porolube.pad.modal import EigenBasis
 
+    monkeypatch.setattr(EigenBasis, "DRIVER", driver)
     rng = np.random.default_rng(7)
     n = 300
     B = rng.standard_normal((n, n))
@@ -186,7 +191,8 @@ def test_eigen_basis_factored_and_formed_agree():
     X = rng.standard_normal((n, 7))
     lazy = basis.wt(X)  # before W is formed
     W = basis.W
-    assert np.max(np.abs(W.T @ W - np.eye(n))) < 1e-13
+    orthogonality = 10 * n * np.finfo(float).eps if driver == "stemr" else 1e-13
+    assert np.max(np.abs(W.T @ W - np.eye(n))) < orthogonality
     assert np.max(np.abs(A @ W - W * basis.theta)) < 1e-12 * np.max(np.abs(basis.theta))
     assert np.max(np.abs(lazy - W.T @ X)) < 1e-13 * np.max(np.abs(X)) * n ** 0.5
     assert np.max(np.abs(basis.theta - np.linalg.eigvalsh(A))) < 1e-13 * np.max(basis.theta)

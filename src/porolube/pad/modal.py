@@ -53,13 +53,19 @@ def same_weights(material) -> bool:
 class EigenBasis:
     """Eigenvectors W = Q Z of a dense symmetric matrix, kept factored until W itself is needed.
 
-    A = Q T Qᵀ (LAPACK dsytrd: Householder reflectors) and T = Z Θ Zᵀ (dstevd, divide and
-    conquer): the same steps as dsyevd, whose last one forms W = Q Z (2 n³ flops).  The
-    frequency domain needs W only on a few hundred vectors (Wᵀ X = Zᵀ (Qᵀ X)), so W is formed
-    on first use only, by the time steps (measured at order 1 896: 1.2 against 1.4–1.6 s).
+    A = Q T Qᵀ (LAPACK dsytrd: Householder reflectors) and T = Z Θ Zᵀ: the steps of dsyevr
+    (or dsyevd), whose last one forms W = Q Z (2 n³ flops).  The frequency domain needs W only
+    on a few hundred vectors (Wᵀ X = Zᵀ (Qᵀ X)), so W is formed on first use only; the time
+    steps in projected coordinates never need it.  The tridiagonal's eigenvectors come from
+    :attr:`DRIVER`: "stemr" (MRRR, O(n²) work, vectors orthogonal to O(n ε); the default) or
+    "stevd" (divide and conquer, O(n³) work, orthogonal to O(ε)); the impedance of the
+    reference pad differs between them by 8e-12 (docs/validation.md).
 
     Raises ConvergenceError when LAPACK reports a failure.
     """
+
+    #: LAPACK driver of the tridiagonal eigenvectors: "stevd" (divide and conquer) or "stemr" (MRRR)
+    DRIVER = "stemr"
 
     def __init__(self, A: np.ndarray):
         from scipy.linalg import lapack
@@ -69,9 +75,13 @@ class EigenBasis:
         c, d, e, tau, info = lapack.dsytrd(A, lower=1, lwork=lwork)
         if info != 0:
             raise ConvergenceError("modal set-up: tridiagonal reduction failed", diagnostics={"dsytrd_info": int(info)})
-        theta, Z, info = lapack.dstevd(d, e, compute_v=1)
+        if self.DRIVER == "stemr":
+            theta, Z, info = _stemr(d, e)
+        else:
+            theta, Z, info = lapack.dstevd(d, e, compute_v=1)
         if info != 0:
-            raise ConvergenceError("modal set-up: tridiagonal eigensolver failed", diagnostics={"dstevd_info": int(info)})
+            raise ConvergenceError("modal set-up: tridiagonal eigensolver failed",
+                                   diagnostics={"driver": self.DRIVER, "info": int(info)})
         self.theta, self.Z = theta, Z
         # Q = diag(1, Q'), Q' the QR-form product of the reflectors stored below A's subdiagonal
         self._reflectors, self._tau = np.asfortranarray(c[1:, :-1]), tau
@@ -112,6 +122,17 @@ class EigenBasis:
         """Memory held by the arrays (bytes)."""
         return int(self.theta.nbytes + self.Z.nbytes + self._reflectors.nbytes + self._tau.nbytes
                    + (self._W.nbytes if self._W is not None else 0))
+
+
+def _stemr(d: np.ndarray, e: np.ndarray):
+    """Eigenvalues and eigenvectors of the tridiagonal (d, e) by MRRR (LAPACK dstemr), (θ, Z, info)."""
+    from scipy.linalg import LinAlgError, eigh_tridiagonal
+
+    try:
+        theta, Z = eigh_tridiagonal(d, e, lapack_driver="stemr", check_finite=False)
+    except LinAlgError:
+        return None, None, 1
+    return theta, np.asfortranarray(Z), 0
 
 
 @dataclass(eq=False)
