@@ -1,15 +1,20 @@
 """Benchmark: one whole flexible/porous case (steady state, creep, fits, spectra).
 
-Run:  .venv/bin/python benchmarks/bench_flexible.py [CASE.toml] [KEY=VALUE ...] [--repeat N]
+Run:  .venv/bin/python benchmarks/bench_flexible.py [CASE.toml] [KEY=VALUE ...] [--repeat N] [--warm] [--accuracy]
       .venv/bin/python benchmarks/bench_flexible.py --study          (mesh and time-step convergence)
       .venv/bin/python benchmarks/bench_flexible.py --perturbations  (storage and loss against ΔW/W)
 
-Prints the wall-clock time of each part, the per-step cost of the creep test and the
-Newton iteration counts; docs/performance.md ("Flexible bearing") records the numbers.
-With ``--repeat N`` the whole case is run N times in one process (a fresh bearing each time)
-and the median wall time is printed with the load average before and after, because the
-machine is shared and single runs vary by a factor of two.
-Target (issue 5): under 30 s on the 2-core reference machine at converged resolution.
+It runs the steps of :func:`porolube.coupled.flexible_run.run_flexible` one by one, with the
+same arguments, and prints the wall-clock time of each: build (mesh, operators), steady
+(flexible and rigid steady states), set-up (the pad's modal reduction, or its first
+factorisation), creep (the time steps), fit, spectra; and the step and solve counts.  Each run
+starts cold (the set-up cache emptied) unless ``--warm``, which keeps it: the second and later
+runs then reuse the operators and the modal set-up, as a sweep over W, U or μ does.
+``--accuracy`` adds, after the timed runs, the creep by BDF3 at time_tol = 1e-8 (the
+time-converged reference; BDF3 and BDF2 at 1e-7 against it as the check) and prints the
+largest |C/C_ref − 1| for t ≥ 1e-5 s of the timed run.  With ``--repeat N`` the median, min and max
+wall time are printed with the load average, because the machine is shared.
+docs/performance.md ("Flexible bearing") records the numbers.
 """
 from __future__ import annotations
 
@@ -21,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 
-from porolube.coupled.flexible_run import run_flexible
 from porolube.io.case import load_case
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -33,44 +37,117 @@ def main(argv: list[str]) -> None:
         i = argv.index("--repeat")
         repeat = int(argv[i + 1])
         argv = argv[:i] + argv[i + 2:]
-    path = argv[0] if argv and not argv[0].startswith("--") else str(ROOT / "cases" / "flexible_porous_k1e-15.toml")
+    warm, accuracy = "--warm" in argv, "--accuracy" in argv
+    path = argv[0] if argv and not argv[0].startswith("--") and "=" not in argv[0] else \
+        str(ROOT / "cases" / "flexible_porous_k1e-15.toml")
     overrides = [a for a in argv if "=" in a and not a.startswith("--")]
     case = load_case(path, overrides)
-    walls = []
+    walls, last = [], None
     for k in range(repeat):
         load_before = os.getloadavg()[0]
-        walls.append(_one(case))
-        print(f"run {k + 1}/{repeat}: wall {walls[-1]:.2f} s, load average {load_before:.2f} -> {os.getloadavg()[0]:.2f}",
+        wall, last = _one(case, cold=not warm or k == 0)
+        walls.append(wall)
+        print(f"run {k + 1}/{repeat}: wall {wall:.2f} s, load average {load_before:.2f} -> {os.getloadavg()[0]:.2f}",
               flush=True)
     if repeat > 1:
         print(f"median wall of {repeat} runs: {statistics.median(walls):.2f} s "
               f"(min {min(walls):.2f}, max {max(walls):.2f})")
+    if accuracy:
+        _accuracy(case, *last)
 
 
-def _one(case) -> float:
-    """Run the whole case once, print its parts and counters; returns the wall time (s)."""
-    t0, cpu0 = time.perf_counter(), time.process_time()
-    run = run_flexible(case)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
-    c, s = run.creep, run.steady
-    print(f"case {case.name}: nx = {case.numerics.nx}, ny = {case.numerics.ny}, "
-          f"film nodes = {s.x.size}, pad DOFs = {run.bearing.pad.n_full}")
-    for key, value in run.timings.to_dict().items():
-        print(f"  {key:10s} {value:8.2f}")
+def _one(case, cold: bool = True):
+    """Run the case's steps once, print their times and counters; returns (wall (s), (bearing, steady, creep))."""
+    from porolube.coupled.flexible import rigid_counterpart, solve_flexible_steady
+    from porolube.coupled.flexible_creep import flexible_creep
+    from porolube.coupled.flexible_run import build_flexible_bearing, flexible_linear
+    from porolube.coupled.steady import solve_steady
+    from porolube.pad.cache import clear_setup_cache
+    from porolube.rheology.fitting import fit_chain
+    from porolube.rheology.spectrum import spectra as tabulate
+
+    if cold:
+        clear_setup_cache()
+    num = case.numerics
+    clock = time.perf_counter
+    cpu0 = time.process_time()
+    t = [clock()]
+    bearing = build_flexible_bearing(case)
+    t.append(clock())
+    steady = solve_flexible_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
+    solve_steady(rigid_counterpart(bearing), case.operation.load)
+    flexible_linear(bearing, steady)
+    t.append(clock())
+    pad = bearing.pad
+    if pad.step_method == "modal":
+        pad.modal_pieces()  # what the creep's first step would build
+    set_up = pad.counters
+    t.append(clock())
+    creep = flexible_creep(bearing, steady, case.load_step, t_start=num.t_start,
+                           t_end=num.t_end if num.t_end is not None else 1e6,
+                           time_tol=num.time_tolerance("flexible"), newton_tol=num.newton_tol,
+                           max_newton=num.max_newton)
+    t.append(clock())
+    fit_chain(creep.t, creep.C, 1)
+    fit = fit_chain(creep.t, creep.C, "auto")
+    t.append(clock())
+    tabulate(fit.chain)
+    t.append(clock())
+    wall, cpu = t[-1] - t[0], time.process_time() - cpu0
+    print(f"case {case.name}: nx = {num.nx}, ny = {num.ny}, film nodes = {steady.x.size}, pad DOFs = {pad.n_full}, "
+          f"{'cold' if cold else 'warm'} set-up cache")
+    for label, a, b in (("build", 0, 1), ("steady", 1, 2), ("set-up", 2, 3), ("creep", 3, 4), ("fit", 4, 5),
+                        ("spectra", 5, 6)):
+        print(f"  {label:10s} {t[b] - t[a]:8.2f}")
     print(f"  wall       {wall:8.2f}")
-    # the machine is shared: CPU time of this process is the steadier figure
-    print(f"  cpu        {cpu:8.2f}")
-    print(f"steady: h_o = {s.h_o:.6e} m, {s.iterations} Newton iterations ({s.strategy})")
-    print(f"creep: {c.steps} steps ({c.rejected_steps} rejected), {c.newton_iterations} Newton iterations "
-          f"(mean {np.mean(c.newton_per_step):.2f}, max {np.max(c.newton_per_step)} per step), "
-          f"{c.pad_factorizations} pad LU factorisations, {c.pad_solves} pad solves; "
-          f"{1e3 * run.timings.creep / max(c.steps, 1):.1f} ms per accepted step")
-    print(f"creep balances: max |mass| = {np.max(np.abs(c.mass_imbalance)):.2e}, "
-          f"max |load| = {np.max(np.abs(c.load_imbalance)):.2e}")
-    print(f"fit: {run.fit.n_elements} elements, {run.fit.message}")
-    print("C(t) at t = " + ", ".join(f"{t:g}" for t in TIMES) + " s: "
-          + ", ".join(f"{v:.6e}" for v in _compliance_at(c)) + " m^2/N")
-    return wall
+    print(f"  cpu        {cpu:8.2f}")   # the machine is shared: CPU time of this process is the steadier figure
+    print(f"steady: h_o = {steady.h_o:.6e} m, {steady.iterations} Newton iterations ({steady.strategy}); "
+          f"pad work up to the creep (set-up included): {set_up.factorizations} factorisations, {set_up.solves} solves")
+    print(f"creep ({creep.integrator}, time_tol {num.time_tolerance('flexible'):g}): {creep.steps} steps "
+          f"({creep.rejected_steps} rejected; {creep.steps + creep.rejected_steps} in all), "
+          f"{creep.newton_iterations} Newton iterations (mean {np.mean(creep.newton_per_step):.2f}, "
+          f"max {np.max(creep.newton_per_step)} per step), {creep.pad_factorizations} pad factorisations, "
+          f"{creep.pad_solves} pad solves; {1e3 * (t[4] - t[3]) / max(creep.steps, 1):.1f} ms per accepted step")
+    print(f"creep balances: max |mass| = {np.max(np.abs(creep.mass_imbalance)):.2e}, "
+          f"max |load| = {np.max(np.abs(creep.load_imbalance)):.2e}")
+    print(f"fit: {fit.n_elements} elements, {fit.message}")
+    print("C(t) at t = " + ", ".join(f"{x:g}" for x in TIMES) + " s: "
+          + ", ".join(f"{v:.6e}" for v in _compliance_at(creep)) + " m^2/N")
+    return wall, (bearing, steady, creep)
+
+
+def _accuracy(case, bearing, steady, creep) -> None:
+    """The largest |C/C_ref − 1| for t ≥ 1e-5 s against the time-converged C_ref: BDF3 at
+    time_tol 1e-8, with BDF3 and BDF2 at 1e-7 printed against it as the check that it has converged."""
+    from porolube.coupled.flexible_creep import flexible_creep
+
+    num = case.numerics
+    runs = {}
+    for integrator, tol in (("bdf3", 1e-8), ("bdf3", 1e-7), ("bdf2", 1e-7)):
+        t0 = time.perf_counter()
+        r = flexible_creep(bearing, steady, case.load_step, t_start=num.t_start, t_end=1e6, time_tol=tol,
+                           newton_tol=num.newton_tol, max_newton=num.max_newton, max_steps=50000,
+                           integrator=integrator)
+        runs[integrator, tol] = r
+        print(f"{integrator} at time_tol {tol:g}: {r.steps} steps, {r.message} ({time.perf_counter() - t0:.1f} s)")
+    ref = runs["bdf3", 1e-8]
+    for key in (("bdf3", 1e-7), ("bdf2", 1e-7)):
+        print(f"  {key[0]} at {key[1]:g} against the reference (bdf3 at 1e-8): max |C/C_ref - 1| = "
+              f"{max_relative_error(runs[key], ref):.2e} (t >= 1e-5 s)")
+    print(f"accuracy of the timed run: max |C/C_ref - 1| = {max_relative_error(creep, ref):.2e} for t >= 1e-5 s")
+
+
+def max_relative_error(run, ref, t_min: float = 1e-5) -> float:
+    """max over the samples t ≥ t_min of ``run`` of |C(t)/C_ref(t) − 1|; C_ref by a cubic spline in
+    ln t through its samples (linear interpolation would add ~(Δ ln t)² of its own), and beyond the
+    reference's end its last value (it has settled)."""
+    from scipy.interpolate import CubicSpline
+
+    t, C = run.t[1:], run.C[1:]
+    m = t >= t_min
+    keep = ref.t[1:] >= 0.1 * t_min
+    spline = CubicSpline(np.log(ref.t[1:][keep]), ref.C[1:][keep])
+    return float(np.max(np.abs(C[m] / spline(np.log(np.minimum(t[m], ref.t[-1]))) - 1)))
 
 
 TIMES = (1e-5, 1e-2, 1.0, 100.0)

@@ -174,3 +174,12 @@ def test_bdf3_equals_backward_euler_in_the_limit_of_small_steps(prescribed):
     ref = prescribed["bdf3", 160]
     assert _max_rel_error((t40, extrapolated), ref) < 1e-6
     assert _max_rel_error(prescribed["euler", 160], ref) > 1e-4
+
+
+def test_an_unreachable_tolerance_ends_the_run_with_a_reason():
+    """A tolerance below the round-off of h_o cannot be met: the step would shrink until t + Δt = t.
+    The run stops with success False and says why, instead of looping or raising."""
+    b = bearing(1e-15, nx=8, ny=3)
+    steady = solve_flexible_steady(b, W)
+    c = flexible_creep(b, steady, 0.02 * W, time_tol=1e-15, t_end=1.0, integrator="bdf2")
+    assert not c.success and "round-off" in c.message, c.message

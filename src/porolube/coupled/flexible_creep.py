@@ -44,6 +44,8 @@ from porolube.film.reynolds import face_flux, film_load
 INTEGRATORS = {"auto": None, "bdf3": 3, "bdf2": 2, "euler": 1}
 #: BDF2 step ratio bounds (zero stability needs ω < 1 + √2) and the safety factor of the step update
 _MAX_RATIO, _MIN_RATIO, _SAFETY = 2.0, 0.2, 0.9
+#: a BDF step shorter than this fraction of t ends the run (the error estimate is then round-off)
+_MIN_STEP_FRACTION = 1e-10
 
 
 @dataclass(frozen=True, eq=False)
@@ -243,6 +245,10 @@ def flexible_creep(
             dt = dt_next if bdf else t_start * ladder_ratio**rung
             if ts[-1] + dt > t_end:
                 dt = t_end - ts[-1]
+        if bdf and prescribed is None and dt < _MIN_STEP_FRACTION * ts[-1]:
+            message = (f"creep: the step fell to {dt:.2e} s at t = {ts[-1]:.3e} s: time_tol = {time_tol:g} is "
+                       f"below what the round-off of h_o allows there")
+            break
         op, rule = stepper.prepare(dt, min(max_order, n + 1))
         h_base = rule.base(*films[: rule.order])
         d_pred, P_guess = _predict(ts, ds, Ps, dt, quadratic=bdf)
