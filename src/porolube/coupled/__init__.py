@@ -10,7 +10,7 @@ module               its one job
 ``run``              whole-case pipeline and its output files
 ``flexible``         flexible pad condensed onto the film; steady state
 ``continuation``     steady branch h_o(W) past folds; load capacity
-``flexible_creep``   creep test of a flexible pad (backward Euler, balances)
+``flexible_creep``   creep test of a flexible pad (variable-step BDF3, balances)
 ``flexible_run``     the whole flexible case; load-curve output; extra files
 ``flexible_plots``   film against the rigid pad, pad fields, load curve
 ``harmonic``         direct K*(ω): linearised bearing, one complex solve per s

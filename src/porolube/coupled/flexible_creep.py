@@ -1,12 +1,13 @@
 """Creep test of a flexible-pad bearing: the load step followed in time (SPEC §7).
 
-Two time integrators, one driver loop:
+Time integrators, one driver loop:
 
-* ``"bdf2"`` (default for the modal and scaled pads): variable-step BDF2 for the film's
-  squeeze term and the pad's pore flow, the Prony integrals by their exact update for a
-  strain linear in the step; the local error of h_o from the third divided difference of
-  the last four h_o (the rigid creep's estimator, :func:`porolube.coupled.creep.bdf2_truncation_error`),
-  steps growing by at most 2 per step;
+* ``"bdf3"`` (default for the modal and scaled pads) and ``"bdf2"``: the variable-step BDF of
+  that order for the film's squeeze term and the pad's pore flow, the Prony integrals by their
+  exact update for a strain linear (BDF2) or quadratic (BDF3) in the step; the local error of
+  h_o from the divided difference of order k + 1 of the last k + 2 values (for BDF2 the rigid
+  creep's estimator, :func:`porolube.coupled.creep.bdf2_truncation_error`), steps growing by at
+  most 2 per step;
 * ``"euler"`` (the direct pad's default, whose every new step size costs a factorisation):
   backward Euler on the geometric ladder t_start·r^j.
 
@@ -19,7 +20,8 @@ modal coordinates, with no sparse solve per step.
 References
 ----------
 SPEC §7; docs/theory.md, "Coupled flexible pad"; E. Hairer and G. Wanner, Solving ODEs II
-(1996), §III.5.
+(1996), §III.5; Z. Li and H.-L. Liao, "Stability of variable-step BDF2 and BDF3 methods",
+arXiv:2201.00527.
 """
 from __future__ import annotations
 
@@ -42,7 +44,8 @@ from porolube.film.reynolds import face_flux, film_load
 
 #: time integrators of :func:`flexible_creep` and the highest BDF order of each
 INTEGRATORS = {"auto": None, "bdf3": 3, "bdf2": 2, "euler": 1}
-#: BDF2 step ratio bounds (zero stability needs ω < 1 + √2) and the safety factor of the step update
+#: step ratio bounds (BDF2 is zero stable for ω < 1 + √2, BDF3 for ω < 2.553: Z. Li and
+#: H.-L. Liao, arXiv:2201.00527) and the safety factor of the step update
 _MAX_RATIO, _MIN_RATIO, _SAFETY = 2.0, 0.2, 0.9
 #: a BDF step shorter than this fraction of t ends the run (the error estimate is then round-off)
 _MIN_STEP_FRACTION = 1e-10
@@ -75,7 +78,7 @@ class FlexibleCreepResult:
         round-off (~ε h |V|/Δt) floors it
     load_imbalance : ndarray — per step, (∫P dx − (W + ΔW))/(W + ΔW)
     newton_per_step : ndarray — Newton iterations of each accepted step
-    integrator : str — "bdf2" or "euler" (:func:`flexible_creep`)
+    integrator : str — "bdf3", "bdf2" or "euler" (:func:`flexible_creep`)
     """
 
     success: bool
@@ -151,13 +154,14 @@ def flexible_creep(
     one-step map is affine in the end-of-step pressure given the history, and the film's
     squeeze term uses the step's rate formula.  ``integrator`` (module docstring):
 
-    * "bdf2": the local error of h_o, LTE ≈ y‴Δt²(Δt + Δt_prev)(1 + ω)/(6(1 + 2ω)), is held
-      below time_tol·|D|; a step above it is redone shorter, and the next step is
-      0.9·err^(−1/3) times this one, within [0.2, 2];
+    * "bdf3", "bdf2": the local error of h_o in a step of order k (for BDF2,
+      LTE ≈ y‴Δt²(Δt + Δt_prev)(1 + ω)/(6(1 + 2ω))) is held below time_tol·|D|; a step above
+      it is redone shorter, and the next step is 0.9·err^(−1/(k+1)) times this one, within
+      [0.2, 2]; a step below 1e-10 t ends the run (the tolerance is below the round-off);
     * "euler": steps from the ladder t_start·r^j, LTE ≈ Δt/(Δt + Δt_prev)·|d − d_pred|; a step
       with a larger error is redone one rung lower, and the step moves one rung up when the
       error is below 1/r² of it;
-    * "auto": "bdf2" unless the pad's step method is "direct" (a sparse LU per step size).
+    * "auto": "bdf3" unless the pad's step method is "direct" (a sparse LU per step size).
 
     Parameters
     ----------
@@ -173,7 +177,7 @@ def flexible_creep(
     max_steps : int — accepted steps before giving up
     ladder_ratio : float — "euler": ratio of successive step sizes on the ladder (> 1); a
         larger ratio means fewer pad factorisations (each costs an LU and n_top solves) but more steps
-    integrator : {"auto", "bdf2", "euler"}
+    integrator : {"auto", "bdf3", "bdf2", "euler"}
     step_sizes : array_like, optional — prescribed steps (s) instead of the error control, for
         convergence studies: every step is taken (none rejected), ``success`` means all were
     progress : callable, optional — called with each accepted time t (s)

@@ -36,7 +36,8 @@ from porolube.errors import UserInputError
 from porolube.pad.records import InterfaceOperator, PadState, SurfaceResponse
 
 
-#: highest order of the variable-step BDF rules (BDF3 is zero stable for step ratios below 2.55)
+#: highest order of the variable-step BDF rules (BDF3 is stable when almost all adjacent step
+#: ratios are below 2.553: Z. Li and H.-L. Liao, arXiv:2201.00527)
 MAX_ORDER = 3
 
 
