@@ -14,8 +14,10 @@ default mesh) it times, after the steady state (not counted, reported apart):
   system (a flexible modal pad: 16 frequencies per batched product; the rigid pads'
   factors of A are shared by every ω: A does not depend on ω).
 
-It prints the median, min and max over the repeats (set-up and steady state are redone
-each repeat).
+It prints the median, min and max over the repeats.  Each repeat starts cold: the pad's
+set-up cache (:mod:`porolube.pad.cache`) is emptied, so the set-up and steady state are redone.
+``--warm`` keeps the cache: from the second repeat on the modal set-up is reused, as when the
+same pad is evaluated again at another load, speed or viscosity.
 """
 from __future__ import annotations
 
@@ -30,11 +32,14 @@ ROOT = Path(__file__).resolve().parents[1]
 OMEGA = np.logspace(-4.0, 6.0, 200)
 
 
-def one(case) -> tuple[float, float, float, dict]:
+def one(case, warm: bool = False) -> tuple[float, float, float, dict]:
     from porolube.coupled.harmonic import harmonic_impedance, linearise_flexible, linearise_rigid
     from porolube.coupled.run import build_bearing
     from porolube.coupled.steady import solve_steady
+    from porolube.pad.cache import clear_setup_cache
 
+    if not warm:
+        clear_setup_cache()
     clock = time.perf_counter
     t0 = clock()
     if case.pad.kind == "flexible":
@@ -60,12 +65,16 @@ def one(case) -> tuple[float, float, float, dict]:
     return t1 - t0, t2 - t1, t3 - t2, info
 
 
-def bench(case_name: str, repeats: int) -> None:
+def bench(case_name: str, repeats: int, warm: bool = False) -> None:
     from porolube.io.case import load_case
 
     case = load_case(ROOT / "cases" / f"{case_name}.toml")
-    runs = [one(case) for _ in range(repeats)]
-    print(f"case {case_name}: nx = {case.numerics.nx}, ny = {case.numerics.ny}, {repeats} repeats, {runs[-1][3]}")
+    runs = [one(case, warm) for _ in range(repeats)]
+    if warm and repeats > 1:
+        print(f"  (warm: first repeat cold, set-up {runs[0][1]:.3f} s; the figures below are repeats 2 … {repeats})")
+        runs = runs[1:]
+    print(f"case {case_name}: nx = {case.numerics.nx}, ny = {case.numerics.ny}, {len(runs)} repeats "
+          f"({'warm' if warm else 'cold'} set-up cache), {runs[-1][3]}")
     print(f"  {'part':<16} {'median':>9} {'min':>9} {'max':>9}  (s)")
     for i, label in enumerate(("steady state", "setup", "200 frequencies")):
         v = [r[i] for r in runs]
@@ -78,9 +87,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--case", action="append", help="case name in cases/ (repeatable)")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--warm", action="store_true", help="keep the set-up cache between repeats")
     args = parser.parse_args()
     for name in args.case or ["rigid_porous_k1e-14", "flexible_porous_k1e-15"]:
-        bench(name, args.repeats)
+        bench(name, args.repeats, args.warm)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,11 @@ configuration (porous k = 1e-14 m², nonporous k = 0, dry):
   under 0.98 of it, in 30 runs of 10 equal steps doubling from 1e-7 s (to ≈ 2e3 s),
 * the dense interface operator for one dt (one n_top-column solve with the cached factorisation),
 * one coupled-creep step after that: ``interface_operator`` (one solve for the offset) and
-  ``step`` with the same state and dt, which reuses it (x = x0 + X·P, no solve).
+  ``step`` with the same state and dt, which reuses it (x = x0 + X·P, no solve);
+* one step of the creep's stepper (``PoroviscoelasticPad.creep_stepper``: for the modal pad
+  the projected coordinates, no sparse solve), BDF3, a new step size every step.
+
+Every pad here pays for its own set-up (``setup_cache=None``).
 
 Each configuration runs with the pad's automatic ``step_method`` ("modal" for the porous
 pad, "scaled" for k = 0 and dry: no factorisation per step size); ``--direct`` adds the
@@ -39,7 +43,8 @@ def bench(material: PadMaterial, nx: int, ny: int, repeat: int, method: str = "a
     t0 = time.perf_counter()
     mesh = pad_mesh(25e-3, 6.25e-3, nx, ny)
     ops = assemble_operators(mesh)
-    pad = PoroviscoelasticPad(mesh, material, operators=ops, step_method=method)
+    # setup_cache=None: each pad pays for its own set-up, as the figures below describe
+    pad = PoroviscoelasticPad(mesh, material, operators=ops, step_method=method, setup_cache=None)
     t_setup = time.perf_counter() - t0
     P = _parabolic(mesh.x_nodes, mesh.length)
     held, _ = pad.steady_state(0.98 * P)
@@ -55,7 +60,7 @@ def bench(material: PadMaterial, nx: int, ny: int, repeat: int, method: str = "a
         per_step.append((time.perf_counter() - t0) / 20)
 
     dts = geometric_steps(1e-7, 1e-7 * 10 * (2**30 - 1), 10)[:300]
-    fresh = PoroviscoelasticPad(mesh, material, operators=ops, step_method=method)
+    fresh = PoroviscoelasticPad(mesh, material, operators=ops, step_method=method, setup_cache=None)
     held, _ = fresh.steady_state(0.98 * P)
     t0 = time.perf_counter()
     run = fresh.run(held, dts, P)
@@ -71,8 +76,18 @@ def bench(material: PadMaterial, nx: int, ny: int, repeat: int, method: str = "a
             fresh.interface_operator(state, 1e-3)
             state, _ = fresh.step(state, 1e-3, P)
         coupled.append((time.perf_counter() - t0) / 20)
+    # the creep's stepper: for a modal pad the projected coordinates (no sparse solve per step)
+    stepper = fresh.creep_stepper(run.final_state)
+    projected = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for k in range(20):
+            stepper.prepare(1e-3 * (1.0 + 1e-3 * k), 3)  # a new step size each time, as in the creep
+            stepper.accept(P)
+        projected.append((time.perf_counter() - t0) / 20)
     return dict(
-        method=pad.step_method, n_dofs=pad.n_full, n_top=pad.n_top, setup_s=t_setup, first_step_s=t_first,
+        method=pad.step_method, stepper=type(stepper).__name__,
+        creep_step_ms=1e3 * statistics.median(projected), n_dofs=pad.n_full, n_top=pad.n_top, setup_s=t_setup, first_step_s=t_first,
         step_ms=1e3 * statistics.median(per_step), creep_s=t_creep, creep_steps=run.n_steps,
         creep_end_s=float(run.times[-1]), creep_factorizations=run.factorizations, interface_s=t_iface,
         coupled_step_ms=1e3 * statistics.median(coupled),
@@ -98,7 +113,8 @@ def main() -> None:
         print(f"{name:15s} {r['method']:6s} dofs {r['n_dofs']:6d}  setup {r['setup_s']:.2f} s  first step {r['first_step_s']*1e3:.0f} ms  "
               f"step {r['step_ms']:.1f} ms  creep {r['creep_steps']} steps to {r['creep_end_s']:.0f} s: "
               f"{r['creep_s']:.2f} s ({r['creep_factorizations']} LU)  interface op {r['interface_s']:.2f} s  "
-              f"coupled step {r['coupled_step_ms']:.1f} ms", flush=True)
+              f"coupled step {r['coupled_step_ms']:.1f} ms  creep stepper ({r['stepper']}) {r['creep_step_ms']:.2f} ms",
+              flush=True)
 
 
 if __name__ == "__main__":
