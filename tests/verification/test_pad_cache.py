@@ -1,6 +1,8 @@
 """The value-keyed set-up cache (porolube.pad.cache): reuse across cases sharing the pad.
 
-* a hit gives bit-identical results (the same set-up object) and does no set-up work;
+* a hit gives bit-identical results (the same set-up object) and does no set-up work; another
+  load or speed on the same pad (a sweep over W, U) hits the operators, the steady
+  factorisation and the modal set-up;
 * a changed mesh, modulus or boundary condition misses;
 * a changed mobility k/μ (a sweep over μ or k) keeps the eigenbasis: the rescaled pieces and a
   step's interface operator equal a fresh set-up's at that mobility to 1e-10, and so does the
@@ -38,18 +40,19 @@ def test_a_hit_is_bit_identical_and_does_no_set_up_work():
     cache = SetupCache()
     first = _bearing(cache)
     c1 = _creep(first)
-    assert c1.pad_factorizations == 1 and cache.info().misses == 2   # operators and modal set-up
+    # operators, the steady factorisation and the modal set-up
+    assert c1.pad_factorizations == 1 and cache.info().misses == 3
     second = _bearing(cache)                                         # same pad, new bearing
     c2 = _creep(second)
     assert second.pad.ops is first.pad.ops
     assert second.pad.modal_pieces() is first.pad.modal_pieces()
     assert c2.pad_factorizations == 0 and c2.pad_solves == 0
-    assert cache.info().hits == 2 and cache.info().entries == 2
+    assert cache.info().hits == 3 and cache.info().entries == 3
     for name in ("t", "C", "h_o", "mass_imbalance"):
         assert np.array_equal(getattr(c1, name), getattr(c2, name))
     # another load and speed on the same pad (a sweep over W, U): still hits
     _creep(_bearing(cache, speed=0.03), load=500.0)
-    assert cache.info().misses == 2
+    assert cache.info().misses == 3
 
 
 @pytest.mark.parametrize("change", [dict(youngs=16e6), dict(nx=18), dict(ny=6)], ids=["E0", "nx", "ny"])
@@ -108,7 +111,8 @@ def test_memory_bound_and_clear():
     b = _bearing(probe)
     one = b.pad.modal_pieces().nbytes
     assert one > 0 and probe.info().nbytes > one
-    small = SetupCache(max_bytes=int(1.5 * probe.info().nbytes))
+    operators = probe.info().nbytes - one
+    small = SetupCache(max_bytes=operators + int(1.5 * one))
     _bearing(small).pad.modal_pieces()
     _bearing(small, youngs=20e6).pad.modal_pieces()         # a second modal entry: the first goes
     assert small.info().nbytes <= small.max_bytes

@@ -104,7 +104,7 @@ def test_step_method_choice_and_errors(mesh):
                          ids=["nonporous", "dry"])
 def test_scaled_steps_equal_direct_steps(mesh, material):
     """k = 0 and the dry pad: one instantaneous LU, scaled by φ(Δt), gives the direct steps."""
-    scaled = PoroviscoelasticPad(mesh, material)
+    scaled = PoroviscoelasticPad(mesh, material, setup_cache=None)  # counts its own instantaneous LU
     direct = PoroviscoelasticPad(mesh, material, operators=scaled.ops, step_method="direct")
     assert scaled.step_method == "scaled"
     P = _pressure(scaled.x_top)

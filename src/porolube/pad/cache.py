@@ -9,6 +9,9 @@ them live — keep the same pad, so :class:`SetupCache` keeps these set-ups keye
 conditions), never by object identity:
 
 * ``operators``: key (node coordinates, quadrature order);
+* ``factorisation``: the steady and the instantaneous factorisations of the pad (the latter
+  serves every step of a k = 0 or dry pad), with their interface matrices; key (node
+  coordinates, the whole material, boundary conditions);
 * ``modal``: key (node coordinates, E0, ν0, boundary conditions).  The mobility enters the
   reduction only through exact scalings (:meth:`porolube.pad.modal.ModalPieces.with_mobility`),
   so a change of k or μ reuses the eigenbasis: the entry holds the pieces of the first
@@ -63,6 +66,13 @@ def _reachable_nbytes(obj, depth: int = 12, seen: set | None = None) -> int:
     else:
         return 0
     return sum(_reachable_nbytes(v, depth - 1, seen) for v in items)
+
+
+def _superlu_nbytes(entry) -> int:
+    """Bytes of a SuperLU factor held by a factorisation entry (its L and U), else 0."""
+    lu = getattr(entry, "lu", None)
+    nnz = getattr(lu, "nnz", None)
+    return 12 * int(nnz) if nnz is not None else 0
 
 
 @dataclass(frozen=True)
@@ -128,6 +138,24 @@ class SetupCache:
         pieces = build()
         self._put(key, pieces, pieces.nbytes, float(m.mobility))
         return pieces, True
+
+    def factorisation(self, pad, kind: str, build):
+        """The pad's steady or instantaneous factorisation (with its interface matrix once solved).
+
+        Key: the mesh, the whole material (with the mobility and the Prony series: the steady
+        system uses the relaxed moduli) and the boundary conditions.  ``build()`` factorises on
+        a miss.  Returns (entry, computed).
+        """
+        if kind not in ("steady", "instantaneous"):
+            raise ValueError(f"only the steady and instantaneous factorisations are kept, not {kind!r}")
+        key = ("factorisation", kind, mesh_key(pad.pad_mesh), dataclasses.astuple(pad.material),
+               dataclasses.astuple(pad.bcs))
+        hit = self._get(key)
+        if hit is not None:
+            return hit[0], False
+        entry = build()
+        self._put(key, entry, _reachable_nbytes(entry) + _superlu_nbytes(entry), 1.0)
+        return entry, True
 
     # ------------------------------------------------------------------ bookkeeping
     def _get(self, key: tuple):

@@ -341,6 +341,14 @@ class PoroviscoelasticPad:
         hit = self._cache.get(key)
         if hit is not None:
             return hit
+        if kind in ("steady", "instantaneous") and self._setup_cache is not None:
+            entry, _ = self._setup_cache.factorisation(self, kind, lambda: self._factorise_kind(kind, ctx))
+            self._cache[key] = entry
+            return entry
+        return self._factorise_kind(kind, ctx)
+
+    def _factorise_kind(self, kind: str, ctx: "_StepContext | None") -> _Factorised:
+        key = self._key(kind, ctx)
         if kind == "step" and self._step_method == "scaled":
             # S(Δt) = diag(I, I/φ) S(∞) diag(φ I, I): the instantaneous LU serves every step
             base = self._factorised("instantaneous")
