@@ -59,6 +59,7 @@ from porolube.pad.records import (
     PadState,
     SurfaceResponse,
 )
+from porolube.pad.stepping import geometric_steps
 
 __all__ = [
     "InterfaceOperator", "PadBoundaryConditions", "PadCounters", "PadMaterial", "PadOperators",
@@ -787,23 +788,3 @@ class PoroviscoelasticPad:
     def divergence_residual(self, state: PadState) -> float:
         """max_q |∫ q ∇·u| over the Q1 basis (m²): zero to solver precision at k = 0."""
         return float(np.max(np.abs(self.ops.coupling @ state.u)))
-
-
-def geometric_steps(first: float, total: float, per_block: int, ratio: float = 2.0) -> np.ndarray:
-    """Runs of ``per_block`` equal steps, each run ``ratio`` × longer, from ``first`` (s) until ``total`` (s).
-
-    The last run is cut so the steps sum to ``total`` exactly (it adds one extra step size).
-    """
-    if first <= 0 or total <= first or per_block < 1 or ratio <= 1:
-        raise UserInputError("geometric_steps needs 0 < first < total, per_block >= 1 and ratio > 1")
-    steps, t, dt = [], 0.0, first
-    while t < total * (1 - 1e-12):
-        for _ in range(per_block):
-            if t + dt > total:
-                steps.append(total - t)
-                t = total
-                break
-            steps.append(dt)
-            t += dt
-        dt *= ratio
-    return np.asarray(steps)

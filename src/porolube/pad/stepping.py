@@ -311,4 +311,24 @@ class ModalCreepStepper:
         return SurfaceResponse(self.pad.x_top.copy(), u_new[n_pf:n_pf + n_top].copy(), flux, self._times[0])
 
 
-__all__ = ["MAX_ORDER", "FieldStepper", "ModalCreepStepper", "StepRule"]
+def geometric_steps(first: float, total: float, per_block: int, ratio: float = 2.0) -> np.ndarray:
+    """Runs of ``per_block`` equal steps, each run ``ratio`` × longer, from ``first`` (s) until ``total`` (s).
+
+    The last run is cut so the steps sum to ``total`` exactly (it adds one extra step size).
+    """
+    if first <= 0 or total <= first or per_block < 1 or ratio <= 1:
+        raise UserInputError("geometric_steps needs 0 < first < total, per_block >= 1 and ratio > 1")
+    steps, t, dt = [], 0.0, first
+    while t < total * (1 - 1e-12):
+        for _ in range(per_block):
+            if t + dt > total:
+                steps.append(total - t)
+                t = total
+                break
+            steps.append(dt)
+            t += dt
+        dt *= ratio
+    return np.asarray(steps)
+
+
+__all__ = ["MAX_ORDER", "FieldStepper", "ModalCreepStepper", "StepRule", "geometric_steps"]
