@@ -175,8 +175,8 @@ def test_banded_cholesky_congruence_and_half_solves(block):
 
 @pytest.mark.parametrize("driver", ["stemr", "stevd"])
 def test_eigen_basis_factored_and_formed_agree(driver, monkeypatch):
-    """The factored eigenbasis (dsytrd + the tridiagonal's eigenvectors by MRRR (dstemr, the
-    default) or divide and conquer (dstevd)) diagonalises A: Wᵀ W = I, A W = W Θ to round-off;
+    """The factored eigenbasis (dsytrd + the tridiagonal's eigenvectors by divide and conquer
+    (dstevd, the default) or MRRR (dstemr)) diagonalises A: Wᵀ W = I, A W = W Θ to round-off;
     Wᵀ X without W equals the formed W's, and Θ equals LAPACK's dsyevd's.  MRRR's vectors are
     orthogonal to O(n ε) (measured 2.3e-13 here, 1.1e-12 at the reference pad's n = 1 896),
     divide and conquer's to O(ε)."""

@@ -57,15 +57,16 @@ class EigenBasis:
     (or dsyevd), whose last one forms W = Q Z (2 n³ flops).  The frequency domain needs W only
     on a few hundred vectors (Wᵀ X = Zᵀ (Qᵀ X)), so W is formed on first use only; the time
     steps in projected coordinates never need it.  The tridiagonal's eigenvectors come from
-    :attr:`DRIVER`: "stemr" (MRRR, O(n²) work, vectors orthogonal to O(n ε); the default) or
-    "stevd" (divide and conquer, O(n³) work, orthogonal to O(ε)); the impedance of the
-    reference pad differs between them by 8e-12 (docs/validation.md).
+    :attr:`DRIVER`: "stevd" (divide and conquer, orthogonal to O(ε); the default) or "stemr"
+    (MRRR, O(n²) work but orthogonal to O(n ε), and measured slower here on one thread: 0.9–1.7
+    against 0.65–0.8 s at order 1 896); the impedance of the reference pad differs between them
+    by 8e-12 (docs/performance.md, "Harmonic impedance").
 
     Raises ConvergenceError when LAPACK reports a failure.
     """
 
     #: LAPACK driver of the tridiagonal eigenvectors: "stevd" (divide and conquer) or "stemr" (MRRR)
-    DRIVER = "stemr"
+    DRIVER = "stevd"
 
     def __init__(self, A: np.ndarray):
         from scipy.linalg import lapack
