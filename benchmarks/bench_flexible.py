@@ -3,6 +3,7 @@
 Run:  .venv/bin/python benchmarks/bench_flexible.py [CASE.toml] [KEY=VALUE ...] [--repeat N] [--warm] [--accuracy]
       .venv/bin/python benchmarks/bench_flexible.py --study          (mesh and time-step convergence)
       .venv/bin/python benchmarks/bench_flexible.py --perturbations  (storage and loss against ΔW/W)
+      .venv/bin/python benchmarks/bench_flexible.py --time-study [CASE ...]  (integrators and tolerances)
 
 It runs the steps of :func:`porolube.coupled.flexible_run.run_flexible` one by one, with the
 same arguments, and prints the wall-clock time of each: build (mesh, operators), steady
@@ -158,6 +159,45 @@ def _compliance_at(c, times=TIMES):
             for t in times]
 
 
+def time_study(names=("flexible_porous_k1e-15",)) -> None:
+    """Each integrator and tolerance against the time-converged creep (BDF3 at 1e-8), at the case's
+    mesh; then the automatic fit of the default run, of the reference, and of the reference at the
+    default run's times (docs/validation.md, "Creep: time integration")."""
+    from scipy.interpolate import CubicSpline
+
+    from porolube.coupled.flexible import solve_flexible_steady
+    from porolube.coupled.flexible_creep import flexible_creep
+    from porolube.coupled.flexible_run import build_flexible_bearing
+    from porolube.rheology.fitting import fit_chain
+
+    for name in names:
+        case = load_case(ROOT / "cases" / f"{name}.toml")
+        b = build_flexible_bearing(case)
+        s = solve_flexible_steady(b, case.operation.load)
+        runs = {}
+        for integrator, tol in (("bdf3", 1e-8), ("bdf3", 1e-7), ("bdf2", 1e-7), ("euler", 1e-3), ("bdf2", 1e-3),
+                                ("bdf3", 2e-3), ("bdf3", 1e-3), ("bdf3", 5e-4)):
+            t0 = time.perf_counter()
+            c = flexible_creep(b, s, case.load_step, t_start=case.numerics.t_start, t_end=1e6, time_tol=tol,
+                               max_steps=50000, integrator=integrator)
+            runs[integrator, tol] = c
+            err = max_relative_error(c, runs["bdf3", 1e-8]) if (integrator, tol) != ("bdf3", 1e-8) else 0.0
+            print(f"{name} {integrator} {tol:g}: {c.steps} + {c.rejected_steps} steps, {c.message}; "
+                  f"max |C/C_ref - 1| (t >= 1e-5 s) {err:.2e}; max |mass| {np.max(np.abs(c.mass_imbalance)):.1e}; "
+                  f"C(1e-5, 1e-2, 1, 100 s) = " + " ".join(f"{v:.6e}" for v in _compliance_at(c))
+                  + f" ({time.perf_counter() - t0:.1f} s)", flush=True)
+        ref, default = runs["bdf3", 1e-8], runs["bdf3", 1e-3]
+        keep = ref.t > 0
+        spline = CubicSpline(np.log(ref.t[keep]), ref.C[keep])
+        at_default = np.concatenate([[0.0], spline(np.log(np.minimum(default.t[1:], ref.t[-1])))])
+        for label, (t, C) in (("the default run (bdf3, 1e-3)", (default.t, default.C)),
+                              ("the reference", (ref.t, ref.C)),
+                              ("the reference at the default run's times", (default.t, at_default))):
+            fit = fit_chain(t, C, "auto")
+            print(f"  fit of {label} ({t.size} samples): " + ", ".join(
+                f"{p.name} {p.value:.5g}" + (f" ± {p.stderr:.2g}" if p.stderr else "") for p in fit.params))
+
+
 def study(names=("flexible_nonporous", "flexible_porous_k1e-15")) -> None:
     """Mesh convergence (graded family) and time-step convergence of h_o and C(t)."""
     from porolube.coupled.flexible_run import build_flexible_bearing
@@ -214,5 +254,8 @@ if __name__ == "__main__":
         study(*([names] if names else []))
     elif "--perturbations" in sys.argv:
         perturbations()
+    elif "--time-study" in sys.argv:
+        names = [a for a in sys.argv[1:] if not a.startswith("--")]
+        time_study(*([names] if names else []))
     else:
         main(sys.argv[1:])
