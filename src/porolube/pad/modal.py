@@ -328,8 +328,10 @@ class ModalStepper:
     Exactly the pad's own step (the same discrete equations; equal to round-off), with no
     sparse factorisation per step size: the interface matrix of a step costs a few dense
     products, the offset none, and the state update one solve with the fixed factor of K_r.
-    A step's rule (:class:`porolube.pad.stepping.StepRule`: backward Euler, or BDF2 as a
-    backward-Euler flow term of length Δ from the base state û) gives β = φ(Δt) Δ.
+    A step's rule (:class:`porolube.pad.stepping.StepRule`: backward Euler, or a BDF step as a
+    backward-Euler flow term of length Δ from the base state û) gives β = φ Δ.  The creep
+    itself steps in projected coordinates (:class:`porolube.pad.stepping.ModalCreepStepper`);
+    this full-field stepper serves ``PoroviscoelasticPad.step``.
 
     Parameters
     ----------

@@ -5,11 +5,15 @@ Displacement is Q2 (vector), pore pressure Q1: the Taylor–Hood pair, inf–sup
 so the undrained, early-time and k = 0 incompressible responses carry no pressure
 oscillations.  Total stress σ = σ'(history) − p I, with a Prony skeleton
 (:mod:`porolube.pad.prony`) whose hereditary integrals are advanced exactly for a
-strain linear in each step.  Time stepping is backward Euler for the pore flow.
+strain linear in each step (quadratic through the previous one at order 3).  Time stepping
+is backward Euler for the pore flow, or the variable-step BDF of order 2 or 3 when the states
+before are given (:class:`porolube.pad.stepping.StepRule`).
 
 The model is linear, so the four stiffness-like operators (deviatoric, volumetric,
-divergence coupling and Darcy Laplacian) are assembled once; each time-step matrix is a
-linear combination of them, and its LU factorisation is cached per distinct step.
+divergence coupling and Darcy Laplacian) are assembled once (:mod:`porolube.pad.operators`);
+each time-step matrix is a linear combination of them, and its LU factorisation is cached per
+distinct step rule.  The operators, the steady and instantaneous factorisations and the modal
+set-up are also kept across pads by value (:mod:`porolube.pad.cache`).
 
 Configurations
 --------------

@@ -1,29 +1,32 @@
 """Time discretisation of one step, and steppers that carry the pad through a creep test.
 
 The pore flow of the pad (Biot: B u̇ + (k/μ) L p = 0) and the film's squeeze term are
-discretised by backward Euler or by the variable-step two-step backward differentiation
-formula (BDF2).  Both write the rate at the end of the step as
+discretised by backward Euler or by the variable-step backward differentiation formula of
+order 2 or 3 (BDF2, BDF3).  All write the rate at the end of the step as
 
-    ẋ_{n+1} ≈ (x_{n+1} − x̂) / Δ,    x̂ = c_n x_n + c_{n−1} x_{n−1},
+    ẋ_{n+1} ≈ (x_{n+1} − x̂) / Δ,    x̂ = Σ_j c_j x_{n+1−j},
 
-with (Δ, c_n, c_{n−1}) = (Δt, 1, 0) for backward Euler and, for BDF2 with the step ratio
-ω = Δt/Δt_prev,
+with (Δ, c) = (Δt, 1) for backward Euler and, for BDF2 with the step ratio ω = Δt/Δt_prev,
 
-    Δ = (1 + ω) Δt / (1 + 2ω),   c_n = (1 + ω)² / (1 + 2ω),   c_{n−1} = −ω² / (1 + 2ω)
+    Δ = (1 + ω) Δt / (1 + 2ω),   c = ((1 + ω)² / (1 + 2ω), −ω² / (1 + 2ω))
 
-(the BDF2 weights a₀ = 1/Δ, a₁ = −c_n/Δ, a₂ = −c_{n−1}/Δ; c_n + c_{n−1} = 1).  A BDF2 step of
-the pad is therefore a backward-Euler step of length Δ in its flow term from the base state
-x̂, which is how the pad models take it: the step matrix depends on (Δt, Δ) only.  The Prony
-recursion keeps its exact update for a strain linear in the step (second order already).
+(the BDF weights a₀ = 1/Δ, a_j = −c_j/Δ; Σ c_j = 1; BDF3 likewise from the Lagrange
+polynomial through four points, :class:`StepRule`).  A BDF step of the pad is therefore a
+backward-Euler step of length Δ in its flow term from the base state x̂, which is how the pad
+models take it: the step matrix depends on (Δt, Δ) only — and, at order 3, on the previous
+step, through which the Prony update interpolates the strain quadratically
+(:func:`porolube.pad.prony.hereditary_weights`).
 
 :class:`FieldStepper` carries the pad's full fields (any step method);
 :class:`ModalCreepStepper` carries only the projections of the state that the modal step
 needs, so a step costs a few dense products of the modal size and no sparse solve
-(docs/theory.md, "Steps in modal coordinates").
+(docs/theory.md, "Steps in modal coordinates").  :func:`geometric_steps` makes the runs of
+equal steps the pad's own tests and benchmarks use.
 
 References
 ----------
-E. Hairer and G. Wanner, Solving ODEs II (1996), §III.5 (variable-step BDF);
+E. Hairer and G. Wanner, Solving ODEs II (1996), §III.5 (variable-step BDF); Z. Li and
+H.-L. Liao, "Stability of variable-step BDF2 and BDF3 methods", arXiv:2201.00527;
 docs/theory.md, "Coupled flexible pad".
 """
 from __future__ import annotations
