@@ -10,6 +10,8 @@ matches them, and the projected modal stepper against the direct sparse-LU path.
 """
 from __future__ import annotations
 
+import dataclasses
+
 import mpmath as mp
 import numpy as np
 import pytest
@@ -18,7 +20,7 @@ from porolube.errors import UserInputError
 from porolube.pad.mesh import pad_mesh
 from porolube.pad.poroviscoelastic import PadMaterial, PoroviscoelasticPad
 from porolube.pad.prony import hereditary_weights, update_coefficients
-from porolube.pad.stepping import FieldStepper, ModalCreepStepper, StepRule
+from porolube.pad.stepping import FieldStepper, ModalCreepStepper, ScaledCreepStepper, StepRule
 
 L, H = 25e-3, 6.25e-3
 
@@ -143,8 +145,55 @@ def test_full_field_modal_bdf3_steps_equal_direct_steps(mesh):
         assert np.max(np.abs(x - y)) <= 1e-10 * scale
 
 
-def test_projected_stepper_needs_the_modal_method(mesh):
-    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(0.0))
+def test_projected_steppers_need_their_step_methods(mesh):
+    scaled = PoroviscoelasticPad(mesh, PadMaterial.reference(0.0))
     with pytest.raises(UserInputError, match="modal"):
-        ModalCreepStepper(pad, pad.initial_state())
-    assert isinstance(pad.creep_stepper(pad.initial_state()), FieldStepper)
+        ModalCreepStepper(scaled, scaled.initial_state())
+    unequal = dataclasses.replace(PadMaterial.reference(1e-15),
+                                  prony=dataclasses.replace(PadMaterial.reference().prony, k=(0.1, 0.1, 0.1, 0.1)))
+    direct = PoroviscoelasticPad(mesh, unequal)
+    assert direct.step_method == "direct"
+    with pytest.raises(UserInputError, match="scaled"):
+        ScaledCreepStepper(direct, direct.initial_state())
+    assert isinstance(direct.creep_stepper(direct.initial_state()), FieldStepper)
+
+
+@pytest.mark.parametrize("material", [PadMaterial.reference(0.0), PadMaterial.reference(saturated=False)],
+                         ids=["nonporous", "dry"])
+@pytest.mark.parametrize("order", [1, 2, 3])
+def test_scaled_steps_in_instantaneous_coordinates_equal_direct_steps(mesh, material, order):
+    """k = 0 and the dry pad (g_i = k_i): the creep stepper in the n_top coordinates of the
+    instantaneous response equals the direct path's steps of the same rule to ≤ 1e-10 (steps
+    growing by 1.5, one shrink by 5; measured ≤ 2.5e-13).  At a sustained ratio of 2 the direct
+    path's own incompressibility, carried by the BDF3 recursion B u = B û, drifts by 3e-14 and
+    the two differ by 1e-10 there; the projected fields are divergence-free by construction."""
+    pad = PoroviscoelasticPad(mesh, material, setup_cache=None)
+    direct = PoroviscoelasticPad(mesh, material, operators=pad.ops, step_method="direct")
+    P = _pressure(pad.x_top)
+    held, _ = direct.steady_state(0.97 * P)
+    stepper = pad.creep_stepper(held)
+    assert isinstance(stepper, ScaledCreepStepper)
+    fields = FieldStepper(direct, held)
+    grow = 1e-7 * 1.5 ** np.arange(45)
+    dts = np.concatenate([grow[:15], [0.2 * grow[14]], grow[15:]])
+    f0 = pad.counters
+    n = pad.n_top
+    for k, dt in enumerate(dts):
+        Pk = P * (1.0 + 0.01 * k) + 2e3 * np.sin(k * pad.x_top / L)
+        (oa, ra), (ob, rb) = stepper.prepare(dt, order), fields.prepare(dt, order)
+        assert ra == rb
+        assert np.max(np.abs(oa.matrix[:n] - ob.matrix[:n])) <= 1e-10 * np.max(np.abs(ob.matrix[:n]))
+        assert np.max(np.abs(oa.offset[:n] - ob.offset[:n])) <= 1e-10 * np.max(np.abs(ob.offset[:n]))
+        assert np.all(oa.matrix[n:] == 0) and np.all(ob.matrix[n:] == 0)  # no flow
+        sa, sb = stepper.accept(Pk), fields.accept(Pk)
+        assert np.max(np.abs(sa.displacement - sb.displacement)) <= 1e-10 * np.max(np.abs(sb.displacement))
+    assert pad.counters == f0  # no factorisation and no solve per step
+
+
+def test_scaled_stepper_refuses_a_state_outside_the_span(mesh):
+    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(0.0))
+    held, _ = pad.steady_state(_pressure(pad.x_top))
+    bent = dataclasses.replace(held, u=held.u + 1e-9 * np.sin(np.arange(pad.n_u)))
+    with pytest.raises(ValueError, match="span"):
+        ScaledCreepStepper(pad, bent)
+    assert isinstance(pad.creep_stepper(bent), FieldStepper)  # the creep falls back to the fields

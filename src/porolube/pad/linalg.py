@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError
 
@@ -17,6 +18,35 @@ from porolube.errors import ConvergenceError
 #: measurement on the instantaneous skeleton gave 3.5–13 ms per column for blocks of 6 up
 #: to one 1 896-column call (SuperLU's dgstrs sweeps every right-hand side per supernode).
 SOLVE_BLOCK = 4
+
+
+#: SuperLU settings for the pad matrices, whose sparsity is symmetric: a minimum-degree
+#: ordering of A + Aᵀ with the diagonal pivots preferred halves the fill of the default
+#: COLAMD/partial-pivoting factors (2.6 M against 5.7 M nonzeros at 80 × 24), and with it
+#: the cost of the factorisation and of every solve (docs/performance.md, "Pad").  A pivot
+#: is taken off the diagonal only when the diagonal is below 1e-3 of its column's largest
+#: entry, so the saddle-point (k = 0) matrices still factorise stably.
+SYMMETRIC_LU = dict(permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=1e-3, options=dict(SymmetricMode=True))
+#: largest forward error of the factorisation check (solution of all ones) before the
+#: factorisation is redone with SuperLU's default ordering and partial pivoting
+LU_CHECK_TOL = 1e-8
+
+
+def symmetric_superlu(S_red: sp.csc_matrix) -> object:
+    """SuperLU of a reduced pad matrix: symmetric ordering, checked; COLAMD as the fallback.
+
+    The check solves S x = S·1 and compares x with 1 (one product and one solve, cheap next
+    to the factorisation): a near-diagonal pivot sequence that lost accuracy is caught here
+    and the matrix is factorised again with the default, more robust pivoting.
+    """
+    ones = np.ones(S_red.shape[0])
+    try:
+        lu = splu(S_red, **SYMMETRIC_LU)
+        if np.max(np.abs(lu.solve(S_red @ ones) - ones)) <= LU_CHECK_TOL:
+            return lu
+    except RuntimeError:
+        pass  # singular with diagonal pivoting: the default pivoting decides below
+    return splu(S_red)
 
 
 def solve_columns(lu, B: np.ndarray) -> np.ndarray:

@@ -44,11 +44,10 @@ from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
 from porolube.pad.cache import SETUP_CACHE, SetupCache
-from porolube.pad.linalg import solve_columns
+from porolube.pad.linalg import solve_columns, symmetric_superlu
 from porolube.pad.mesh import PadMesh
 from porolube.pad.modal import same_weights
 from porolube.pad.operators import PadOperators, assemble_operators
@@ -70,35 +69,6 @@ __all__ = [
     "PadRunResult", "PadState", "PoroviscoelasticPad", "SurfaceResponse", "assemble_operators",
     "geometric_steps",
 ]
-
-
-#: SuperLU settings for the pad matrices, whose sparsity is symmetric: a minimum-degree
-#: ordering of A + Aᵀ with the diagonal pivots preferred halves the fill of the default
-#: COLAMD/partial-pivoting factors (2.6 M against 5.7 M nonzeros at 80 × 24), and with it
-#: the cost of the factorisation and of every solve (docs/performance.md, "Pad").  A pivot
-#: is taken off the diagonal only when the diagonal is below 1e-3 of its column's largest
-#: entry, so the saddle-point (k = 0) matrices still factorise stably.
-_SYMMETRIC_LU = dict(permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=1e-3, options=dict(SymmetricMode=True))
-#: largest forward error of the factorisation check (solution of all ones) before the
-#: factorisation is redone with SuperLU's default ordering and partial pivoting
-_LU_CHECK_TOL = 1e-8
-
-
-def _factorise(S_red: sp.csc_matrix) -> object:
-    """SuperLU of a reduced pad matrix: symmetric ordering, checked; COLAMD as the fallback.
-
-    The check solves S x = S·1 and compares x with 1 (one product and one solve, cheap next
-    to the factorisation): a near-diagonal pivot sequence that lost accuracy is caught here
-    and the matrix is factorised again with the default, more robust pivoting.
-    """
-    ones = np.ones(S_red.shape[0])
-    try:
-        lu = splu(S_red, **_SYMMETRIC_LU)
-        if np.max(np.abs(lu.solve(S_red @ ones) - ones)) <= _LU_CHECK_TOL:
-            return lu
-    except RuntimeError:
-        pass  # singular with diagonal pivoting: the default pivoting decides below
-    return splu(S_red)
 
 
 def _affine(x0: np.ndarray, columns_t: np.ndarray, P: np.ndarray) -> np.ndarray:
@@ -363,7 +333,7 @@ class PoroviscoelasticPad:
         S = self._system(kind, ctx)
         S_red = (self._Tt @ S @ self._T).tocsc()
         try:
-            lu = _factorise(S_red)
+            lu = symmetric_superlu(S_red)
         except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
             dt = ctx.rule.dt if ctx is not None else (np.inf if kind == "steady" else 0.0)
             raise ConvergenceError(
@@ -501,13 +471,20 @@ class PoroviscoelasticPad:
         """A stepper that carries this pad through a creep test from ``state``.
 
         A modal pad (``reduced``) steps in projected modal coordinates with no full fields
-        (:class:`porolube.pad.stepping.ModalCreepStepper`); otherwise the full fields are kept
-        (:class:`porolube.pad.stepping.FieldStepper`).
+        (:class:`porolube.pad.stepping.ModalCreepStepper`), a scaled one (k = 0, or dry) in the
+        coordinates of its instantaneous response when the state lies in their span (the steady
+        state does; :class:`porolube.pad.stepping.ScaledCreepStepper`); otherwise the full
+        fields are kept (:class:`porolube.pad.stepping.FieldStepper`).
         """
-        from porolube.pad.stepping import FieldStepper, ModalCreepStepper
+        from porolube.pad.stepping import FieldStepper, ModalCreepStepper, ScaledCreepStepper
 
         if reduced and self._step_method == "modal":
             return ModalCreepStepper(self, state)
+        if reduced and self._step_method == "scaled":
+            try:
+                return ScaledCreepStepper(self, state)
+            except ValueError:
+                pass  # a state outside the instantaneous response's span: step the full fields
         # a direct pad factorises per step size: drop those far below the step (each is tens of MB)
         return FieldStepper(self, state, forget_below=1.0 / 64.0)
 
@@ -733,6 +710,17 @@ class PoroviscoelasticPad:
         """
         A = self._interface_matrix("instantaneous")
         return InterfaceOperator(A, np.zeros(2 * self.n_top), 0.0, "instantaneous")
+
+    def instantaneous_columns(self) -> np.ndarray:
+        """The instantaneous response per unit nodal P, full fields transposed (n_top, n_full);
+        kept with the instantaneous factorisation (a "scaled" pad's every step uses it)."""
+        self._interface_matrix("instantaneous")
+        entry = self._factorised("instantaneous")
+        if entry.columns is None:
+            X = self._T @ solve_columns(entry.lu, entry.load_red.toarray()) + self._dirichlet_P.toarray()
+            self._solves += self.n_top
+            entry.columns = np.ascontiguousarray(X.T)
+        return entry.columns
 
     def instantaneous_jump(self, state: PadState, P_top) -> tuple[PadState, SurfaceResponse]:
         """Apply a pressure jump to ``P_top`` with no time passing (G0, K0; no drainage).

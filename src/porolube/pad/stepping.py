@@ -20,7 +20,8 @@ step, through which the Prony update interpolates the strain quadratically
 :class:`FieldStepper` carries the pad's full fields (any step method);
 :class:`ModalCreepStepper` carries only the projections of the state that the modal step
 needs, so a step costs a few dense products of the modal size and no sparse solve
-(docs/theory.md, "Steps in modal coordinates").  :func:`geometric_steps` makes the runs of
+(docs/theory.md, "Steps in modal coordinates"); :class:`ScaledCreepStepper` does the same for
+a k = 0 or dry pad in the n_top coordinates of its instantaneous response.  :func:`geometric_steps` makes the runs of
 equal steps the pad's own tests and benchmarks use.
 
 References
@@ -314,6 +315,85 @@ class ModalCreepStepper:
         return SurfaceResponse(self.pad.x_top.copy(), u_new[n_pf:n_pf + n_top].copy(), flux, self._times[0])
 
 
+class ScaledCreepStepper:
+    """Steps of a k = 0 or dry pad with g_i = k_i ("scaled") in the coordinates of its
+    instantaneous response.
+
+    Such a pad has one modulus fraction φ for the whole step and no flow, and its instantaneous
+    response X (per unit nodal P) is divergence-free (k = 0) or carries the Herrmann pressure
+    (dry).  If every displacement-like field is X_u c for some c ∈ R^{n_top}, the step
+
+        φ G0 D u − Bᵀ p = F P − G0 D v,   v = X_u c_v   ⇒   u = X_u (P − c_v)/φ
+
+    (G0 D v = F c_v + Bᵀ X_p c_v by the instantaneous equations; likewise for the dry pad's
+    second row), so the fields stay in that span and a step needs no solve: the surface
+    displacement is A_∞ (P − c_v)/φ with A_∞ the instantaneous interface (the flux is zero).
+    The steady state is in the span (u = X_u P/g∞); the state given is projected on it and
+    ValueError is raised if it is not in it to 1e-9 (use :class:`FieldStepper`).
+
+    Parameters
+    ----------
+    pad : PoroviscoelasticPad — ``step_method == "scaled"``
+    state : PadState — the state at the start
+    """
+
+    def __init__(self, pad, state: PadState):
+        if pad.step_method != "scaled":
+            raise UserInputError("ScaledCreepStepper needs a pad with step_method 'scaled'")
+        self.pad = pad
+        A = pad.instantaneous_operator().matrix
+        self._A = A[: pad.n_top]                                # u_y per unit P (m/Pa)
+        Xu = pad.instantaneous_columns()[:, : pad.n_u].T        # (n_u, n_top)
+        gram = Xu.T @ Xu
+        fields = np.vstack([state.u[None, :], state.history])
+        coef = np.linalg.solve(gram, Xu.T @ fields.T).T          # (1 + m, n_top)
+        scale = max(float(np.max(np.abs(fields))), 1e-300)
+        if np.max(np.abs(fields - coef @ Xu.T)) > 1e-9 * scale:
+            raise ValueError("the state is not in the span of the instantaneous response")
+        pr = pad.material.prony
+        self._g, self._tau = np.asarray(pr.g, dtype=float), np.asarray(pr.tau, dtype=float)
+        self._c = coef
+        self._u_prev: tuple[np.ndarray, ...] = ()
+        self._times = (float(state.t),)
+        self._pending = None
+
+    @property
+    def t(self) -> float:
+        """Time of the current state (s)."""
+        return self._times[0]
+
+    def prepare(self, dt: float, order: int = 1) -> tuple[InterfaceOperator, StepRule]:
+        """The affine map P → [u_y; flux] of a step Δt (s) of the given order, and its rule."""
+        from porolube.pad.prony import hereditary_weights
+
+        k = min(max(order, 1), len(self._times))
+        times = self._times[:k]
+        rule = StepRule.bdf(dt, tuple(t0 - t1 for t0, t1 in zip(times[:-1], times[1:])))
+        phi = self.pad.step_fraction(rule)
+        a_i, b_new, b_now, b_prev = hereditary_weights(self._tau, rule.dt, rule.prony_dt_prev)
+        past = a_i[:, None] * self._c[1:] + b_now[:, None] * self._c[0][None, :]
+        if rule.prony_dt_prev is not None:
+            past += b_prev[:, None] * self._u_prev[0][None, :]
+        c_v = self._g @ past
+        n = self._A.shape[0]
+        matrix = np.vstack([self._A / phi, np.zeros((n, n))])
+        offset = np.concatenate([-(self._A @ c_v) / phi, np.zeros(n)])
+        self._pending = (rule, phi, past, b_new, c_v)
+        return InterfaceOperator(matrix, offset, rule.dt, "step"), rule
+
+    def accept(self, P: np.ndarray) -> SurfaceResponse:
+        """Take the prepared step with film pressure P (Pa) at its end; the new state becomes current."""
+        if self._pending is None:
+            raise RuntimeError("ScaledCreepStepper.accept needs a prepared step")
+        rule, phi, past, b_new, c_v = self._pending
+        c_u = (np.asarray(P, dtype=float) - c_v) / phi
+        self._u_prev = ((self._c[0],) + self._u_prev)[: MAX_ORDER - 1]
+        self._c = np.vstack([c_u[None, :], past + b_new[:, None] * c_u[None, :]])
+        self._times = ((self._times[0] + rule.dt,) + self._times)[:MAX_ORDER]
+        self._pending = None
+        return SurfaceResponse(self.pad.x_top.copy(), self._A @ c_u, np.zeros(self._A.shape[0]), self._times[0])
+
+
 def geometric_steps(first: float, total: float, per_block: int, ratio: float = 2.0) -> np.ndarray:
     """Runs of ``per_block`` equal steps, each run ``ratio`` × longer, from ``first`` (s) until ``total`` (s).
 
@@ -334,4 +414,4 @@ def geometric_steps(first: float, total: float, per_block: int, ratio: float = 2
     return np.asarray(steps)
 
 
-__all__ = ["MAX_ORDER", "FieldStepper", "ModalCreepStepper", "StepRule", "geometric_steps"]
+__all__ = ["MAX_ORDER", "FieldStepper", "ModalCreepStepper", "ScaledCreepStepper", "StepRule", "geometric_steps"]
