@@ -72,7 +72,7 @@ def test_dof_map_rebuilds_the_full_solution(mesh):
 
 
 def test_modal_steps_make_no_factorisation_per_step_size(mesh):
-    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-14))
+    pad = PoroviscoelasticPad(mesh, PadMaterial.reference(1e-14), setup_cache=None)  # count its own set-up
     assert pad.step_method == "modal"
     state, _ = pad.steady_state(_pressure(pad.x_top))
     f0 = pad.counters.factorizations
@@ -104,7 +104,7 @@ def test_step_method_choice_and_errors(mesh):
                          ids=["nonporous", "dry"])
 def test_scaled_steps_equal_direct_steps(mesh, material):
     """k = 0 and the dry pad: one instantaneous LU, scaled by φ(Δt), gives the direct steps."""
-    scaled = PoroviscoelasticPad(mesh, material)
+    scaled = PoroviscoelasticPad(mesh, material, setup_cache=None)  # counts its own instantaneous LU
     direct = PoroviscoelasticPad(mesh, material, operators=scaled.ops, step_method="direct")
     assert scaled.step_method == "scaled"
     P = _pressure(scaled.x_top)
@@ -173,11 +173,16 @@ def test_banded_cholesky_congruence_and_half_solves(block):
         assert np.max(np.abs(chol.half_solve(v, transpose) - want[:, 0])) < 1e-12 * np.max(np.abs(want[:, 0]))
 
 
-def test_eigen_basis_factored_and_formed_agree():
-    """The factored eigenbasis (dsytrd + dstevd) diagonalises A: Wᵀ W = I, A W = W Θ to
-    round-off; Wᵀ X without W equals the formed W's, and Θ equals LAPACK's dsyevd's."""
+@pytest.mark.parametrize("driver", ["stemr", "stevd"])
+def test_eigen_basis_factored_and_formed_agree(driver, monkeypatch):
+    """The factored eigenbasis (dsytrd + the tridiagonal's eigenvectors by divide and conquer
+    (dstevd, the default) or MRRR (dstemr)) diagonalises A: Wᵀ W = I, A W = W Θ to round-off;
+    Wᵀ X without W equals the formed W's, and Θ equals LAPACK's dsyevd's.  MRRR's vectors are
+    orthogonal to O(n ε) (measured 2.3e-13 here, 1.1e-12 at the reference pad's n = 1 896),
+    divide and conquer's to O(ε)."""
     from porolube.pad.modal import EigenBasis
 
+    monkeypatch.setattr(EigenBasis, "DRIVER", driver)
     rng = np.random.default_rng(7)
     n = 300
     B = rng.standard_normal((n, n))
@@ -186,7 +191,8 @@ def test_eigen_basis_factored_and_formed_agree():
     X = rng.standard_normal((n, 7))
     lazy = basis.wt(X)  # before W is formed
     W = basis.W
-    assert np.max(np.abs(W.T @ W - np.eye(n))) < 1e-13
+    orthogonality = 10 * n * np.finfo(float).eps if driver == "stemr" else 1e-13
+    assert np.max(np.abs(W.T @ W - np.eye(n))) < orthogonality
     assert np.max(np.abs(A @ W - W * basis.theta)) < 1e-12 * np.max(np.abs(basis.theta))
     assert np.max(np.abs(lazy - W.T @ X)) < 1e-13 * np.max(np.abs(X)) * n ** 0.5
     assert np.max(np.abs(basis.theta - np.linalg.eigvalsh(A))) < 1e-13 * np.max(basis.theta)

@@ -157,6 +157,7 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("message", "what happened, in one line"),
         ("success", "whether the step succeeded"),
         ("strategy", "how the steady state was reached"),
+        ("integrator", "time integrator of the creep test"),
         ("settled", "whether C(t) settled"),
         ("selection", "how the element count was chosen"),
         ("rejected", "why a candidate fit was rejected"),

@@ -35,14 +35,13 @@ Phys. 12 (1941) 155.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
 
 from porolube.errors import ConvergenceError
 from porolube.pad.linalg import BandedCholesky, band_solve
-from porolube.pad.prony import algorithmic_fraction
 
 
 def same_weights(material) -> bool:
@@ -54,13 +53,20 @@ def same_weights(material) -> bool:
 class EigenBasis:
     """Eigenvectors W = Q Z of a dense symmetric matrix, kept factored until W itself is needed.
 
-    A = Q T Qᵀ (LAPACK dsytrd: Householder reflectors) and T = Z Θ Zᵀ (dstevd, divide and
-    conquer): the same steps as dsyevd, whose last one forms W = Q Z (2 n³ flops).  The
-    frequency domain needs W only on a few hundred vectors (Wᵀ X = Zᵀ (Qᵀ X)), so W is formed
-    on first use only, by the time steps (measured at order 1 896: 1.2 against 1.4–1.6 s).
+    A = Q T Qᵀ (LAPACK dsytrd: Householder reflectors) and T = Z Θ Zᵀ: the steps of dsyevr
+    (or dsyevd), whose last one forms W = Q Z (2 n³ flops).  The frequency domain needs W only
+    on a few hundred vectors (Wᵀ X = Zᵀ (Qᵀ X)), so W is formed on first use only; the time
+    steps in projected coordinates never need it.  The tridiagonal's eigenvectors come from
+    :attr:`DRIVER`: "stevd" (divide and conquer, orthogonal to O(ε); the default) or "stemr"
+    (MRRR, O(n²) work but orthogonal to O(n ε), and measured slower here on one thread: 0.9–1.7
+    against 0.65–0.8 s at order 1 896); the impedance of the reference pad differs between them
+    by 8e-12 (docs/performance.md, "Harmonic impedance").
 
     Raises ConvergenceError when LAPACK reports a failure.
     """
+
+    #: LAPACK driver of the tridiagonal eigenvectors: "stevd" (divide and conquer) or "stemr" (MRRR)
+    DRIVER = "stevd"
 
     def __init__(self, A: np.ndarray):
         from scipy.linalg import lapack
@@ -70,9 +76,13 @@ class EigenBasis:
         c, d, e, tau, info = lapack.dsytrd(A, lower=1, lwork=lwork)
         if info != 0:
             raise ConvergenceError("modal set-up: tridiagonal reduction failed", diagnostics={"dsytrd_info": int(info)})
-        theta, Z, info = lapack.dstevd(d, e, compute_v=1)
+        if self.DRIVER == "stemr":
+            theta, Z, info = _stemr(d, e)
+        else:
+            theta, Z, info = lapack.dstevd(d, e, compute_v=1)
         if info != 0:
-            raise ConvergenceError("modal set-up: tridiagonal eigensolver failed", diagnostics={"dstevd_info": int(info)})
+            raise ConvergenceError("modal set-up: tridiagonal eigensolver failed",
+                                   diagnostics={"driver": self.DRIVER, "info": int(info)})
         self.theta, self.Z = theta, Z
         # Q = diag(1, Q'), Q' the QR-form product of the reflectors stored below A's subdiagonal
         self._reflectors, self._tau = np.asfortranarray(c[1:, :-1]), tau
@@ -102,6 +112,28 @@ class EigenBasis:
         if self._W is None:
             self._W = np.ascontiguousarray(self._apply_q(self.Z, "N"))
         return self._W
+
+    @property
+    def formed(self) -> bool:
+        """Whether W has been formed (:attr:`W`)."""
+        return self._W is not None
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the arrays (bytes)."""
+        return int(self.theta.nbytes + self.Z.nbytes + self._reflectors.nbytes + self._tau.nbytes
+                   + (self._W.nbytes if self._W is not None else 0))
+
+
+def _stemr(d: np.ndarray, e: np.ndarray):
+    """Eigenvalues and eigenvectors of the tridiagonal (d, e) by MRRR (LAPACK dstemr), (θ, Z, info)."""
+    from scipy.linalg import LinAlgError, eigh_tridiagonal
+
+    try:
+        theta, Z = eigh_tridiagonal(d, e, lapack_driver="stemr", check_finite=False)
+    except LinAlgError:
+        return None, None, 1
+    return theta, np.asfortranarray(Z), 0
 
 
 @dataclass(eq=False)
@@ -148,8 +180,48 @@ class ModalPieces:
         return self.basis.W
 
     def to_modal(self, x: np.ndarray) -> np.ndarray:
-        """Vᵀ x = Wᵀ L⁻¹ x."""
-        return self.W.T @ band_solve(self.cb, x)
+        """Vᵀ x = Wᵀ L⁻¹ x (through the reflectors while W is not formed)."""
+        lx = band_solve(self.cb, x)
+        if self.basis.formed:
+            return self.W.T @ lx
+        return self.basis.wt(lx.reshape(lx.shape[0], -1)).reshape(lx.shape)
+
+    def with_mobility(self, factor: float) -> "ModalPieces":
+        """The same reduction for the mobility k/μ multiplied by ``factor`` (> 0).
+
+        Λ_n and G scale with the mobility, so with c = ``factor`` the factor of Λ_n is √c L, the
+        eigenvalues of L⁻¹ M L⁻ᵀ are Θ/c with the same W, and V = L⁻ᵀ W is V/√c: r₀, disp1 and
+        div1 scale by 1/√c, r₁ and lap1 by √c, lap0 by c.  Everything else (the factor of K_r,
+        M, the load and coupling blocks) does not involve the mobility.  ``factor`` 1 returns
+        these pieces themselves.
+        """
+        c = float(factor)
+        if not (np.isfinite(c) and c > 0):
+            raise ValueError(f"mobility factor must be positive and finite, got {factor!r}")
+        if c == 1.0:
+            return self
+        rc = np.sqrt(c)
+        return replace(self, theta=self.theta / c, cb=self.cb * rc, r0=self.r0 / rc, r1=self.r1 * rc,
+                       disp1=self.disp1 / rc, div1=self.div1 / rc, lap0=self.lap0 * c, lap1=self.lap1 * rc,
+                       _stack=None)
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the dense arrays and the factors (bytes; the shared sparse operators not counted)."""
+        dense = (self.theta, self.cb, self.r0, self.r1, self.disp0, self.disp1, self.div0, self.div1,
+                 self.lap0, self.lap1, self.F)
+        return int(sum(a.nbytes for a in dense) + self.basis.nbytes + self.chol.nbytes
+                   + (self._stack.nbytes if self._stack is not None else 0))
+
+    def project(self, fields: np.ndarray) -> np.ndarray:
+        """ξ(x) = [Vᵀ Cᵀ x; E x; S_B x] of full displacement vectors x (rows of ``fields``, n_u each).
+
+        The modal step reads a displacement-like field only through these n_pf + 2 n_top numbers
+        (:class:`porolube.pad.stepping.ModalCreepStepper`).
+        """
+        red = np.atleast_2d(fields) @ self.Tu            # rows: Tuᵀ x (x vanishes on the fixed DOFs)
+        eta = self.to_modal(np.ascontiguousarray((self.C.T @ red.T)))
+        return np.hstack([eta.T, (self.top_u @ red.T).T, (self.SB @ red.T).T])
 
     def from_modal(self, y: np.ndarray) -> np.ndarray:
         """V y = L⁻ᵀ W y."""
@@ -251,11 +323,15 @@ def modal_interface(md: ModalPieces, s: complex, phi: complex,
 
 
 class ModalStepper:
-    """Backward-Euler steps of a drained, same-weight pad through its modal reduction.
+    """Steps of a drained, same-weight pad through its modal reduction, with full fields.
 
     Exactly the pad's own step (the same discrete equations; equal to round-off), with no
-    sparse factorisation per step size: the interface matrix of a Δt costs a few dense
+    sparse factorisation per step size: the interface matrix of a step costs a few dense
     products, the offset none, and the state update one solve with the fixed factor of K_r.
+    A step's rule (:class:`porolube.pad.stepping.StepRule`: backward Euler, or a BDF step as a
+    backward-Euler flow term of length Δ from the base state û) gives β = φ Δ.  The creep
+    itself steps in projected coordinates (:class:`porolube.pad.stepping.ModalCreepStepper`);
+    this full-field stepper serves ``PoroviscoelasticPad.step``.
 
     Parameters
     ----------
@@ -265,51 +341,51 @@ class ModalStepper:
 
     def __init__(self, pad, md: ModalPieces):
         self.pad, self.md = pad, md
-        self._per_dt: dict[float, tuple[np.ndarray, np.ndarray, float]] = {}
+        self._per_dt: dict[tuple[float, float], tuple[np.ndarray, np.ndarray, float]] = {}
 
-    def phi(self, dt: float) -> float:
-        """Algorithmic modulus fraction of the step: K_step = φ K₀ (g_i = k_i)."""
-        pr = self.pad.material.prony
-        return float(algorithmic_fraction(pr.g, pr.tau, dt)) if pr.n_terms else 1.0
+    def phi(self, rule) -> float:
+        """Algorithmic modulus fraction of a step's rule: K_step = φ K₀ (g_i = k_i)."""
+        return self.pad.step_fraction(rule)
 
-    def matrix(self, dt: float) -> tuple[np.ndarray, np.ndarray, float]:
-        """(interface matrix (2 n_top, n_top), Y = ∂y/∂P (n_pf, n_top), φ) of the step Δt, cached."""
-        hit = self._per_dt.get(dt)
+    def matrix(self, rule) -> tuple[np.ndarray, np.ndarray, float]:
+        """(interface matrix (2 n_top, n_top), Y = ∂y/∂P (n_pf, n_top), φ) of a step's rule, cached."""
+        hit = self._per_dt.get(rule.key)
         if hit is None:
-            phi = self.phi(dt)
-            Y = modal_response(self.md, phi * dt)
-            disp, flux = modal_interface(self.md, 1.0 / dt, phi, Y)
+            phi = self.phi(rule)
+            Y = modal_response(self.md, phi * rule.flow_dt)
+            disp, flux = modal_interface(self.md, 1.0 / rule.flow_dt, phi, Y)
             hit = (np.vstack([disp, flux]), Y, phi)
-            self._per_dt[dt] = hit
+            self._per_dt[rule.key] = hit
         return hit
 
     def forget(self, dt_below: float | None = None) -> None:
         """Drop cached step matrices with Δt < ``dt_below`` (s), or all."""
-        for dt in [d for d in self._per_dt if dt_below is None or d < dt_below]:
-            del self._per_dt[dt]
+        for key in [k for k in self._per_dt if dt_below is None or k[0] < dt_below]:
+            del self._per_dt[key]
 
-    def offset(self, state, dt: float, history_displacement: np.ndarray) -> tuple[np.ndarray, tuple]:
+    def offset(self, state, rule, history_displacement: np.ndarray, base_u: np.ndarray) -> tuple[np.ndarray, tuple]:
         """The step's response to P = 0 ([u_y; flux], 2 n_top) and the pieces the state update reuses.
 
         ``history_displacement`` is v = Σ g_i (a_i H_i − b_i u) (full u-vector), so that the
-        step's hereditary force is −K₀ v and K_r⁻¹ f = −v on the free DOFs (no solve).
+        step's hereditary force is −K₀ v and K_r⁻¹ f = −v on the free DOFs (no solve);
+        ``base_u`` is the rule's base displacement û (uₙ for backward Euler).
         """
         md = self.md
-        _, _, phi = self.matrix(dt)
+        _, _, phi = self.matrix(rule)
         a = -(md.Tu.T @ history_displacement)
-        Bu = self.pad.ops.coupling @ state.u
+        Bu = self.pad.ops.coupling @ base_u
         g = -(md.Tp.T @ Bu)
-        beta = phi * dt
+        beta = phi * rule.flow_dt
         y0 = md.to_modal(md.C.T @ a - phi * g) / (md.theta + beta)
         disp = (md.top_u @ a - md.disp1 @ y0) / phi
         div_u = (md.SB @ a - md.div1 @ y0) / phi
-        flux = -((div_u - Bu[self.pad.ops.top_vertices]) / dt + md.lap1 @ y0)
+        flux = -((div_u - Bu[self.pad.ops.top_vertices]) / rule.flow_dt + md.lap1 @ y0)
         return np.concatenate([disp, flux]), (a, y0)
 
-    def advance(self, dt: float, P: np.ndarray, pieces: tuple) -> np.ndarray:
+    def advance(self, rule, P: np.ndarray, pieces: tuple) -> np.ndarray:
         """The full solution x = [u; p] at the end of the step for film pressure P (Pa)."""
         md = self.md
-        _, Y, phi = self.matrix(dt)
+        _, Y, phi = self.matrix(rule)
         a, y0 = pieces
         zp = md.from_modal(y0 + Y @ P)
         w = a + md.chol.solve(md.F @ P - md.C @ zp)
