@@ -375,9 +375,30 @@ def _sigterm(signum, frame):
     raise KeyboardInterrupt
 
 
+#: The BLAS/OpenMP thread counts a user may set; where none is set, the command uses one thread.
+THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _one_blas_thread_unless_asked() -> None:
+    """One BLAS thread unless the user chose a count (docs/performance.md, "Threads").
+
+    On a 2-core machine that others also load, a multi-threaded BLAS made the flexible pad's
+    dense set-up about ten times slower (threads waiting for each other), against at most
+    2× to gain on an idle one.  Set before NumPy is imported, so it holds for this process
+    and for the worker processes it starts.
+    """
+    import os
+
+    if not any(v in os.environ for v in THREAD_VARIABLES):
+        for v in THREAD_VARIABLES:
+            os.environ[v] = "1"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``porolube`` script; returns the exit status."""
     _STATE.update(out=None, debug=False)
+    if "numpy" not in sys.modules:
+        _one_blas_thread_unless_asked()
     previous = None
     try:
         previous = signal.signal(signal.SIGTERM, _sigterm)
