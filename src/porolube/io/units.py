@@ -39,7 +39,20 @@ from pydantic_core import PydanticCustomError
 from porolube.errors import UserInputError
 
 #: The one unit registry of the package (decimal arithmetic, see the module docstring).
-UREG = pint.UnitRegistry(non_int_type=Decimal)
+def _registry() -> pint.UnitRegistry:
+    """pint's registry, with its parsed definitions cached in the user's cache folder when it can.
+
+    Parsing pint's definition files is most of the ~0.5 s a registry takes to build; the
+    cache (pint's own ``cache_folder=":auto:"``) brings it to ~0.07 s.  Where the cache
+    cannot be used (no writable cache folder), the registry is built from the files.
+    """
+    try:
+        return pint.UnitRegistry(non_int_type=Decimal, cache_folder=":auto:")
+    except Exception:  # pragma: no cover - depends on the file system
+        return pint.UnitRegistry(non_int_type=Decimal)
+
+
+UREG = _registry()
 
 #: Longest quantity string handed to pint (pint's parser is slow on long input).
 MAX_QUANTITY_CHARS = 100
