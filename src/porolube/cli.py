@@ -280,25 +280,49 @@ def fit_command(
     _fit_and_write(read_creep_csv(data_file, load_step=step), elements, out)
 
 
-#: The built-in default bearing of ``porolube demo``: the reference cartilage-like pad.
-DEMO_CASE = "flexible_porous_k1e-15"
+# --- reproduce: the whole reference study (issue 13) ----------------------------------
+@app.command("reproduce")
+def reproduce_command(
+    out: str = typer.Option("porolube-reproduce", "--out", metavar="DIR", help="output folder"),
+    quick: bool = typer.Option(
+        False, "--quick", help="coarser numerics (40 x 12 cells, looser time steps); the report states how far its "
+                               "values are from the default run's",
+    ),
+    workers: int = typer.Option(
+        None, "--workers", metavar="N", min=0, help="worker processes (default: one per core; 0: in this process)",
+    ),
+) -> None:
+    """Run every reference configuration of the study; tables, figures and a report beside the published values."""
+    from porolube.io.folder import check_output_folder
+    from porolube.report.reproduce_job import reproduce
+
+    target = check_output_folder(out)
+    _STATE["out"] = target
+    raise typer.Exit(reproduce(target, quick=quick, workers=workers, say=_say))
 
 
+# --- demo: the main job on built-in defaults ----------------------------------------------
 @app.command("demo")
 def demo_command(
     case_name: str = typer.Option(
-        DEMO_CASE, "--case", metavar="NAME",
-        help="a reference case: rigid_nonporous, rigid_porous_k1e-14, flexible_nonporous, flexible_porous_k1e-15, ...",
+        None, "--case", metavar="NAME",
+        help="run one reference case instead (rigid_nonporous, rigid_porous_k1e-14, flexible_porous_k1e-15, ...)",
     ),
     out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
 ) -> None:
-    """Run a built-in reference bearing (steady state, creep, fit, spectra) and write the results."""
+    """The main job on built-in defaults: the whole reference study, quick (porolube reproduce --quick)."""
     from porolube.io.case import reference_case
     from porolube.io.folder import check_output_folder
 
-    case = reference_case(case_name)
+    case = None if case_name is None else reference_case(case_name)
     target = check_output_folder(out)
     _STATE["out"] = target
+    if case is None:
+        from porolube.report.reproduce_job import reproduce
+
+        status = reproduce(target, quick=True, say=_say)
+        _say(f"demo: the quick reference study is in {target}; open {target / 'report.html'}")
+        raise typer.Exit(status)
     _run_and_write(case, ("creep",), target, {"reference_case": case_name})
 
 

@@ -138,6 +138,12 @@ NAMES: dict[str, Name] = _table(
     Name("max_relative_error", "largest |K*_fit − K*| / |K*| in the decade"),
     Name("max_storage_error_rel_to_storage", "largest |K′_fit − K′| / |K′| in the decade"),
     Name("max_loss_error_rel_to_loss", "largest |K″_fit − K″| / |K″| in the decade"),
+    # the reproduce tables: our values beside the study's (issue 13)
+    Name("permeability_m2", "permeability k", "m²"),
+    Name("h_o_rel_difference", "(h_o − published h_o) / published h_o"),
+    Name("K_f_rel_difference", "(K_f − published K_f) / published K_f"),
+    Name("nu_rel_difference", "(ν − published ν) / published ν"),
+    Name("alpha_difference", "α − published α"),
 )
 
 #: The keys of result records that are not physical quantities (words, flags, counters,
@@ -194,6 +200,9 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("max_load_imbalance", "largest per-step load imbalance"),
         ("max_relative_deviation", "largest relative deviation"),
         ("alpha_stderr", "standard error of α"),
+        ("run_mode", "default or quick numerics (porolube reproduce)"),
+        ("fit_model", "which fit a table row belongs to"),
+        ("element", "element number, in order of ν"),
     )),
     *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
         "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),
