@@ -291,6 +291,9 @@ def reproduce_command(
     workers: int = typer.Option(
         None, "--workers", metavar="N", min=0, help="worker processes (default: one per core; 0: in this process)",
     ),
+    case_figures: bool = typer.Option(
+        False, "--case-figures", help="also draw each case's own porolube-run figures in its folder (slower)",
+    ),
 ) -> None:
     """Run every reference configuration of the study; tables, figures and a report beside the published values."""
     from porolube.io.folder import check_output_folder
@@ -298,7 +301,7 @@ def reproduce_command(
 
     target = check_output_folder(out)
     _STATE["out"] = target
-    raise typer.Exit(reproduce(target, quick=quick, workers=workers, say=_say))
+    raise typer.Exit(reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures))
 
 
 # --- demo: the main job on built-in defaults ----------------------------------------------

@@ -44,11 +44,15 @@ def plot_film(steady, ax=None):
 
 def plot_pore_pressure(steady, pad_mesh, ax=None):
     """Filled contours of the pad's pore pressure p(x, y) (kPa), on the pad mesh."""
+    from matplotlib.ticker import MaxNLocator
+
     ax = _axes(ax)
     xy = pad_mesh.mesh.p
-    levels = np.linspace(min(0.0, steady.pore_pressure.min()), steady.pore_pressure.max(), 21) * 1e-3
-    cs = ax.tricontourf(xy[0] * 1e3, xy[1] * 1e3, steady.pore_pressure * 1e-3, levels=levels, cmap="viridis")
-    ax.figure.colorbar(cs, ax=ax, label="pore pressure p (kPa)")
+    p_kpa = steady.pore_pressure * 1e-3
+    # contour levels and colour-bar ticks on round values
+    levels = MaxNLocator(nbins=20, steps=[1, 2, 2.5, 5, 10]).tick_values(min(0.0, p_kpa.min()), p_kpa.max())
+    cs = ax.tricontourf(xy[0] * 1e3, xy[1] * 1e3, p_kpa, levels=levels, cmap="viridis")
+    ax.figure.colorbar(cs, ax=ax, label="pore pressure p (kPa)", ticks=MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10]))
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     ax.set_aspect("equal")

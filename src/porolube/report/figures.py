@@ -76,16 +76,33 @@ def _figure(figsize, **kw):
     return Figure(figsize=figsize, layout="constrained", **kw)
 
 
-def _fit_figures(fit, spectra_band: bool = True) -> dict:
+def _fit_figures(fit) -> dict:
+    """The fit's figures, their axes labelled per unit depth (a bearing's creep is C in m²/N).
+
+    The fitted spectra are shaded outside the band the creep record constrains.
+    """
+    from porolube.io.names import label, name
+
     creep = _figure((6.5, 6))
     a, b = creep.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
     rp.plot_creep_fit(fit, a)
     rp.plot_residuals(fit, b)
     a.set_xlabel("")
+    a.set_ylabel(label("compliance_m2_per_N"))
+    b.set_xlabel(label("time_s"))
     storage = _figure((6.5, 4.5))
-    rp.plot_storage_loss(fit, ax=storage.subplots())
+    ax = storage.subplots()
+    rp.plot_storage_loss(fit, ax=ax)
+    ax.set_ylabel(f"storage K′, loss K″ {name('storage_N_per_m2').unit_text}")
+    for line in ax.get_lines():  # the primes as on every other figure
+        line.set_label(line.get_label().replace("K''", "K″").replace("K'", "K′"))
+    ax.legend(loc="upper left", fontsize="small")
+    ax.set_xlabel(label("omega_rad_s"))
     damping = _figure((6.5, 4.5))
-    rp.plot_damping(fit, ax=damping.subplots())
+    ax = damping.subplots()
+    rp.plot_damping(fit, ax=ax)
+    ax.set_ylabel(label("damping_Ns_per_m2"))
+    ax.set_xlabel(label("omega_rad_s"))
     return {"creep_fit": creep, "storage_loss": storage, "damping": damping}
 
 
@@ -122,8 +139,9 @@ def run_figures(result) -> dict:
             from porolube.pad.fields import pad_fields
 
             figs["pad_fields"] = pp.pad_fields_figure(
-                pad_fields(model.bearing.pad, s.pad_state),
-                _figure((8, 8.5)), title=f"{caption}\nsteady state at W, before the load step")
+                pad_fields(model.bearing.pad, s.pad_state), _figure((8, 8.5)),
+                title=f"{caption}\nthe steady state at W = {s.load:g} N/m (t = 0, before the load step)",
+                when="steady state at W (t = 0)")
         elif s.pore_pressure is not None and getattr(model.bearing, "pad", None) is not None:
             fig = _figure((7, 3))
             bp.plot_pore_pressure(s, model.bearing.pad.pad_mesh, ax=fig.subplots())

@@ -32,6 +32,20 @@ def _pad_flat(ax, values) -> None:
         ax.set_ylim(mid / 3.0, mid * 3.0)
 
 
+def shade_outside_data(axes, time_s) -> None:
+    """Grey where ω < 1/t_max or ω > 1/t_min of a creep record: there a fitted chain is extrapolated."""
+    t = np.asarray(time_s, dtype=float)
+    t = t[t > 0]
+    if not t.size:
+        return
+    for ax in axes:
+        lo, hi = ax.get_xlim()
+        ax.axvspan(lo, 1.0 / t[-1], color="0.92", zorder=0, lw=0)
+        if 1.0 / t[0] < hi:
+            ax.axvspan(1.0 / t[0], hi, color="0.92", zorder=0, lw=0)
+        ax.set_xlim(lo, hi)
+
+
 def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None = None):
     """Direct storage K′, loss K″, damping B and loss factor K″/K′ against ω (log axes).
 
@@ -72,7 +86,8 @@ def plot_harmonic_comparison(harmonic, axes=None):
     """Storage and loss (log–log) of the fitted chain against the direct K*(ω), and the errors.
 
     The third panel shows each error relative to its own direct value: |K′_fit − K′|/|K′|
-    and |K″_fit − K″|/|K″| (issue 13), beside the complex |K*_fit − K*|/|K*|.
+    and |K″_fit − K″|/|K″| (issue 13), beside the complex |K*_fit − K*|/|K*|.  Frequencies
+    outside the band the creep record constrains (1/t_max … 1/t_min) are shaded.
 
     Parameters
     ----------
@@ -102,4 +117,6 @@ def plot_harmonic_comparison(harmonic, axes=None):
         axes[2].legend(fontsize="small")
     axes[2].set_xlabel(label("omega_rad_s"))
     axes[2].set_ylabel("relative error of the fit")
+    if fit is not None:
+        shade_outside_data(axes, fit.time_s)
     return axes

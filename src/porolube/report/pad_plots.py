@@ -13,7 +13,7 @@ import numpy as np
 _COMPONENTS = {
     "u_x": ("displacement", 0, "u_x (µm)", 1e6),
     "u_y": ("displacement", 1, "u_y (µm)", 1e6),
-    "pore_pressure": ("pore_pressure", None, "p (kPa)", 1e-3),
+    "pore_pressure": ("pore_pressure", None, "pore pressure p (kPa)", 1e-3),
     "sigma_xx": ("effective_stress", 0, "σ'_xx (kPa)", 1e-3),
     "sigma_yy": ("effective_stress", 1, "σ'_yy (kPa)", 1e-3),
     "sigma_xy": ("effective_stress", 3, "σ'_xy (kPa)", 1e-3),
@@ -51,7 +51,7 @@ def field_values(fields, name: str) -> tuple[np.ndarray, str, float]:
 
 
 def plot_pad_field(fields, name: str = "pore_pressure", ax=None, levels: int = 20, colorbar: bool = True,
-                   log: bool | None = None):
+                   log: bool | None = None, when: str | None = None):
     """Filled contours of one field component over the pad (x, y in mm).
 
     Parameters
@@ -62,6 +62,7 @@ def plot_pad_field(fields, name: str = "pore_pressure", ax=None, levels: int = 2
     levels : int — number of contour levels (linear scale)
     colorbar : bool
     log : bool, optional — log colour scale; default for the fields in :data:`LOG_FIELDS`
+    when : str, optional — which time the map shows, for its title (default from ``fields.t``)
 
     Returns
     -------
@@ -95,17 +96,19 @@ def plot_pad_field(fields, name: str = "pore_pressure", ax=None, levels: int = 2
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     ax.set_aspect("equal")
-    ax.set_title(f"{label} at {_when(fields.t)}", fontsize="medium")
+    ax.set_title(f"{label}, {when or _when(fields.t)}", fontsize="medium")
     return ax
 
 
 def _when(t: float) -> str:
-    """"steady state" for the relaxed state (t = ∞), else "t = … s"."""
-    return "steady state" if not np.isfinite(t) else f"t = {t:.3g} s"
+    """"steady state" for the relaxed state (t = ∞), else "t = … s after the load step"."""
+    return "steady state" if not np.isfinite(t) else f"t = {t:.3g} s after the load step"
 
 
-def plot_deformed_mesh(fields, scale: float | None = None, ax=None, show_undeformed: bool = True):
-    """The mesh displaced by ``scale`` × u (x, y in mm); ``scale`` defaults to 10 % of H per max |u|.
+def plot_deformed_mesh(fields, scale: float | None = None, ax=None, show_undeformed: bool = True,
+                       when: str | None = None):
+    """The mesh displaced by ``scale`` × u (x, y in mm); ``scale`` defaults to 10 % of H per max |u|;
+    ``when`` says which time it shows (default from ``fields.t``).
 
     Returns
     -------
@@ -127,11 +130,11 @@ def plot_deformed_mesh(fields, scale: float | None = None, ax=None, show_undefor
     ax.set_aspect("equal")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"deformed mesh, displacement × {scale:.3g}, {_when(fields.t)}", fontsize="medium")
+    ax.set_title(f"deformed mesh, displacement × {scale:.3g}, {when or _when(fields.t)}", fontsize="medium")
     return ax
 
 
-def pad_fields_figure(fields, fig=None, title: str | None = None):
+def pad_fields_figure(fields, fig=None, title: str | None = None, when: str | None = None):
     """Deformed mesh, pore pressure and Darcy-flux magnitude (log scale) in one figure.
 
     Parameters
@@ -139,6 +142,7 @@ def pad_fields_figure(fields, fig=None, title: str | None = None):
     fields : PadFields
     fig : matplotlib Figure, optional — drawn on (a new pyplot-free Figure by default)
     title : str, optional — a suptitle (e.g. the case and what differs from the reference)
+    when : str, optional — which time the fields are at, for every panel's title
 
     Returns
     -------
@@ -148,14 +152,14 @@ def pad_fields_figure(fields, fig=None, title: str | None = None):
 
     fig = Figure(figsize=(8, 8.5), layout="constrained") if fig is None else fig
     axes = fig.subplots(3, 1)
-    plot_deformed_mesh(fields, ax=axes[0])
+    plot_deformed_mesh(fields, ax=axes[0], when=when)
     if fields.pore_pressure is not None:
-        plot_pad_field(fields, "pore_pressure", ax=axes[1])
+        plot_pad_field(fields, "pore_pressure", ax=axes[1], when=when)
     else:
         axes[1].set_axis_off()
         axes[1].text(0.5, 0.5, "no pore fluid (dry pad)", ha="center", transform=axes[1].transAxes)
     if np.max(np.abs(fields.darcy_flux)) > 0:
-        plot_pad_field(fields, "w_magnitude", ax=axes[2])
+        plot_pad_field(fields, "w_magnitude", ax=axes[2], when=when)
     else:
         axes[2].set_axis_off()
         axes[2].text(0.5, 0.5, "no Darcy flow (k = 0)", ha="center", transform=axes[2].transAxes)

@@ -42,7 +42,7 @@ from porolube.report.reproduce_tables import (
     rigid_rows,
 )
 
-__all__ = ["write_report", "report_markdown", "report_html", "study_files", "quick_note", "bound_groups",
+__all__ = ["write_report", "report_markdown", "report_html", "study_files", "quick_note", "bound_groups", "format_bound",
            "FIGURE_CAPTIONS"]
 
 #: The caption of each study figure (the quick-run statement is added where it applies).
@@ -94,7 +94,7 @@ def bound_groups(case_bounds: dict) -> dict[str, float | None]:
     return out
 
 
-def _fmt_bound(v, absolute: bool = False) -> str:
+def format_bound(v, absolute: bool = False) -> str:
     if v is None:
         return "—"
     return f"{v:.2g}" if absolute else f"{100 * v:.2g} %"
@@ -111,8 +111,8 @@ def quick_note(bounds: dict | None) -> str:
         vals = [g[title] for g in groups if g[title] is not None]
         return max(vals) if vals else None
 
-    return (f"{head}; differs from the default run by at most {_fmt_bound(worst('h_o'))} in h_o, "
-            f"{_fmt_bound(worst('C(t), t ≥ 1e-5 s'))} in C(t) and {_fmt_bound(worst('direct K′, K″'))} in the direct "
+    return (f"{head}; differs from the default run by at most {format_bound(worst('h_o'))} in h_o, "
+            f"{format_bound(worst('C(t), t ≥ 1e-5 s'))} in C(t) and {format_bound(worst('direct K′, K″'))} in the direct "
             "K′, K″ (measured; per configuration in the report)")
 
 
@@ -137,7 +137,7 @@ def _bounds_section(study, bounds: dict | None) -> list[str]:
         g = bound_groups(case_bounds)
         same = bounds.get("same_elements", {}).get(name)
         n = "" if same is None else ("same" if same else "**differs**")
-        body.append([name] + [_fmt_bound(g[t], absolute="absolute" in t) for t in titles] + [n])
+        body.append([name] + [format_bound(g[t], absolute="absolute" in t) for t in titles] + [n])
     lines += [markdown_table(["configuration", *titles, "element count"], body), ""]
     lines += [f"C(t) is compared at t = {', '.join(f'{t:g}' for t in COMPARE_TIMES_S)} s and the direct K′, K″ at "
               f"ω = {', '.join(f'{w:g}' for w in COMPARE_OMEGAS_RAD_S)} rad/s. "
@@ -493,11 +493,26 @@ def report_html(markdown_text: str, title: str = "porolube reproduce") -> str:
             f"<style>{_STYLE}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n")
 
 
+def render_figures(study, note: str, provenance: dict) -> dict[str, bytes]:
+    """PNG and PDF bytes of every study figure (≈ 1–2 s of CPU a figure, mostly tick-label layout).
+
+    Drawn here, one after the other: forking processes to draw them in parallel hangs where
+    the parent's BLAS threads hold locks at the fork, and spawned ones re-import matplotlib.
+    """
+    from porolube.report.figures import figure_files
+    from porolube.report.reproduce_figures import FIGURES, build_figure
+
+    files: dict[str, bytes] = {}
+    for stem in FIGURES:
+        fig = build_figure(stem, study, note)
+        files |= figure_files({stem: fig}, provenance)
+    return files
+
+
 def study_files(study) -> dict[str, bytes]:
     """Every file of the study's folder (tables, figures, report), name → bytes."""
     from porolube.io.provenance import provenance
-    from porolube.report.figures import figure_files
-    from porolube.report.reproduce_figures import study_figures
+    from porolube.report.reproduce_figures import FIGURES
 
     note = quick_note(quick_bounds()) if study.quick else ""
     files = {"table_rigid.csv": csv_bytes(rigid_rows(study), RIGID_COLUMNS),
@@ -505,16 +520,15 @@ def study_files(study) -> dict[str, bytes]:
     head = f"<!-- {study.settings} -->\n" + (f"**{note}.**\n\n" if note else "")
     files["table_rigid.md"] = (head + rigid_markdown(rigid_rows(study)) + "\n").encode("utf-8")
     files["table_flexible.md"] = (head + flexible_markdown(flexible_rows(study)) + "\n").encode("utf-8")
-    figures = study_figures(study, note=note)
-    prov = provenance(input_kind="reproduce study", mode=study.mode)
-    files |= figure_files(figures, prov)
-    md = report_markdown(study, list(figures))
+    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode))
+    figures = list(FIGURES)
+    md = report_markdown(study, figures)
     files["report.md"] = md.encode("utf-8")
 
     def data_uri(stem: str) -> str:
         return "data:image/png;base64," + base64.b64encode(files[f"{stem}.png"]).decode("ascii")
 
-    files["report.html"] = report_html(report_markdown(study, list(figures), src=data_uri)).encode("utf-8")
+    files["report.html"] = report_html(report_markdown(study, figures, src=data_uri)).encode("utf-8")
     return files
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from porolube.analysis.reproduce import published_chain
 from porolube.io.names import label, name
 
-__all__ = ["study_figures", "FIGURES", "case_colour", "prefixed_label"]
+__all__ = ["study_figures", "build_figure", "FIGURES", "case_colour", "prefixed_label"]
 
 #: Figure stems in the order the report shows them.
 FIGURES = ("creep_displacement", "compliance_fits", "rigid_storage_loss", "rigid_porous_compliance",
@@ -421,6 +421,11 @@ _BUILDERS = {
     "damping_all": fig_damping_all,
     "load_curves": fig_load_curves,
 }
+
+
+def build_figure(stem: str, study, note: str = ""):
+    """One study figure (a stem of :data:`FIGURES`)."""
+    return _BUILDERS[stem](study, note)
 
 
 def study_figures(study, note: str = "") -> dict:

@@ -74,10 +74,11 @@ def _rel(ours, theirs) -> str:
     return "" if ours is None or theirs is None else f" ({100 * (ours / theirs - 1):+.1f} %)".replace("-", "−")
 
 
-def summary_lines(study, out: str | Path) -> list[str]:
+def summary_lines(study, out: str | Path, report_s: float | None = None) -> list[str]:
     """The one-screen summary: a line per configuration, then where the tables and report are."""
     out = Path(out)
     wall = f" in {study.seconds:.1f} s" if study.seconds == study.seconds else ""
+    wall += "" if report_s is None else f" (+ {report_s:.1f} s for the report)"
     where = "in this process" if study.workers == 0 else f"on {study.workers} worker process(es)"
     lines = [f"porolube reproduce ({study.settings}): {len(study.cases)} configurations{wall} {where}",
              "  (our value, and in brackets its difference from the published one)",
@@ -108,26 +109,30 @@ def summary_lines(study, out: str | Path) -> list[str]:
 
 def reproduce(out: str | Path, quick: bool = False, workers: int | None = None,
               say: Callable[..., None] = _print, names: tuple[str, ...] = CONFIGURATIONS,
-              progress: bool | None = None) -> int:
+              progress: bool | None = None, case_figures: bool = False) -> int:
     """Run the study into ``out`` and write its report; returns the exit status (module docstring).
 
     Parameters
     ----------
     out : path — the output folder (made if needed; its earlier report files are replaced)
-    quick : bool — the coarser :data:`porolube.analysis.reproduce.QUICK` numerics; the cases
-        then write their data files without their own figures (the study's figures cover them)
+    quick : bool — the coarser :data:`porolube.analysis.reproduce.QUICK` numerics
     workers : int, optional — worker processes (default: one per core; 0: in this process)
     say : callable — ``say(line, err=False)`` prints a whole line
     names : tuple of str — the configurations (default: all ten)
     progress : bool, optional — force the rich progress bar on or off (default: on a terminal)
+    case_figures : bool — also draw each case's own ``porolube run`` figures in its folder (about
+        ten a case, 1–2 s of CPU each: as much as a rigid case's computation several times over);
+        by default the case folders hold the data files and the study's figures cover them
     """
     from porolube.io.folder import check_output_folder
 
     target = check_output_folder(out)
     with StudyProgress(len(names), say, tty=progress) as bar:
         study = run_study(target, quick=quick, workers=workers, on_outcome=bar, names=names,
-                          plots=False if quick else None)
+                          plots=case_figures)
+    t0 = time.perf_counter()
     write_report(study, target)
-    for line in summary_lines(study, target):
+    report_s = time.perf_counter() - t0
+    for line in summary_lines(study, target, report_s):
         say(line)
     return study.exit_status

@@ -161,7 +161,11 @@ def _pub(v) -> str:
 
 
 def _pct(v) -> str:
-    return "—" if v is None else f"{100 * v:+.2f} %"
+    """A relative difference in per cent; beyond +900 % as the ratio ours/published (×9.6e+04)."""
+    if v is None:
+        return "—"
+    text = f"×{1 + v:.3g}" if v > 9 else f"{100 * v:+.2f} %"
+    return text.replace("-", "−")
 
 
 def _alpha(v) -> str:
@@ -169,7 +173,7 @@ def _alpha(v) -> str:
 
 
 def _dalpha(v) -> str:
-    return "—" if v is None else f"{v:+.4f}"
+    return "—" if v is None else f"{v:+.4f}".replace("-", "−")
 
 
 def _um(v) -> str:
