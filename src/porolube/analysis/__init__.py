@@ -7,6 +7,7 @@ module             its one job
 ``results``        RunResult, StepFailure, Timings: the records of a run
 ``harmonic``       direct K*(ω), its poles and modes, fitted against direct
 ``fit_creep``      ``fit_creep(data)``: the pipeline behind ``porolube fit``
+``reproduce``      the reference study: every configuration, read back, compared
 =================  =======================================================
 
 Solvers live in :mod:`porolube.coupled` and write no files; files are written by

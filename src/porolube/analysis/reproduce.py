@@ -29,8 +29,10 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import math
+import os
 import time
 from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
@@ -43,7 +45,8 @@ from porolube.errors import UserInputError
 
 __all__ = [
     "CONFIGURATIONS", "STUDY_ANALYSES", "QuickSettings", "QUICK", "study_cases", "study_tasks",
-    "CaseRecord", "Study", "run_study", "read_study", "read_case", "published", "published_entry",
+    "CaseRecord", "Study", "run_study", "study_cluster", "map_on", "read_study", "read_case", "published",
+    "published_entry",
     "published_chain", "case_quantities", "quantity_differences", "quick_bounds",
 ]
 
@@ -422,9 +425,59 @@ def _expected_cost_rank(case) -> int:
     return 0 if case.pad.permeability > 0 else 1
 
 
+#: The workers of a study's cluster: one case per core, one BLAS thread per case (as the runner's).
+ONE_THREAD = {k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+
+
+@contextmanager
+def study_cluster(workers: int | None = None):
+    """A Dask LocalCluster on loopback for one study, as :func:`run_tasks` makes its own.
+
+    The study keeps it for the cases (``run_tasks(..., scheduler=…)``), then reads the case
+    folders back and draws its figures on the same warm workers.  Yields the scheduler
+    address, or None for ``workers=0`` (everything in this process).
+    """
+    from porolube.analysis.runner import default_workers
+
+    n = default_workers() if workers is None else int(workers)
+    if n == 0:
+        yield None
+        return
+    from dask.distributed import LocalCluster
+
+    saved = {k: os.environ.get(k) for k in ONE_THREAD}
+    os.environ.update(ONE_THREAD)
+    try:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=40)
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    try:
+        yield cluster.scheduler_address
+    finally:
+        cluster.close()
+
+
+def map_on(scheduler: str | None, fn, *iterables, **kwargs) -> list:
+    """``[fn(*args, **kwargs) for args in zip(*iterables)]``, on the cluster at ``scheduler`` if given."""
+    if scheduler is None:
+        return [fn(*args, **kwargs) for args in zip(*iterables)]
+    from dask.distributed import Client
+
+    with Client(scheduler) as client:
+        # each shared value goes to every worker once (a one-item list: scatter splits dicts and lists)
+        shared = {k: client.scatter([v], broadcast=True)[0] for k, v in kwargs.items()}
+        return client.gather(client.map(fn, *iterables, pure=False, **shared))
+
+
 def run_study(out_dir: str | Path, quick: bool = False, workers: int | None = None,
               on_outcome: Callable[[CaseOutcome], None] | None = None,
-              names: tuple[str, ...] = CONFIGURATIONS, plots: bool | None = None) -> Study:
+              names: tuple[str, ...] = CONFIGURATIONS, plots: bool | None = None,
+              scheduler: str | None = None) -> Study:
     """Run every configuration into ``out_dir/cases/`` and read the folders back.
 
     Parameters
@@ -435,6 +488,8 @@ def run_study(out_dir: str | Path, quick: bool = False, workers: int | None = No
     on_outcome : callable, optional — called with each case's outcome as it finishes
     names : tuple of str — the configurations (default: all ten)
     plots : bool, optional — the cases' own figures (default: the cases' ``output.plots``)
+    scheduler : str, optional — a running cluster (:func:`study_cluster`) to use; then the case
+        folders are read back (and their two-element fits made) on its workers too
 
     Returns
     -------
@@ -448,10 +503,11 @@ def run_study(out_dir: str | Path, quick: bool = False, workers: int | None = No
     # the longest cases first, so that no worker is left with one at the end (outcomes keep the given order)
     order = sorted(range(len(tasks)), key=lambda i: _expected_cost_rank(tasks[i].case))
     t0 = time.perf_counter()
-    done = run_tasks([tasks[i] for i in order], workers=n_workers, on_outcome=on_outcome)
+    done = run_tasks([tasks[i] for i in order], workers=n_workers, scheduler=scheduler, on_outcome=on_outcome)
     seconds = time.perf_counter() - t0
     outcomes = [o for _, o in sorted(zip(order, done), key=lambda pair: pair[0])]
-    cases = tuple(read_case(o.out_dir, seconds=o.seconds) for o in outcomes if o.status != "error")
+    kept = [o for o in outcomes if o.status != "error"]
+    cases = tuple(map_on(scheduler, read_case, [o.out_dir for o in kept], [o.seconds for o in kept]))
     return Study(cases, quick, min(n_workers, len(tasks)), seconds, date, tuple(outcomes))
 
 

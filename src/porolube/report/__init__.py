@@ -1,12 +1,16 @@
-"""Figures (matplotlib, imported lazily; the library never chooses a backend).
+"""Figures, tables and reports (matplotlib, imported lazily; the library never chooses a backend).
 
-==================  ==================================================
-module              its one job
-==================  ==================================================
-``figures``         a run's figures by name, rendered to PNG and PDF
-``bearing_plots``   film profiles, against the rigid pad, load curve
-``pad_plots``       pad fields: contour maps, deformed mesh
-``harmonic_plots``  direct K*(ω): storage, loss, damping; fit vs direct
-``rheology_plots``  chain fits: data, fit, residuals, K', K'', damping
-==================  ==================================================
+=======================  ==================================================
+module                   its one job
+=======================  ==================================================
+``figures``              a run's figures by name, rendered to PNG and PDF
+``bearing_plots``        film profiles, against the rigid pad, load curve
+``pad_plots``            pad fields: contour maps, deformed mesh
+``harmonic_plots``       direct K*(ω): storage, loss, damping; fit vs direct
+``rheology_plots``       chain fits: data, fit, residuals, K', K'', damping
+``reproduce_tables``     the study's tables beside ours (CSV, Markdown)
+``reproduce_figures``    the study's figures, the published chains dashed
+``report``               report.md and report.html of a reproduce study
+``reproduce_job``        ``porolube reproduce``: run, write, progress, summary
+=======================  ==================================================
 """

@@ -493,24 +493,29 @@ def report_html(markdown_text: str, title: str = "porolube reproduce") -> str:
             f"<style>{_STYLE}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n")
 
 
-def render_figures(study, note: str, provenance: dict) -> dict[str, bytes]:
-    """PNG and PDF bytes of every study figure (≈ 1–2 s of CPU a figure, mostly tick-label layout).
-
-    Drawn here, one after the other: forking processes to draw them in parallel hangs where
-    the parent's BLAS threads hold locks at the fork, and spawned ones re-import matplotlib.
-    """
+def render_figure(stem: str, study, note: str, provenance: dict) -> dict[str, bytes]:
+    """PNG and PDF bytes of one study figure (≈ 1–2 s of CPU, mostly tick-label layout)."""
     from porolube.report.figures import figure_files
-    from porolube.report.reproduce_figures import FIGURES, build_figure
+    from porolube.report.reproduce_figures import build_figure
 
-    files: dict[str, bytes] = {}
-    for stem in FIGURES:
-        fig = build_figure(stem, study, note)
-        files |= figure_files({stem: fig}, provenance)
-    return files
+    return figure_files({stem: build_figure(stem, study, note)}, provenance)
 
 
-def study_files(study) -> dict[str, bytes]:
-    """Every file of the study's folder (tables, figures, report), name → bytes."""
+def render_figures(study, note: str, provenance: dict, scheduler: str | None = None) -> dict[str, bytes]:
+    """PNG and PDF bytes of every study figure, drawn on the study's cluster if given, else here."""
+    from porolube.analysis.reproduce import map_on
+    from porolube.report.reproduce_figures import FIGURES
+
+    parts = map_on(scheduler, render_figure, FIGURES, study=study, note=note, provenance=provenance)
+    return {name: data for part in parts for name, data in part.items()}
+
+
+def study_files(study, scheduler: str | None = None) -> dict[str, bytes]:
+    """Every file of the study's folder (tables, figures, report), name → bytes.
+
+    ``scheduler``: the study's cluster (:func:`porolube.analysis.reproduce.study_cluster`), which
+    draws the figures in parallel; None draws them here.
+    """
     from porolube.io.provenance import provenance
     from porolube.report.reproduce_figures import FIGURES
 
@@ -520,7 +525,7 @@ def study_files(study) -> dict[str, bytes]:
     head = f"<!-- {study.settings} -->\n" + (f"**{note}.**\n\n" if note else "")
     files["table_rigid.md"] = (head + rigid_markdown(rigid_rows(study)) + "\n").encode("utf-8")
     files["table_flexible.md"] = (head + flexible_markdown(flexible_rows(study)) + "\n").encode("utf-8")
-    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode))
+    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), scheduler)
     figures = list(FIGURES)
     md = report_markdown(study, figures)
     files["report.md"] = md.encode("utf-8")
@@ -532,8 +537,11 @@ def study_files(study) -> dict[str, bytes]:
     return files
 
 
-def write_report(study, out_dir: str | Path) -> list[Path]:
-    """Write the study's tables, figures and report into ``out_dir`` as one set (its ``cases/`` stay)."""
+def write_report(study, out_dir: str | Path, scheduler: str | None = None) -> list[Path]:
+    """Write the study's tables, figures and report into ``out_dir`` as one set (its ``cases/`` stay).
+
+    ``scheduler``: the study's cluster, to draw the figures on (see :func:`study_files`).
+    """
     from porolube.io.folder import commit_files
 
-    return commit_files(out_dir, study_files(study), kind="reproduce")
+    return commit_files(out_dir, study_files(study, scheduler), kind="reproduce")

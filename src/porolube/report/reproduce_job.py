@@ -19,7 +19,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from porolube.analysis.reproduce import CONFIGURATIONS, published_entry, run_study
+from porolube.analysis.reproduce import CONFIGURATIONS, published_entry, run_study, study_cluster
+from porolube.analysis.runner import default_workers
 from porolube.report.report import write_report
 
 __all__ = ["reproduce", "StudyProgress", "summary_lines"]
@@ -127,12 +128,14 @@ def reproduce(out: str | Path, quick: bool = False, workers: int | None = None,
     from porolube.io.folder import check_output_folder
 
     target = check_output_folder(out)
-    with StudyProgress(len(names), say, tty=progress) as bar:
-        study = run_study(target, quick=quick, workers=workers, on_outcome=bar, names=names,
-                          plots=case_figures)
-    t0 = time.perf_counter()
-    write_report(study, target)
-    report_s = time.perf_counter() - t0
+    n = default_workers() if workers is None else int(workers)
+    with study_cluster(min(n, len(names))) as scheduler:
+        with StudyProgress(len(names), say, tty=progress) as bar:
+            study = run_study(target, quick=quick, workers=n, on_outcome=bar, names=names, plots=case_figures,
+                              scheduler=scheduler)
+        t0 = time.perf_counter()
+        write_report(study, target, scheduler=scheduler)
+        report_s = time.perf_counter() - t0
     for line in summary_lines(study, target, report_s):
         say(line)
     return study.exit_status
