@@ -262,3 +262,15 @@ def test_an_output_path_that_is_a_file_is_refused_before_computing(tmp_path):
     target.write_text("x")
     done = _script("reproduce", "--quick", "--out", target)
     assert done.returncode == 2 and "--out" in done.stderr and "is a file" in done.stderr
+
+
+def test_demo_runs_the_quick_study_and_says_where_the_report_is(tmp_path, monkeypatch, capsys):
+    import porolube.report.reproduce_job as job
+    from porolube.cli import main
+
+    calls = []
+    monkeypatch.setattr(job, "reproduce", lambda out, **kw: calls.append((Path(out), kw)) or 0)
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    (out, kw), = calls
+    assert out == tmp_path / "demo" and kw["quick"] is True
+    assert f"open {tmp_path / 'demo' / 'report.html'}" in capsys.readouterr().out

@@ -63,7 +63,8 @@ def _figure(width: float, height: float):
 def _panel_tag(ax, tag: str) -> None:
     """``(a)`` and the panel's own title, left above the axes."""
     words = ax.get_title()
-    ax.set_title(f"({tag}) {words}".rstrip(), loc="left", fontsize="small")
+    # padded, so that a linear axis's offset text (1e−8) sits below it, not on it
+    ax.set_title(f"({tag}) {words}".rstrip(), loc="left", fontsize="small", pad=14)
     ax.set_title("")
 
 
