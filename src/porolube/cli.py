@@ -99,15 +99,16 @@ class _Progress:
 
 
 def _load_case(case_file: str, settings: list[str]):
-    from porolube.io.case import load_case
+    """(Case, CaseInputs); each InputWarning (a setting that does not apply) as one line."""
+    from porolube.io.case import load_case_with_inputs
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        case = load_case(case_file, settings)
+        case, inputs = load_case_with_inputs(case_file, settings)
     for w in caught:
         if issubclass(w.category, UserWarning):
             _say(f"warning: {w.message}", err=True)
-    return case
+    return case, inputs
 
 
 def _print_failure(result) -> None:
@@ -148,11 +149,11 @@ def run_command(
     if load_curve:
         analyses.append("load_curve")
     analyses = resolve_analyses(analyses)
-    case = _load_case(case_file, settings or [])
+    case, case_inputs = _load_case(case_file, settings or [])
     target = check_output_folder(out if out is not None else case.output.directory,
                                  "--out" if out is not None else "output.directory")
     _STATE["out"] = target
-    inputs = {"case_file": str(case_file), "overrides": list(settings or []), "analyses": list(analyses)}
+    inputs = {**case_inputs.to_dict(), "analyses": list(analyses)}
     _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
 
 
@@ -327,6 +328,41 @@ def demo_command(
         _say(f"demo: the quick reference study is in {target}; open {target / 'report.html'}")
         raise typer.Exit(status)
     _run_and_write(case, ("creep",), target, {"reference_case": case_name})
+
+
+# --- explore: the design explorer in the browser (issue 16) ---------------------------
+@app.command("explore")
+def explore_command(
+    case: str = typer.Option(
+        None, "--case", metavar="CASE",
+        help="starting design: a case file or a reference case (default: flexible_porous_k1e-15)",
+    ),
+    port: int = typer.Option(5006, "--port", metavar="PORT", help="TCP port (0 picks a free one)"),
+    host: str = typer.Option("127.0.0.1", "--host", metavar="ADDRESS", help="address to listen on (loopback)"),
+    export_dir: str = typer.Option(
+        "porolube-explore", "--export-dir", metavar="DIR", help="folder for the page's exports (TOML and CSV)"
+    ),
+) -> None:
+    """Start the design explorer, a local web page: move the pad and operating values, watch K', K'' and B."""
+    from pathlib import Path as _Path
+
+    from porolube.explore.export import check_export_folder
+    from porolube.explore.server import serve
+    from porolube.io.case import reference_case
+
+    if not 0 <= port <= 65535:
+        raise UserInputError(f"--port must be 0-65535, got {port}")
+    if case is None:
+        base = reference_case(DEMO_CASE)
+    elif case.endswith(".toml") or _Path(case).exists():
+        base = _load_case(case, [])
+    else:
+        base = reference_case(case)
+    check_export_folder(export_dir)
+    try:
+        serve(base, host=host, port=port, export_dir=export_dir, say=_say, warn=lambda text: _say(text, err=True))
+    except KeyboardInterrupt:
+        _say("explorer stopped")
 
 
 def _internal_error(exc: BaseException) -> int:

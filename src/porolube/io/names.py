@@ -144,6 +144,8 @@ NAMES: dict[str, Name] = _table(
     Name("K_f_rel_difference", "(K_f − published K_f) / published K_f"),
     Name("nu_rel_difference", "(ν − published ν) / published ν"),
     Name("alpha_difference", "α − published α"),
+    # the design explorer's exported curves: one text column naming each curve
+    Name("curve", "curve shown"),
 )
 
 #: The keys of result records that are not physical quantities (words, flags, counters,
