@@ -230,14 +230,14 @@ def overshoot_integral(t: np.ndarray, C: np.ndarray) -> float:
     return float(np.trapezoid(C[-1] - C, t))
 
 
-def harmonic_band_loss(system) -> tuple[float, float]:
-    """(min K′ (N/m²), the largest ω (rad/s) with K″ < 0, or 0) on the default band of ``porolube run``."""
+def harmonic_band_loss(system) -> tuple[float, float, float]:
+    """(min K′ (N/m²), smallest and largest ω (rad/s) with K″ < 0, or 0, 0) on the band of ``porolube run``."""
     from porolube.rheology.spectrum import default_omega
 
     om = default_omega()
     k = system.impedance(1j * om)
     neg = om[k.imag < 0]
-    return float(k.real.min()), float(neg.max()) if neg.size else 0.0
+    return float(k.real.min()), float(neg.min()) if neg.size else 0.0, float(neg.max()) if neg.size else 0.0
 
 
 def frozen_film_height(bearing, u_y, leak, load, h_guess) -> float:
@@ -417,7 +417,8 @@ def mechanism(point: str, nx: int, ny: int) -> None:
           f"K^2 int (C(end) - C(t)) dt = {K_d ** 2 * excess:.4e} with K = 1/C_d, "
           f"{excess / creep.C[-1] ** 2:.4e} with K = 1/C(end)")
     band = harmonic_band_loss(sys_)
-    print(f"  on the default band 1e-4 ... 1e6 rad/s: min K' = {band[0]:.4e} N/m^2, K'' < 0 for omega < {band[1]:.3g} rad/s")
+    where = f"K'' < 0 at the sampled omega in [{band[1]:.3g}, {band[2]:.3g}] rad/s" if band[2] else "K'' > 0 there"
+    print(f"  on the default band 1e-4 ... 1e6 rad/s: min K' = {band[0]:.4e} N/m^2, {where}")
     t_inv = np.array([1.0, 10.0, m.t_peak, 300.0, m.t_minimum, 3e4, 3e5])
     C_inv = inverted_compliance(sys_.impedance, t_inv)
     print("\n  linear response C(t) = L^-1[1/(s K*(s))] (Talbot) against the creep at the 2 % step:")
@@ -436,7 +437,8 @@ def limits(points, nx, ny) -> None:
     from porolube.coupled.models import model_for
     from porolube.errors import ConvergenceError
 
-    print(f"{'case':>26} {'h_o um':>9} {'1/K_u undrained':>16} {'1/K_d drained':>14} {'ratio':>6}")
+    print(f"{'case':>26} {'h_o um':>9} {'max defl um':>11} {'1/K_u undrained':>16} {'1/K_d drained':>14} "
+          f"{'ratio':>6}")
     for point in points:
         try:
             model = model_for(point_case(point, nx, ny))
@@ -446,7 +448,8 @@ def limits(points, nx, ny) -> None:
             continue
         C_u = undrained_relaxed_compliance(model, steady)
         C_d = 1.0 / model.linear(steady).stiffness
-        print(f"{point:>26} {steady.h_o * 1e6:9.4f} {C_u:16.4e} {C_d:14.4e} {C_u / C_d:6.3f}", flush=True)
+        print(f"{point:>26} {steady.h_o * 1e6:9.4f} {-steady.u_y.min() * 1e6:11.3f} {C_u:16.4e} {C_d:14.4e} "
+              f"{C_u / C_d:6.3f}", flush=True)
 
 
 def _mesh(text: str) -> tuple[int, int]:
@@ -469,7 +472,7 @@ def main() -> None:
         for p in points:
             mechanism(p, *_mesh(args.mesh))
     else:
-        limits(args.points or ["a", "b", "flexible_porous_k1e-16", "flexible_porous_k1e-15",
+        limits(args.points or ["a", "b", "flexible_nonporous", "flexible_porous_k1e-16", "flexible_porous_k1e-15",
                                "flexible_porous_k1e-14"], *_mesh(args.mesh))
 
 
