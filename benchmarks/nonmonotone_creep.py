@@ -17,11 +17,13 @@ independent steady-state value ΔW⁻¹(h_o(W) − h_o(W + ΔW)) from two steady
 keeping the film and pad at chosen times, and prints (docs/validation.md, "Non-monotone
 creep of saturated porous pads"):
 
-* the decomposition of C(t) into the film's own compliance on the frozen pad, the
-  film-weighted settlement of the pad surface, and the squeeze and leakage terms (the film
-  linearised about the steady state);
-* the film's load at fixed h_o on the pad shapes at the peak and at the end;
-* the surface deflection under the outlet corner and the centre of pressure over time;
+* the steady film and pad surface, and the increments of the surface displacement, film
+  pressure and film thickness at 10 s, the peak, the minimum and the end;
+* over time: C against the quasi-static C of the film alone on the frozen pad shape, the
+  surface's volume change, the deflection at 0.25 L and 0.9 L, the centre of pressure and
+  the share of the load near the outlet; the pore pressure inside the pad;
+* the film's load at fixed h_o on the pad shapes at the peak and at the end, zone by zone,
+  and the film's load sensitivity to its thickness per zone;
 * the undrained-relaxed and drained-relaxed limits of the compliance;
 * K*(iω) as ω → 0 against the steady-state slope, and the inverted compliance of the
   linearised bearing at the peak and at the minimum (the dip is linear response).
@@ -284,15 +286,12 @@ def undrained_relaxed_compliance(model, steady) -> float:
     A = sealed.steady_operator().matrix
     base = np.concatenate([steady.u_y, -steady.leak])
     op = InterfaceOperator(A, base - A @ steady.P, float("inf"), "steady")
-    return 1.0 / _stiffness(bearing, op, steady, bearing_scales(bearing, steady.load, steady.h_o), coupled_system)
-
-
-def _stiffness(bearing, op, steady, sc, coupled_system) -> float:
-    """−dW/dh_o of the condensed steady system with interface operator ``op`` (N/m²)."""
+    # −dW/dh_o of the condensed steady system with that operator, as flexible_linear_coefficients
+    sc = bearing_scales(bearing, steady.load, steady.h_o)
     s = coupled_system(bearing, op, steady.P[1:-1], steady.h_o, steady.load, sc)
     n = s.J.shape[0] - 1
     dP = -np.linalg.solve(s.J[:n, :n], s.J[:n, n]) * sc.pressure / sc.height
-    return -float(bearing.grid.volume[1:-1] @ dP)
+    return -1.0 / float(bearing.grid.volume[1:-1] @ dP)
 
 
 def mechanism(point: str, nx: int, ny: int) -> None:
