@@ -32,6 +32,21 @@ def _pad_flat(ax, values) -> None:
         ax.set_ylim(mid / 3.0, mid * 3.0)
 
 
+def signed_loglog(ax, x, y, color: str, text: str) -> None:
+    """y against x on log axes, its sign kept: |y| solid where y > 0, dashed where y < 0.
+
+    A log axis cannot show a negative value; a non-monotone creep's loss (and damping) is
+    negative at low ω (docs/validation.md, "Non-monotone creep"), and hiding that would
+    misrepresent the bearing.  The legend says which part is negative.
+    """
+    y = np.asarray(y, dtype=float)
+    positive = np.where(y > 0, y, np.nan)
+    negative = np.where(y < 0, -y, np.nan)
+    ax.loglog(x, positive, color=color, ls="-", label=text)
+    if np.any(y < 0):
+        ax.loglog(x, negative, color=color, ls="--", label=f"−{text} where {text} < 0")
+
+
 def shade_outside_data(axes, time_s) -> None:
     """Grey where ω < 1/t_max or ω > 1/t_min of a creep record: there a fitted chain is extrapolated."""
     t = np.asarray(time_s, dtype=float)
@@ -62,19 +77,19 @@ def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None
     axes = _axes(axes, 3)
     d = harmonic.direct.spectra()
     w = d.omega
-    axes[0].loglog(w, np.abs(d.storage), "C0-", label="storage K′" + (" (|K′|, K′ < 0 somewhere)"
-                                                                       if np.any(d.storage <= 0) else ""))
-    axes[0].loglog(w, np.abs(d.loss), "C3-", label="loss K″")
+    signed_loglog(axes[0], w, d.storage, "C0", "storage K′")
+    signed_loglog(axes[0], w, d.loss, "C3", "loss K″")
     axes[0].set_ylabel(f"K′, K″ {name('storage_N_per_m2').unit_text}")
     axes[0].legend(fontsize="small")
-    axes[1].loglog(w, d.damping, "C2-")
-    _pad_flat(axes[1], d.damping)
+    signed_loglog(axes[1], w, d.damping, "C2", "damping B")
+    _pad_flat(axes[1], np.abs(d.damping))
     axes[1].set_ylabel(label("damping_Ns_per_m2"))
-    if np.all(d.loss_tangent > 0):
-        axes[2].loglog(w, d.loss_tangent, "C4-")
-    else:
-        axes[2].semilogx(w, d.loss_tangent, "C4-")
+    if np.any(d.damping < 0):
+        axes[1].legend(fontsize="small")
+    signed_loglog(axes[2], w, d.loss_tangent, "C4", "K″/K′")
     axes[2].set_ylabel(label("loss_factor"))
+    if np.any(d.loss_tangent < 0):
+        axes[2].legend(fontsize="small")
     for ax in axes:
         ax.set_xlabel(label("omega_rad_s"))
         if band_hz is not None:
