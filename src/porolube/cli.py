@@ -99,20 +99,24 @@ class _Progress:
 
 
 def _load_case(case_file: str, settings: list[str]):
-    from porolube.io.case import load_case
+    """(Case, CaseInputs); each InputWarning (a setting that does not apply) as one line."""
+    from porolube.io.case import load_case_with_inputs
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        case = load_case(case_file, settings)
+        case, inputs = load_case_with_inputs(case_file, settings)
     for w in caught:
         if issubclass(w.category, UserWarning):
             _say(f"warning: {w.message}", err=True)
-    return case
+    return case, inputs
 
 
 def _print_failure(result) -> None:
     f = result.failure
-    label = {"check": "check failed", "solver": "solver failed", "interrupted": "interrupted"}[f.kind]
+    if f.kind == "interrupted":
+        _say(f"interrupted: {f.message}", err=True)
+        return
+    label = {"check": "check failed", "solver": "solver failed"}[f.kind]
     _say(f"{label}: {f.step}: {f.message}", err=True)
     for key, value in f.diagnostics.items():
         if isinstance(value, (int, float, str, bool)) or value is None:
@@ -145,11 +149,11 @@ def run_command(
     if load_curve:
         analyses.append("load_curve")
     analyses = resolve_analyses(analyses)
-    case = _load_case(case_file, settings or [])
+    case, case_inputs = _load_case(case_file, settings or [])
     target = check_output_folder(out if out is not None else case.output.directory,
                                  "--out" if out is not None else "output.directory")
     _STATE["out"] = target
-    inputs = {"case_file": str(case_file), "overrides": list(settings or []), "analyses": list(analyses)}
+    inputs = {**case_inputs.to_dict(), "analyses": list(analyses)}
     _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
 
 
@@ -166,11 +170,21 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> No
     if interrupted and result.steady is None and result.load_curve is None:
         _say("interrupted before anything was computed; nothing written", err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
-    files = write_outputs(result, target, plots=plots)
-    _say(f"{result.summary()}; {len(files)} files in {target}")
+    try:
+        files = write_outputs(result, target, plots=plots)
+    except KeyboardInterrupt:
+        # interrupted while drawing the figures: keep the data files, without figures, marked
+        from porolube.io.folder import held_signals
+
+        result = result.with_failure("interrupted", "stopped by SIGINT or SIGTERM while the figures were drawn: "
+                                     "the data files are written, the figures are not", kind="interrupted")
+        with held_signals():
+            files = write_outputs(result, target, plots=False)
+        interrupted = True
+    _say(f"{result.summary(failure=False)}; {len(files)} files in {target}")
     if result.failure is not None:
         _print_failure(result)
-    raise typer.Exit(result.exit_status)
+    raise typer.Exit(EXIT_INTERRUPTED if interrupted else result.exit_status)
 
 
 # --- fit: creep models fitted to a creep CSV (issue 11) -------------------------------
@@ -325,26 +339,88 @@ def fit_command(
     _fit_and_write(data, options, target, plots=not no_plots)
 
 
-#: The built-in default bearing of ``porolube demo``: the reference cartilage-like pad.
-DEMO_CASE = "flexible_porous_k1e-15"
+# --- reproduce: the whole reference study (issue 13) ----------------------------------
+@app.command("reproduce")
+def reproduce_command(
+    out: str = typer.Option("porolube-reproduce", "--out", metavar="DIR", help="output folder"),
+    quick: bool = typer.Option(
+        False, "--quick", help="coarser numerics (40 x 12 cells, looser time steps); the report states how far its "
+                               "values are from the default run's",
+    ),
+    workers: int = typer.Option(
+        None, "--workers", metavar="N", min=0, help="worker processes (default: one per core; 0: in this process)",
+    ),
+    case_figures: bool = typer.Option(
+        False, "--case-figures", help="also draw each case's own porolube-run figures in its folder (slower)",
+    ),
+) -> None:
+    """Run every reference configuration of the study; tables, figures and a report beside the published values."""
+    from porolube.io.folder import check_output_folder
+    from porolube.report.reproduce_job import reproduce
+
+    target = check_output_folder(out)
+    _STATE["out"] = target
+    raise typer.Exit(reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures))
 
 
+# --- demo: the main job on built-in defaults ----------------------------------------------
 @app.command("demo")
 def demo_command(
     case_name: str = typer.Option(
-        DEMO_CASE, "--case", metavar="NAME",
-        help="a reference case: rigid_nonporous, rigid_porous_k1e-14, flexible_nonporous, flexible_porous_k1e-15, ...",
+        None, "--case", metavar="NAME",
+        help="run one reference case instead (rigid_nonporous, rigid_porous_k1e-14, flexible_porous_k1e-15, ...)",
     ),
     out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
 ) -> None:
-    """Run a built-in reference bearing (steady state, creep, fit, spectra) and write the results."""
+    """The main job on built-in defaults: the whole reference study, quick (porolube reproduce --quick)."""
     from porolube.io.case import reference_case
     from porolube.io.folder import check_output_folder
 
-    case = reference_case(case_name)
+    case = None if case_name is None else reference_case(case_name)
     target = check_output_folder(out)
     _STATE["out"] = target
+    if case is None:
+        from porolube.report.reproduce_job import reproduce
+
+        status = reproduce(target, quick=True, say=_say)
+        _say(f"demo: the quick reference study is in {target}; open {target / 'report.html'}")
+        raise typer.Exit(status)
     _run_and_write(case, ("creep",), target, {"reference_case": case_name})
+
+
+# --- explore: the design explorer in the browser (issue 16) ---------------------------
+@app.command("explore")
+def explore_command(
+    case: str = typer.Option(
+        None, "--case", metavar="CASE",
+        help="starting design: a case file or a reference case (default: flexible_porous_k1e-15)",
+    ),
+    port: int = typer.Option(5006, "--port", metavar="PORT", help="TCP port (0 picks a free one)"),
+    host: str = typer.Option("127.0.0.1", "--host", metavar="ADDRESS", help="address to listen on (loopback)"),
+    export_dir: str = typer.Option(
+        "porolube-explore", "--export-dir", metavar="DIR", help="folder for the page's exports (TOML and CSV)"
+    ),
+) -> None:
+    """Start the design explorer, a local web page: move the pad and operating values, watch K', K'' and B."""
+    from pathlib import Path as _Path
+
+    from porolube.explore.export import check_export_folder
+    from porolube.explore.server import serve
+    from porolube.io.case import reference_case
+
+    if not 0 <= port <= 65535:
+        raise UserInputError(f"--port must be 0-65535, got {port}")
+    if case is None:
+        base = reference_case(DEMO_CASE)
+    elif case.endswith(".toml") or _Path(case).exists():
+        base = _load_case(case, [])
+    else:
+        base = reference_case(case)
+    check_export_folder(export_dir)
+    try:
+        serve(base, host=host, port=port, export_dir=export_dir, say=_say, warn=lambda text: _say(text, err=True))
+    except KeyboardInterrupt:
+        _say("explorer stopped")
 
 
 def _internal_error(exc: BaseException) -> int:
@@ -384,9 +460,30 @@ def _sigterm(signum, frame):
     raise KeyboardInterrupt
 
 
+#: The BLAS/OpenMP thread counts a user may set; where none is set, the command uses one thread.
+THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _one_blas_thread_unless_asked() -> None:
+    """One BLAS thread unless the user chose a count (docs/performance.md, "Threads").
+
+    On a 2-core machine that others also load, a multi-threaded BLAS made the flexible pad's
+    dense set-up about ten times slower (threads waiting for each other), against at most
+    2× to gain on an idle one.  Set before NumPy is imported, so it holds for this process
+    and for the worker processes it starts.
+    """
+    import os
+
+    if not any(v in os.environ for v in THREAD_VARIABLES):
+        for v in THREAD_VARIABLES:
+            os.environ[v] = "1"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``porolube`` script; returns the exit status."""
     _STATE.update(out=None, debug=False)
+    if "numpy" not in sys.modules:
+        _one_blas_thread_unless_asked()
     previous = None
     try:
         previous = signal.signal(signal.SIGTERM, _sigterm)

@@ -155,7 +155,8 @@ def test_displacement_with_a_load_step_per_depth_or_a_force(tmp_path):
         out = tmp_path / suffix
         proc = porolube("fit", str(path), "--load-step", step, "--model", "chain", "--no-plots", "--out", str(out))
         record = json.loads((out / "fit.json").read_text())
-        assert proc.returncode == 0 and record["n_elements"] == 2 and record["data"]["load_step"] == pytest.approx(12.0)
+        step = record["data"]["load_step_N_per_m" if suffix == "N_per_m2" else "load_step_N"]
+        assert proc.returncode == 0 and record["n_elements"] == 2 and step == pytest.approx(12.0)
         assert record["data"]["column"] == ("compliance_m2_per_N" if suffix == "N_per_m2" else "compliance_m_per_N")
         for got, want in zip(record["elements"], pinned):
             assert got[f"K_f_{suffix}"] == pytest.approx(want["K_f_N_per_m"], rel=1e-3)

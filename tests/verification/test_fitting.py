@@ -297,7 +297,7 @@ def test_bounds_are_honoured_and_a_parameter_at_its_bound_is_held_for_the_errors
     assert all(np.isfinite(fit.params[n].stderr) and fit.params[n].stderr < fit.params[n].value
                for n in ("K_1", "nu_1"))
     assert "at lower bound" in fit.report() and "alpha_1" in " ".join(fit.warnings)
-    assert fit.to_dict()["elements"][0]["at_bound"] == {"alpha": "lower"}
+    assert fit.to_dict()["elements"][0]["at_bound"] == ["alpha: lower"]
 
 
 def test_a_dashpot_the_data_do_not_need_ends_at_its_bound_without_absurd_errors():

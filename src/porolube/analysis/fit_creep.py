@@ -110,7 +110,7 @@ class CreepFitResult:
             "column": self.data.column, "source": self.data.source, "n_rows": int(self.n_rows),
             "n_fitted": int(t.size), "time_window_s": None if self.time_window_s is None else list(self.time_window_s),
             "t_min_s": float(t[0]), "t_max_s": float(t[-1]), "sigma_column": self.data.sigma_column,
-            "load_step": self.data.load_step,
+            ("load_step_N_per_m" if self.data.column == "compliance_m2_per_N" else "load_step_N"): self.data.load_step,
         }
         diff = self.model_free_differences()
         mf = self.model_free

@@ -43,6 +43,7 @@ from porolube.coupled.rigid import rigid_bearing
 from porolube.coupled.steady import solve_steady
 from porolube.errors import UserInputError
 from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
+from porolube.pad.cache import SETUP_CACHE
 from porolube.pad.mesh import PadMesh, pad_mesh
 from porolube.pad.poroviscoelastic import InterfaceOperator, PadMaterial, PoroviscoelasticPad
 
@@ -113,6 +114,7 @@ def flexible_bearing(
     first_dy: float | None = None,
     cavitation: str = "none",
     operators=None,
+    setup_cache=SETUP_CACHE,
 ) -> FlexibleBearing:
     """Build a flexible-pad bearing from plain numbers (SI).
 
@@ -131,6 +133,9 @@ def flexible_bearing(
     cavitation : str — "none" or "swift_stieber"
     operators : PadOperators, optional — operators already assembled on the same mesh
         (they do not depend on the material, so sweeps over E0 or k can share them)
+    setup_cache : SetupCache or None — the pad's operators and modal set-up are looked up here
+        by value and kept for later bearings on the same mesh and moduli (sweeps over W, U, μ
+        or k; :mod:`porolube.pad.cache`); None computes them for this bearing alone
 
     Returns
     -------
@@ -152,7 +157,7 @@ def flexible_bearing(
         film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=slip),
         tilt=tilt,
         length=length,
-        pad=PoroviscoelasticPad(mesh, material, operators=operators),
+        pad=PoroviscoelasticPad(mesh, material, operators=operators, setup_cache=setup_cache),
         permeability=float(k),
         slip_coefficient=float(slip_coefficient),
         cavitation=cavitation,

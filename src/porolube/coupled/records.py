@@ -64,6 +64,10 @@ class SteadyResult:
     subambient_length: float
     pore_pressure: np.ndarray | None = field(default=None, repr=False)
 
+    def __repr__(self) -> str:
+        return (f"<{type(self).__name__} h_o = {self.h_o * 1e6:.4f} µm, W = {self.load:.4g} N/m, "
+                f"min film {self.min_film * 1e6:.4f} µm, {self.x.size} film nodes: {self.message}>")
+
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json)."""
         return {
@@ -121,6 +125,10 @@ class CreepResult:
     newton_iterations: int
     lu_factorizations: int
 
+    def __repr__(self) -> str:
+        return (f"<{type(self).__name__} ΔW = {self.delta_W:.4g} N/m, C(t_end = {self.t[-1]:.3g} s) = "
+                f"{self.C[-1]:.4e} m²/N, {self.steps} steps ({self.rejected_steps} rejected): {self.message}>")
+
     def to_dict(self) -> dict:
         """Scalars with unit-suffixed keys (for result.json)."""
         return {
@@ -138,9 +146,11 @@ class CreepResult:
         }
 
 
-#: An excursion within the last decade larger than this multiple of the settling tolerance
-#: means the response is still moving (an overshoot), whatever D(t/10) says.
-OVERSHOOT_FACTOR = 100.0
+#: An excursion within the last decade larger than this fraction of D(t) means the response is
+#: still moving (an overshoot), whatever D(t/10) says.  Real overshoots are tens of per cent (the
+#: dry pad's creep falls back by ~40 %, saturated pads' by 16–19 %); samples scatter at the
+#: Newton tolerance by 0.14 % of D at the smallest load step the case checks admit (ΔW/W = 1e-5).
+OVERSHOOT_FRACTION = 0.01
 
 
 def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
@@ -148,11 +158,11 @@ def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
 
     The response changed by at most tol·D(t) over the last decade of time,
     |D(t) − D(t/10)| ≤ tol·D(t) (D(t/10) interpolated linearly in log t), and no sample of
-    that decade lies further than OVERSHOOT_FACTOR·tol·D(t) from D(t).  For a monotone
-    response the second condition follows from the first; it keeps an overshoot (the dry
-    pad's creep rises and falls back) from being called settled near its extremum, while a
-    response whose samples scatter at the Newton tolerance (a very small ΔW: measured
-    5e-5 of D at ΔW = 2e-4 W on the rigid pad) still settles.
+    that decade lies further than max(OVERSHOOT_FRACTION, tol)·D(t) from D(t).  For a
+    monotone response the second condition follows from the first; it keeps an overshoot (the
+    dry pad's creep rises and falls back) from being called settled near its extremum, while a
+    response whose samples scatter at the Newton tolerance (a very small ΔW: measured 5e-5 of
+    D at ΔW = 2e-4 W and 1.4e-3 at ΔW = 1e-5 W on the rigid pad) still settles.
 
     Parameters
     ----------
@@ -171,7 +181,7 @@ def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
     recent = t >= t[-1] / 10.0
     then = np.interp(np.log(t[-1] / 10.0), np.log(t[1:]), D[1:])
     excursion = float(np.max(np.abs(D[recent] - D[-1])))
-    return bool(abs(then - D[-1]) <= tol * D[-1] and excursion <= OVERSHOOT_FACTOR * tol * D[-1])
+    return bool(abs(then - D[-1]) <= tol * D[-1] and excursion <= max(OVERSHOOT_FRACTION, tol) * D[-1])
 
 
 @dataclass(frozen=True, eq=False)
@@ -212,6 +222,9 @@ class LoadCurve:
     h_o_at_load: float | None
     iterations: int
     factorizations: int
+
+    def __repr__(self) -> str:
+        return f"<LoadCurve {self.load.size} points: {self.message}>"
 
     def diagnostics(self) -> dict:
         """Plain numbers for a :class:`ConvergenceError` and for result.json."""

@@ -34,8 +34,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS",
-           "fit_keys"]
+__all__ = ["Name", "NAMES", "RECORD_NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix",
+           "COMPLIANCE_UNITS", "fit_keys"]
 
 
 @dataclass(frozen=True)
@@ -125,8 +125,12 @@ NAMES: dict[str, Name] = _table(
     Name("mass_tolerance", "mass imbalance its Newton tolerance admits"),
     Name("load_imbalance", "load imbalance (relative to W + ΔW)"),
     Name("newton_iterations", "Newton iterations"),
-    # fitted chains (per-depth data: porolube run)
+    # fitted chains: per-depth data (porolube run) and a specimen's data (porolube fit)
     Name("K_f_N_per_m2", "element stiffness K_f", "N/m²", per_depth=True),
+    Name("K_f_stderr_N_per_m2", "standard error of K_f", "N/m²", per_depth=True),
+    Name("K_f_N_per_m", "element stiffness K_f", "N/m"),
+    Name("K_f_stderr_N_per_m", "standard error of K_f", "N/m"),
+    Name("static_stiffness_N_per_m", "static stiffness K(0)", "N/m"),
     Name("nu_s", "element time constant ν", "s"),
     Name("alpha", "element order α"),
     # fitted against direct, per decade of ω
@@ -138,7 +142,6 @@ NAMES: dict[str, Name] = _table(
     # fits of a creep CSV (porolube fit): names follow the data's compliance unit
     Name("compliance_m_per_N", "compliance C", "m/N"),
     Name("compliance_1_per_Pa", "compliance C", "1/Pa"),
-    Name("K_f_N_per_m", "element stiffness K_f", "N/m"),
     Name("K_f_Pa", "element stiffness K_f", "Pa"),
     Name("C0_m2_per_N", "instantaneous compliance C₀", "m²/N", per_depth=True),
     Name("C0_m_per_N", "instantaneous compliance C₀", "m/N"),
@@ -152,8 +155,137 @@ NAMES: dict[str, Name] = _table(
     Name("loss_Pa", "loss K″", "Pa"),
     Name("damping_Ns_per_m", "damping B", "N·s/m"),
     Name("damping_Pa_s", "damping B", "Pa·s"),
-    Name("static_stiffness_N_per_m", "static stiffness K(0)", "N/m"),
     Name("static_stiffness_Pa", "static stiffness K(0)", "Pa"),
+    Name("K_f_stderr_Pa", "standard error of K_f", "Pa"),
+    Name("C0_stderr_m2_per_N", "standard error of C₀", "m²/N", per_depth=True),
+    Name("C0_stderr_m_per_N", "standard error of C₀", "m/N"),
+    Name("C0_stderr_1_per_Pa", "standard error of C₀", "1/Pa"),
+    Name("eta_stderr_Ns_per_m2", "standard error of η", "N·s/m²", per_depth=True),
+    Name("eta_stderr_Ns_per_m", "standard error of η", "N·s/m"),
+    Name("eta_stderr_Pa_s", "standard error of η", "Pa·s"),
+    Name("J0_m2_per_N", "model-free instantaneous compliance J₀", "m²/N", per_depth=True),
+    Name("J0_m_per_N", "model-free instantaneous compliance J₀", "m/N"),
+    Name("J0_1_per_Pa", "model-free instantaneous compliance J₀", "1/Pa"),
+    Name("load_step_N_per_m", "load step ΔW", "N/m", per_depth=True),
+    Name("load_step_N", "load step ΔF", "N"),
+    Name("t_min_s", "first sample fitted", "s"),
+    Name("t_max_s", "last sample fitted", "s"),
+    Name("at_time_s", "where the largest fall is", "s"),
+    Name("time_window_s", "time window fitted", "s"),
+    # the reproduce tables: our values beside the study's (issue 13)
+    Name("permeability_m2", "permeability k", "m²"),
+    Name("h_o_rel_difference", "(h_o − published h_o) / published h_o"),
+    Name("K_f_rel_difference", "(K_f − published K_f) / published K_f"),
+    Name("nu_rel_difference", "(ν − published ν) / published ν"),
+    Name("alpha_difference", "α − published α"),
+    # the design explorer's exported curves: one text column naming each curve
+    Name("curve", "curve shown"),
+)
+
+#: The keys of result records that are not physical quantities (words, flags, counters,
+#: timings) and the quantities that only a record has; so that every key written has one entry.
+RECORD_NAMES: dict[str, Name] = _table(
+    *(Name(k, t) for k, t in (
+        ("schema_version", "version of the result.json layout"),
+        ("status", "complete, partial or failed"),
+        ("case", "case name"),
+        ("configuration", "SPEC §1 configuration"),
+        ("analyses", "analyses asked for"),
+        ("spectra_route", "where storage, loss and damping came from"),
+        ("step", "the step that failed"),
+        ("kind", "kind of failure"),
+        ("message", "what happened, in one line"),
+        ("success", "whether the step succeeded"),
+        ("strategy", "how the steady state was reached"),
+        ("integrator", "time integrator of the creep test"),
+        ("settled", "whether C(t) settled"),
+        ("selection", "how the element count was chosen"),
+        ("rejected", "why a candidate fit was rejected"),
+        ("note", "a note"),
+        ("film_closes", "whether the film closed"),
+        ("storage_positive", "K′ > 0 at every sampled ω"),
+        ("fitted_storage_positive", "the fitted chain's K′ > 0 at every sampled ω"),
+        ("modes_stable", "every mode decays"),
+        ("branch_point_at_zero", "a fractional chain's branch point at s = 0"),
+        ("iterations", "Newton iterations"),
+        ("lu_factorizations", "LU factorisations"),
+        ("steps", "accepted time steps"),
+        ("rejected_steps", "rejected time steps"),
+        ("pad_factorizations", "pad LU factorisations"),
+        ("pad_solves", "pad solves"),
+        ("points", "points on the curve"),
+        ("solves", "complex linear solves"),
+        ("n_frequencies", "frequencies"),
+        ("n_elements", "chain elements"),
+        ("n_params", "parameters"),
+        ("n_samples", "data samples"),
+        ("n_sampled_times", "sampled times compared"),
+        ("nfev", "residual evaluations"),
+        ("starts", "local searches"),
+        ("n_modes", "modes found"),
+        ("n_impedance_poles", "impedance poles found"),
+        ("n_unconfirmed_modes", "modes not confirmed"),
+        ("n_unconfirmed_impedance_poles", "impedance poles not confirmed"),
+        ("aaa_degree", "degree of the AAA approximant"),
+        ("aaa_relative_error", "AAA fit's relative error"),
+        ("rms_residual", "weighted RMS residual, relative"),
+        ("rss", "residual sum of squares"),
+        ("aic", "Akaike information criterion"),
+        ("aicc", "corrected AIC"),
+        ("bic", "Bayesian information criterion"),
+        ("max_mass_imbalance", "largest per-step mass imbalance"),
+        ("max_load_imbalance", "largest per-step load imbalance"),
+        ("max_relative_deviation", "largest relative deviation"),
+        ("alpha_stderr", "standard error of α"),
+        ("run_mode", "default or quick numerics (porolube reproduce)"),
+        ("fit_model", "which fit a table row belongs to"),
+        ("element", "element number, in order of ν"),
+        # creep fits (porolube fit, issue 11)
+        ("form", "model form: chain, chain+spring, chain+dashpot or chain+spring+dashpot"),
+        ("chosen", "whether this candidate is the model chosen"),
+        ("at_bound", "parameters that ended on a bound"),
+        ("C0_at_bound", "C₀ ended on this bound"),
+        ("C0_fixed", "C₀ was held"),
+        ("eta_at_bound", "η ended on this bound"),
+        ("eta_fixed", "η was held"),
+        ("name", "name"),
+        ("description", "what it is"),
+        ("reason", "why it was chosen"),
+        ("relative_rms", "RMS of (model − data)/data over the samples"),
+        ("rms_fraction_of_max", "RMS of model − data over max C"),
+        ("rms_model_free", "RMS residual of the model-free spectrum"),
+        ("monotone", "whether the data do not fall back beyond their noise"),
+        ("largest_drop_fraction_of_max", "largest fall below an earlier maximum, over max C"),
+        ("allowed_drop_fraction_of_max", "the fall the data's noise allows there, over max C"),
+        ("noise_fraction_of_max", "the data's local noise there, over max C"),
+        ("window_samples", "samples in the running median"),
+        ("column", "the data's compliance column"),
+        ("source", "where the data came from"),
+        ("sigma_column", "the column of per-point sigma"),
+        ("n_rows", "rows in the data"),
+        ("n_fitted", "samples fitted (t > 0, in the window)"),
+        ("n_tau", "retardation times on the grid"),
+        ("n_active", "retardation times with J > 0"),
+        ("n_cells", "log-time cells the spectrum was fitted to"),
+        ("thinned", "whether samples were merged into log-time cells"),
+        ("storage_max_rel_diff_in_band", "largest |K′_free/K′_fit − 1| inside the data band"),
+        ("loss_max_rel_diff_in_band", "largest |K″_free/K″_fit − 1| inside the data band"),
+    )),
+    *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
+        "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),
+    Name("seconds", "wall-clock time", "s"),
+    Name("t_end_s", "end of the creep record", "s"),
+    Name("after_s", "compared after", "s"),
+    Name("omega_min_rad_s", "lowest ω", "rad/s"),
+    Name("omega_max_rad_s", "highest ω", "rad/s"),
+    Name("nu_stderr_s", "standard error of ν", "s"),
+    Name("h_o_at_capacity_m", "h_o at the load capacity", "m"),
+    Name("last_h_o_m", "h_o at the last point", "m"),
+    Name("last_load_N_per_m", "W at the last point", "N/m", per_depth=True),
+    Name("last_min_film_m", "minimum film at the last point", "m"),
+    Name("nearest_mode_per_s", "mode nearest the imaginary axis", "1/s"),
+    Name("nearest_impedance_pole_per_s", "impedance pole nearest the imaginary axis", "1/s"),
+    Name("modes_per_s", "modes (Re, Im)", "1/s"),
 )
 
 #: Prefixes that qualify a name (``direct_storage_N_per_m2``): prefix → words put before its text.
@@ -172,6 +304,8 @@ def name(key: str) -> Name:
     """
     if key in NAMES:
         return NAMES[key]
+    if key in RECORD_NAMES:
+        return RECORD_NAMES[key]
     for prefix, words in PREFIXES.items():
         if key.startswith(prefix) and key[len(prefix):] in NAMES:
             base = NAMES[key[len(prefix):]]

@@ -3,7 +3,8 @@
 Plotting is separate from computing: each ``plot_*`` function takes a
 :class:`~porolube.rheology.fitting.ChainFit` (and optionally a model-free
 retardation spectrum) and an optional matplotlib ``ax``, and returns the axes.
-matplotlib is imported only when a plot is drawn (Agg backend).
+matplotlib is imported only when a plot is drawn; the figures are pyplot-free, so no
+backend is chosen here.
 :func:`write_fit_figures` writes the figures ``porolube fit`` makes, as PNG and
 PDF, atomically.
 """
@@ -18,17 +19,15 @@ from porolube.io.provenance import atomic_savefig
 FIGURE_NAMES = ("creep_fit", "storage_loss", "damping")
 
 
-def _pyplot():
-    import matplotlib
+def _figure(figsize):
+    """A pyplot-free figure: no backend is chosen here (the library never calls matplotlib.use)."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return Figure(figsize=figsize)
 
 
 def _axes(ax):
-    return ax if ax is not None else _pyplot().subplots(figsize=(6, 4))[1]
+    return ax if ax is not None else _figure((6, 4)).subplots()
 
 
 def _fit_label(fit) -> str:
@@ -114,17 +113,17 @@ def _shade_data_band(ax, fit) -> None:
 
 def fit_figures(fit, model_free=None, omega=None) -> tuple:
     """The three figures of a fit, in the order of ``FIGURE_NAMES``."""
-    plt = _pyplot()
-    creep, (a, b) = plt.subplots(2, 1, figsize=(6.5, 6), sharex=True, height_ratios=[3, 1.3])
+    creep = _figure((6.5, 6))
+    a, b = creep.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
     plot_creep_fit(fit, a)
     plot_residuals(fit, b)
     a.set_xlabel("")
     creep.tight_layout()
-    storage = plt.subplots(figsize=(6.5, 4.5))[0]
-    plot_storage_loss(fit, model_free, omega, storage.axes[0])
+    storage = _figure((6.5, 4.5))
+    plot_storage_loss(fit, model_free, omega, storage.subplots())
     storage.tight_layout()
-    damping = plt.subplots(figsize=(6.5, 4.5))[0]
-    plot_damping(fit, model_free, omega, damping.axes[0])
+    damping = _figure((6.5, 4.5))
+    plot_damping(fit, model_free, omega, damping.subplots())
     damping.tight_layout()
     return creep, storage, damping
 
@@ -136,11 +135,9 @@ def write_fit_figures(fit, out_dir, model_free=None, omega=None) -> list[Path]:
     -------
     list of Path — the files written
     """
-    plt = _pyplot()
     out = Path(out_dir)
     files = []
     for name, fig in zip(FIGURE_NAMES, fit_figures(fit, model_free, omega)):
         for suffix in ("png", "pdf"):
             files.append(atomic_savefig(fig, out / f"{name}.{suffix}", dpi=150))
-        plt.close(fig)
     return files

@@ -241,7 +241,7 @@ class ModelFit:
                 f"K_f_{s}": r["K"].value, "nu_s": r["nu"].value, "alpha": r["alpha"].value,
                 f"K_f_stderr_{s}": _finite(r["K"].stderr), "nu_stderr_s": _finite(r["nu"].stderr),
                 "alpha_stderr": _finite(r["alpha"].stderr),
-                "at_bound": {k: r[k].at_bound for k in r if r[k].at_bound},
+                "at_bound": [f"{k}: {r[k].at_bound}" for k in r if r[k].at_bound],
                 "fixed": [k for k in r if not r[k].vary],
             })
         terms = {}

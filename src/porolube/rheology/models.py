@@ -31,7 +31,7 @@ from porolube.errors import UserInputError
 from porolube.rheology.mittag_leffler import creep_shape
 
 
-class _Views:
+class Views:
     """Frequency-domain views derived from ``impedance`` (shared by every model)."""
 
     def impedance(self, omega: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
@@ -57,7 +57,7 @@ class _Views:
 
 
 @dataclass(frozen=True)
-class FractionalKelvinVoigt(_Views):
+class FractionalKelvinVoigt(Views):
     """A fractional Kelvin–Voigt element.
 
     Attributes
@@ -115,7 +115,7 @@ def KelvinVoigt(stiffness: float, tau: float) -> FractionalKelvinVoigt:
 
 
 @dataclass(frozen=True)
-class Chain(_Views):
+class Chain(Views):
     """Fractional Kelvin–Voigt elements in series, optionally with a series spring and dashpot.
 
     Attributes

@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike
 from scipy.optimize import nnls
 
 from porolube.errors import ConvergenceError, UserInputError
-from porolube.rheology.models import _Views
+from porolube.rheology.models import Views
 from porolube.rheology.sampling import thin
 
 #: Longer curves are merged into this many log-time cells before the NNLS solve.
@@ -49,7 +49,7 @@ def _frozen_array(values: ArrayLike) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class RetardationSpectrum(_Views):
+class RetardationSpectrum(Views):
     """A discrete retardation spectrum: Kelvin–Voigt elements (τ_j, J_j) in series.
 
     Attributes
