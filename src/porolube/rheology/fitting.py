@@ -472,7 +472,12 @@ def fit_model(
         if progress is not None:
             progress(done[0], total, label)
 
-    candidates, skipped = run_candidates(forms, counts, build, starts_for, search, delta_bic, tick, polish_all=False)
+    def floor_rms(form: Form) -> float:
+        """RMS of the model-free spectrum of ``form`` on the search samples (the objective's unit)."""
+        return float(spectrum(form).residual_norm / float(np.max(Cs)) / np.sqrt(ts.size))
+
+    candidates, skipped = run_candidates(forms, counts, build, starts_for, search, delta_bic, tick, polish_all=False,
+                                         floor_rms=floor_rms)
     chosen, why = choose(candidates, delta_bic)
     if not chosen.polished:
         from porolube.rheology.selection import candidate

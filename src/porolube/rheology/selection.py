@@ -35,6 +35,8 @@ MIN_COMPLIANCE_SHARE = 0.01
 WHITE_LAGS = 10
 #: Residuals are white when that sum is below this many of its standard deviations √(L/m).
 WHITE_SIGMAS = 3.0
+#: …and their RMS within this factor of the model-free spectrum's (which fits the noise a little).
+WHITE_FLOOR_FACTOR = 2.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,20 +105,25 @@ def lag1(r: np.ndarray) -> float:
 
 
 def is_white(r: np.ndarray) -> bool:
-    """Residuals that look like independent noise: Q = Σ_{l=1}^{L} ρ_l < 3 √(L/m).
+    """Residuals that look like independent noise: both of
 
-    For white noise each ρ_l ≈ N(0, 1/m); a smooth systematic part of size a·σ adds
-    ≈ a²/(1 + a²) to every ρ_l, so Q detects a ≳ (9/(L m))^¼ — about 0.23 at m = 300,
-    below the a ≈ 0.3 at which another element would lower BIC by ΔBIC + 3 ln m.
+    * Q = Σ_{l=1}^{L} ρ_l < 3 √(L/m): a smooth systematic part of size a·σ adds
+      ≈ a²/(1 + a²) to every ρ_l, so Q detects a ≳ (9/(L m))^¼ — about 0.23 at m = 300,
+      below the a ≈ 0.3 at which another element would lower BIC by ΔBIC + 3 ln m;
+    * Ljung–Box, m(m + 2) Σ ρ_l²/(m − l) below the 0.999 quantile of χ²(L): residuals
+      that oscillate (autocorrelations of both signs) are not white either.
     """
+    from scipy.stats import chi2
+
     m = r.size
     lags = int(min(WHITE_LAGS, max(1, m // 10)))
     r = r - np.mean(r)
     denom = float(r @ r)
     if denom == 0 or m < 20:
         return False
-    q = sum(float(r[k:] @ r[:-k]) for k in range(1, lags + 1)) / denom
-    return q < WHITE_SIGMAS * np.sqrt(lags / m)
+    rho = np.array([float(r[k:] @ r[:-k]) / denom for k in range(1, lags + 1)])
+    ljung_box = m * (m + 2) * float(np.sum(rho**2 / (m - np.arange(1, lags + 1))))
+    return bool(rho.sum() < WHITE_SIGMAS * np.sqrt(lags / m) and ljung_box < chi2.ppf(0.999, lags))
 
 
 def candidate(problem_full: Problem, local: Local, do_polish: bool) -> Candidate:
@@ -189,7 +196,7 @@ def choose(candidates: list[Candidate], delta_bic: float) -> tuple[Candidate, st
 def run_candidates(
     forms: list[Form], counts: list[int], build: Callable[[Form, int], tuple[Problem, Problem, Theta]],
     starts_for: Callable[[Form, int, dict], list[np.ndarray]], search_fn: Callable, delta_bic: float,
-    tick: Callable[[str], None], polish_all: bool,
+    tick: Callable[[str], None], polish_all: bool, floor_rms: Callable[[Form], float] | None = None,
 ) -> tuple[list[Candidate], str]:
     """Search the candidates (form, N) in order of their parameter count, with the early stops
     of the module docstring.
@@ -199,7 +206,9 @@ def run_candidates(
     candidates ``found`` so far (keyed by (form name, n)).  A candidate is skipped
     (and counted as done) when an accepted candidate with white residuals has no more
     parameters: its residuals are noise, which more parameters cannot lower by ΔBIC.
-    Returns the candidates and a line on those skipped ("" if none).
+    White needs, besides :func:`is_white`, an RMS on the search samples within
+    ``WHITE_FLOOR_FACTOR`` of ``floor_rms(form)`` (the model-free spectrum's there),
+    when given.  Returns the candidates and a line on those skipped ("" if none).
     """
     order = sorted(((f, n) for f in forms for n in counts), key=lambda fn: (3 * fn[1] + fn[0].spring + fn[0].dashpot,
                                                                              forms.index(fn[0])))
@@ -232,7 +241,10 @@ def run_candidates(
         best_of_form[form.name] = min(best, cand.bic)
         if cand.rejected is None:
             best_bic = min(best_bic, cand.bic)
-        if cand.rejected is None and is_white(full_problem.residual(cand.local.theta)) and cand.k < white_k:
+        near_floor = floor_rms is None or (np.sqrt(np.mean(search_problem.residual(cand.local.theta) ** 2))
+                                           <= WHITE_FLOOR_FACTOR * floor_rms(form))
+        if cand.rejected is None and near_floor and is_white(full_problem.residual(cand.local.theta)) \
+                and cand.k < white_k:
             white_k, white_label = cand.k, cand.label
     notes = []
     if past_white:
