@@ -32,9 +32,11 @@ SPEC §3 (long bearing), §7 (C = D/ΔW), §8 (K*, K′, K″, B).
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
-__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS"]
+__all__ = ["Name", "NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "COMPLIANCE_UNITS",
+           "SWEEP_NAMES", "at_frequency", "case_key_column", "frequency_text"]
 
 
 @dataclass(frozen=True)
@@ -156,6 +158,9 @@ def name(key: str) -> Name:
         if key.startswith(prefix) and key[len(prefix):] in NAMES:
             base = NAMES[key[len(prefix):]]
             return Name(key, f"{words} {base.text}", base.unit, base.per_depth)
+    found = _sweep_name(key)
+    if found is not None:
+        return found
     raise KeyError(f"{key!r} is not in porolube.io.names.NAMES")
 
 
@@ -187,3 +192,80 @@ def stiffness_suffix(compliance_column: str) -> str:
         return COMPLIANCE_UNITS[compliance_column]
     except KeyError:
         raise KeyError(f"{compliance_column!r} is not one of {sorted(COMPLIANCE_UNITS)}") from None
+
+
+# --------------------------------------------------------------------------- sweep tables (issue 15)
+
+#: Columns of a sweep table (``porolube sweep``) that are not quantities of one run.
+SWEEP_NAMES: dict[str, Name] = _table(
+    Name("case_index", "case number in the sweep (from 0)"),
+    Name("case_hash", "case hash (SHA-256 of the resolved case)"),
+    Name("status", "complete, partial, failed, error or pending"),
+    Name("folder", "the case's folder, relative to the sweep's"),
+    Name("spectra_route", "where storage, loss and damping came from"),
+    Name("failed_step", "the step that failed"),
+    Name("failure_message", "what failed and why, in one line"),
+    Name("diagnostics", "the failure's diagnostics (JSON)"),
+    Name("wall_time_s", "wall time of the case", "s"),
+    Name("peak_loss_factor", "largest loss factor K″/K′ over ω"),
+    Name("peak_loss_factor_frequency_hz", "frequency of the largest loss factor", "Hz"),
+)
+
+#: Unit suffix of a case-key column (``pad.permeability_m2``) → the unit as a label shows it;
+#: and the case-file unit label (:mod:`porolube.io.units`) → that suffix.
+CASE_KEY_SUFFIXES: dict[str, tuple[str, str]] = {
+    "m": ("m", "m"),
+    "m^2": ("m2", "m²"),
+    "Pa": ("Pa", "Pa"),
+    "Pa*s": ("Pa_s", "Pa·s"),
+    "N/m": ("N_per_m", "N/m"),
+    "m/s": ("m_per_s", "m/s"),
+    "s": ("s", "s"),
+}
+
+_AT_FREQUENCY = re.compile(r"^(?P<base>.+)_at_(?P<f>[0-9][0-9.]*(?:e[+-]?[0-9]+)?)Hz$")
+
+
+def frequency_text(frequency_hz: float) -> str:
+    """A frequency as column names write it: the shortest decimal, no exponent, no trailing zeros.
+
+    >>> frequency_text(0.5), frequency_text(1.0), frequency_text(2e-3)
+    ('0.5', '1', '0.002')
+    """
+    import numpy as np
+
+    return np.format_float_positional(float(frequency_hz), trim="-")
+
+
+def at_frequency(key: str, frequency_hz: float) -> str:
+    """The column of ``key`` at one frequency: ``at_frequency("storage_N_per_m2", 1) == "storage_N_per_m2_at_1Hz"``."""
+    return f"{name(key).key}_at_{frequency_text(frequency_hz)}Hz"
+
+
+def case_key_column(key: str, unit_label: str) -> str:
+    """The column of a swept case key: ``case_key_column("pad.permeability", "m^2") == "pad.permeability_m2"``.
+
+    ``unit_label`` is the SI unit as case files write it ("" for a pure number or a word).
+    """
+    if not unit_label:
+        return key
+    return f"{key}_{CASE_KEY_SUFFIXES[unit_label][0]}"
+
+
+def _sweep_name(key: str) -> Name | None:
+    """A sweep-table name: the table above, a column at a frequency, or a case-key column."""
+    if key in SWEEP_NAMES:
+        return SWEEP_NAMES[key]
+    match = _AT_FREQUENCY.match(key)
+    if match:
+        try:
+            base = name(match.group("base"))
+        except KeyError:
+            return None
+        return Name(key, f"{base.text} at {match.group('f')} Hz", base.unit, base.per_depth)
+    if "." in key and re.match(r"^[a-z_]+\.", key):
+        for label_, (suffix, shown) in sorted(CASE_KEY_SUFFIXES.items(), key=lambda kv: -len(kv[1][0])):
+            if key.endswith("_" + suffix):
+                return Name(key, key[: -len(suffix) - 1], shown, per_depth=label_ == "N/m")
+        return Name(key, key)
+    return None
