@@ -12,6 +12,19 @@ single-threaded worker process per core; ``scheduler`` names an existing cluster
 (an HPC cluster through dask-jobqueue, a cloud cluster); ``workers=0`` runs them one
 after the other in this process, without Dask.
 
+A task may also carry, for ``porolube sweep``:
+
+* ``extract`` — a function of the :class:`porolube.RunResult`, run in the worker, whose
+  plain-data return comes back in :attr:`CaseOutcome.extracted` (and, with
+  ``extract_file``, is committed into the case's folder with its run files, as one set);
+* ``attempt_log`` — a file the worker appends a ``start`` line to when it begins the case
+  and a ``finish`` line when the case's folder is committed, so a caller can prove what
+  was computed, where, and how often.
+
+SIGINT or SIGTERM (as KeyboardInterrupt) while tasks run cancels the pending ones and
+closes the cluster before the interrupt goes on; outcomes already handed to
+``on_outcome`` are kept by the caller.
+
 References
 ----------
 Issue 13 (reproduce), issue 15 (sweeps on Dask).
@@ -19,8 +32,12 @@ Issue 13 (reproduce), issue 15 (sweeps on Dask).
 from __future__ import annotations
 
 import os
+import signal
+import socket
+import threading
 import time
 import traceback
+import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,6 +58,11 @@ class CaseTask:
     out_dir : str or None — the case's own output folder (None: write nothing)
     plots : bool or None — figures (None: the case's ``output.plots``)
     inputs : dict — recorded in the result as how the case was given
+    extract : callable or None — ``extract(result) -> dict`` of plain data, run in the worker
+        after the run (a module-level function or a ``functools.partial`` of one: it is pickled)
+    extract_file : str or None — with ``out_dir``: the file name the extracted dict is
+        committed under, as JSON, together with the run files
+    attempt_log : str or None — a file to append this task's ``start`` and ``finish`` lines to
     """
 
     key: str
@@ -49,6 +71,9 @@ class CaseTask:
     out_dir: str | None = None
     plots: bool | None = None
     inputs: dict = field(default_factory=dict)
+    extract: Callable[[Any], dict] | None = None
+    extract_file: str | None = None
+    attempt_log: str | None = None
 
 
 @dataclass(frozen=True)
@@ -65,6 +90,8 @@ class CaseOutcome:
     seconds : float — wall time of the task (s)
     error : str or None — the exception and traceback, for "error"
     out_dir : str or None
+    extracted : dict — what the task's ``extract`` returned ({} without one, or for "error")
+    attempt : str or None — the attempt's id in the task's attempt log
     """
 
     key: str
@@ -75,23 +102,60 @@ class CaseOutcome:
     seconds: float
     error: str | None = None
     out_dir: str | None = None
+    extracted: dict = field(default_factory=dict)
+    attempt: str | None = None
 
 
 def run_task(task: CaseTask) -> CaseOutcome:
     """Run one task here and now (this is what a worker does); never raises for a failed case."""
     from porolube.analysis.run import run
-    from porolube.io.outputs import write_outputs
 
     t0 = time.perf_counter()
+    attempt = uuid.uuid4().hex[:16] if task.attempt_log else None
+    _log_attempt(task, attempt, "start")
     try:
         result = run(task.case, task.analyses, inputs=task.inputs)
+        extracted = dict(task.extract(result)) if task.extract is not None else {}
         if task.out_dir is not None:
-            write_outputs(result, task.out_dir, plots=task.plots)
+            _write_case(task, result, extracted)
+        _log_attempt(task, attempt, "finish", status=result.status)
         return CaseOutcome(task.key, task.case.name, result.status, result.to_dict(), result.exit_status,
-                           time.perf_counter() - t0, None, task.out_dir)
+                           time.perf_counter() - t0, None, task.out_dir, extracted, attempt)
     except Exception as exc:  # a defect or a bad case: recorded against the case, the others go on
+        text = "".join(traceback.format_exception(exc))
+        _log_attempt(task, attempt, "error", error=f"{type(exc).__name__}: {exc}")
         return CaseOutcome(task.key, task.case.name, "error", {}, 4, time.perf_counter() - t0,
-                           "".join(traceback.format_exception(exc)), task.out_dir)
+                           text, task.out_dir, {}, attempt)
+
+
+def _write_case(task: CaseTask, result, extracted: dict) -> None:
+    """The run's files, and the extracted record if asked, committed to the case's folder as one set."""
+    from porolube.io.outputs import write_outputs
+
+    if task.extract_file is None:
+        write_outputs(result, task.out_dir, plots=task.plots)
+        return
+    from porolube.io.folder import commit_files
+    from porolube.io.outputs import json_bytes, run_files
+
+    files = run_files(result, plots=task.plots)
+    last = files.pop("result.json")
+    files[task.extract_file] = json_bytes(extracted)
+    files["result.json"] = last
+    commit_files(task.out_dir, files, kind="run")
+
+
+def _log_attempt(task: CaseTask, attempt: str | None, event: str, **extra) -> None:
+    if task.attempt_log is None:
+        return
+    import datetime as dt
+
+    from porolube.io.sweep_table import append_json_line
+
+    append_json_line(task.attempt_log, {
+        "event": event, "case_hash": task.key, "attempt": attempt, "host": socket.gethostname(),
+        "pid": os.getpid(), "time_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="milliseconds"),
+        **extra})
 
 
 def default_workers() -> int:
@@ -141,30 +205,36 @@ def run_tasks(
         return [outcomes[i] for i in range(len(tasks))]
     from dask.distributed import Client, LocalCluster, as_completed
 
-    cluster = None
+    cluster = client = futures = None
     saved = {k: os.environ.get(k) for k in _SINGLE_THREAD}
     try:
         if scheduler is None:
             os.environ.update(_SINGLE_THREAD)
             n = min(default_workers() if workers is None else int(workers), len(tasks))
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                   dashboard_address=None, silence_logs=40)
+            # no dashboard, and the scheduler's HTTP server on a free loopback port (its default,
+            # 8787, may be another cluster's)
+            with _workers_ignore_sigint():
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                       dashboard_address=None, silence_logs=40,
+                                       scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
             client = Client(cluster)
         else:
             client = Client(scheduler)
-        try:
-            futures = client.map(run_task, tasks, pure=False)
-            index = {f.key: i for i, f in enumerate(futures)}
-            for future in as_completed(futures):
-                i = index[future.key]
+        futures = client.map(run_task, tasks, pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        for future in as_completed(futures):
+            i = index[future.key]
+            try:
                 outcomes[i] = future.result()
-                if on_outcome is not None:
-                    on_outcome(outcomes[i])
-        finally:
-            client.close()
+            except Exception as exc:  # the task never returned (a worker died, say): recorded, the others go on
+                task = tasks[i]
+                outcomes[i] = CaseOutcome(task.key, task.case.name, "error", {}, 4, 0.0,
+                                          "".join(traceback.format_exception(exc)), task.out_dir)
+            if on_outcome is not None:
+                on_outcome(outcomes[i])
     finally:
-        if cluster is not None:
-            cluster.close()
+        with _signals_ignored():
+            _shut_down(client, cluster, futures)
         for k, v in saved.items():
             if v is None:
                 os.environ.pop(k, None)
@@ -172,3 +242,57 @@ def run_tasks(
                 os.environ[k] = v
     return [outcomes[i] for i in range(len(tasks))]
 
+
+def _shut_down(client, cluster, futures) -> None:
+    """Cancel what has not run, close the client and the local cluster (its workers end with it)."""
+    if client is not None and futures:
+        pending = [f for f in futures if not f.done()]
+        if pending:
+            try:
+                client.cancel(pending, force=True)
+            except Exception:  # noqa: BLE001 - shutting down: the cluster is closed next anyway
+                pass
+    if client is not None:
+        try:
+            client.close(timeout=10)
+        except Exception:  # noqa: BLE001
+            pass
+    if cluster is not None:
+        cluster.close(timeout=20)
+
+
+class _workers_ignore_sigint:
+    """Start worker processes with SIGINT ignored: Ctrl-C reaches the whole process group, and only
+    this process should act on it (cancel, close the cluster), not each worker with a traceback.
+
+    An ignored signal stays ignored across exec, and Python then installs no KeyboardInterrupt
+    handler of its own; this process's handler is put back as soon as the workers have started
+    (a Ctrl-C during those seconds is lost).
+    """
+
+    def __enter__(self):
+        self.previous = None
+        if threading.current_thread() is threading.main_thread():
+            self.previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        return self
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+        return False
+
+
+class _signals_ignored:
+    """Ignore SIGINT and SIGTERM for a short shutdown, so a second signal cannot orphan the workers."""
+
+    def __enter__(self):
+        self.previous = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self.previous[sig] = signal.signal(sig, signal.SIG_IGN)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, handler in self.previous.items():
+            signal.signal(sig, handler)
+        return False
