@@ -289,6 +289,55 @@ def demo_command(
     _run_and_write(case, ("creep",), target, {"reference_case": case_name})
 
 
+# --- sweep: many cases of one design on Dask, resumable (issue 15) -----------------------
+@app.command("sweep")
+def sweep_command(
+    sweep_file: str = typer.Argument(None, metavar="SWEEP.toml", help="sweep file (see docs/design-example.md)"),
+    out: str = typer.Option(None, "--out", metavar="DIR",
+                            help="sweep folder (default: <SWEEP>-out); running again resumes there"),
+    workers: int = typer.Option(None, "--workers", metavar="N",
+                                help="local Dask workers (default: one per core; 0: in this process, no Dask)"),
+    scheduler: str = typer.Option(None, "--scheduler", metavar="ADDRESS",
+                                  help="an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (instead of local workers)"),
+    report: str = typer.Option(None, "--report", metavar="DIR",
+                               help="redraw the summary figures of the sweep folder DIR from its table; compute nothing"),
+) -> None:
+    """Run a design sweep (a case per point, keyed by its hash, resumable); write sweep.csv/.parquet and maps."""
+    from porolube.analysis.sweep import SweepProgress, redraw_report, run_sweep
+    from porolube.io.folder import check_output_folder
+    from porolube.io.sweep_file import load_sweep
+
+    if report is not None:
+        if sweep_file is not None or out is not None or workers is not None or scheduler is not None:
+            raise UserInputError("--report DIR redraws an existing sweep's figures; give it alone (no SWEEP.toml, "
+                                 "--out, --workers or --scheduler)")
+        files = redraw_report(report)
+        _say(f"redrew {len(files)} figure files in {Path(report) / 'figures'} from {Path(report) / 'sweep.parquet'}")
+        return
+    if sweep_file is None:
+        raise UserInputError("give a SWEEP.toml to run, or --report DIR to redraw a sweep's figures")
+    if workers is not None and workers < 0:
+        raise UserInputError(f"--workers must be 0 (in this process) or a number of workers, got {workers}")
+    if workers is not None and scheduler is not None:
+        raise UserInputError("--workers and --scheduler exclude each other (the scheduler's cluster has its workers)")
+    spec = load_sweep(sweep_file)
+    for note in spec.warnings:
+        _say(f"warning: {note}", err=True)
+    target = check_output_folder(out if out is not None else f"{Path(sweep_file).stem}-out", "--out")
+    _STATE["out"] = target
+    _say(f"sweep {spec.name}: {len(spec.unique_cases())} distinct cases ({len(spec.points)} points), method "
+         f"{spec.method}, into {target}")
+    summary = run_sweep(spec, target, workers=workers, scheduler=scheduler, progress=SweepProgress)
+    _say(summary.line())
+    if summary.interrupted:
+        _say(f"interrupted: {summary.complete + summary.failed} finished cases are kept; run the same command to "
+             "resume", err=True)
+    elif summary.exit_status:
+        _say(f"{summary.failed + summary.errors} cases did not complete; each is recorded in sweep.csv "
+             "(status, failed_step, failure_message, diagnostics)", err=True)
+    raise typer.Exit(summary.exit_status)
+
+
 def _internal_error(exc: BaseException) -> int:
     import tempfile
     import traceback
