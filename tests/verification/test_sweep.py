@@ -200,15 +200,15 @@ def test_resume_computes_nothing_and_a_changed_sweep_only_what_is_new(two_worker
     assert [r["pad.permeability_m2"] for r in _rows(copy)][::3] == [0.0, 1e-15, 1e-14, 1e-13]
 
 
-def test_report_redraws_figures_from_the_table(two_workers, capsys):
-    _, _, out = two_workers
+def test_report_redraws_figures_from_the_table(one_worker, capsys):
+    _, _, out = one_worker
     before = _attempts(out)
     import shutil
 
     shutil.rmtree(out / "figures")
     assert main(["sweep", "--report", str(out)]) == 0
-    assert "redrew 8 figure files" in capsys.readouterr().out
-    assert len(list((out / "figures").glob("*.pdf"))) == 4
+    assert "redrew 4 figure files" in capsys.readouterr().out
+    assert sorted(p.name for p in (out / "figures").glob("*.pdf")) == ["sweep_spectra.pdf", "sweep_steady.pdf"]
     assert _attempts(out) == before
     assert main(["sweep", "--report", str(out / "cases")]) == 2
     assert capsys.readouterr().err.strip().startswith("error: --report")
@@ -224,23 +224,23 @@ def test_cli_bad_sweep_file_one_line(tmp_path, capsys):
 
 def test_method_both_reports_fitted_beside_direct(tmp_path):
     path = tmp_path / "both.toml"
-    path.write_text('base = "rigid_porous_k1e-14"\nmethod = "both"\nfrequencies_hz = [1, 100]\n'
+    path.write_text('base = "rigid_nonporous"\nmethod = "both"\nfrequencies_hz = [1, 100]\n'
                     '[grid]\n"operation.load" = ["600 N/m"]\n')
     summary = run_sweep(load_sweep(path), tmp_path / "out", workers=0, figures=False)
     assert summary.complete == 1
     row = _rows(tmp_path / "out")[0]
-    result = run(reference_case("rigid_porous_k1e-14"), "both")
+    result = run(reference_case("rigid_nonporous"), "both")
     omega = 2 * np.pi * np.array([1.0, 100.0])
     fitted = result.fit.chain.impedance(omega)
     for f, z in zip((1, 100), fitted):
         assert row[at_frequency("fitted_storage_N_per_m2", f)] == pytest.approx(z.real, rel=1e-9)
         assert row[at_frequency("fitted_loss_N_per_m2", f)] == pytest.approx(z.imag, rel=1e-9)
-        # the one-element fit against the direct K*: |K*_fit − K*|/|K*| is 1.3e-2 at low ω (the
-        # secant stiffness of the 2 % step) and 5.5e-4 in 1e2–1e3 rad/s for this case
+        # the one-element fit against the direct K*: |K*_fit − K*|/|K*| is 9.5e-3 in 1–10 rad/s
+        # (the secant stiffness of the 2 % step) and 5.7e-4 in 1e2–1e3 rad/s for this case
         # (docs/validation.md, "Fitted chain vs direct K*(ω)"); at 100 Hz K″ ≫ K′, so the
         # storage alone is not compared there
         fit_k = complex(row[at_frequency("fitted_storage_N_per_m2", f)], row[at_frequency("fitted_loss_N_per_m2", f)])
         direct_k = complex(row[at_frequency("storage_N_per_m2", f)], row[at_frequency("loss_N_per_m2", f)])
-        assert abs(fit_k - direct_k) / abs(direct_k) < (2e-2 if f == 1 else 2e-3)
+        assert abs(fit_k - direct_k) / abs(direct_k) < (1e-2 if f == 1 else 1e-3)
     assert row["stiffness_N_per_m2"] == pytest.approx(result.linear.stiffness, rel=1e-9)
     assert math.isclose(row["h_o_m"], result.steady.h_o, rel_tol=1e-9)
