@@ -7,6 +7,8 @@ module             its one job
 ``results``        RunResult, StepFailure, Timings: the records of a run
 ``harmonic``       direct K*(ω), its poles and modes, fitted against direct
 ``fit_creep``      ``fit_creep(data)``: the pipeline behind ``porolube fit``
+``runner``         many cases as tasks: Dask LocalCluster, a scheduler, or here
+``sweep``          ``run_sweep(spec, out)``: ``porolube sweep``, resumable
 =================  =======================================================
 
 Solvers live in :mod:`porolube.coupled` and write no files; files are written by

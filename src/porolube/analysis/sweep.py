@@ -58,8 +58,8 @@ from porolube.io.names import at_frequency
 from porolube.io.sweep_table import (ATTEMPTS, CASES, RECORDS, append_json_line, case_folder_name, read_records,
                                      read_table, table_files)
 
-__all__ = ["case_row", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress", "sweep_columns",
-           "redraw_report", "ROW_FILE", "FINISHED"]
+__all__ = ["case_row", "case_task", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress",
+           "sweep_columns", "write_table", "redraw_report", "ROW_FILE", "FINISHED"]
 
 #: The row's file in each case folder (committed with the run files).
 ROW_FILE = "sweep_row.json"
@@ -437,7 +437,7 @@ def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, sched
         usable = {k: r for k, r in records.items() if _usable(_with_folder(r, out), spec)}
         todo = [k for k in unique if k not in usable]
         finished = sum(1 for k in unique if k in usable and usable[k]["status"] == "complete")
-        tasks = [_task(spec, out, k, unique[k]) for k in todo]
+        tasks = [case_task(spec, out, k, unique[k]) for k in todo]
         interrupted = False
         computed: list[str] = []
         bar = progress(len(unique), finished, len(usable) - finished) if progress else None
@@ -473,9 +473,11 @@ def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, sched
         files=tuple(files))
 
 
-def _task(spec, out: Path, key: str, case) -> CaseTask:
+def case_task(spec, out: Path, key: str, case) -> CaseTask:
+    """The task of one distinct case of ``spec``: run it, extract its row, commit its folder, log the attempt."""
     folder = f"{CASES}/{case_folder_name(key)}"
     point = next(p for p in spec.points if p.key == key)
+    out = Path(out).resolve()  # a worker of an existing cluster need not share this process's working folder
     return CaseTask(
         key=key, case=case, analyses=spec.analyses, out_dir=str(out / folder), plots=spec.plots,
         inputs={"sweep_file": spec.source, "sweep_file_sha256": spec.source_sha256, "base": spec.base,

@@ -7,5 +7,7 @@ module             its one job
 ``units``          pint at the boundary: quantity strings → SI floats
 ``provenance``     provenance records and atomic file writes
 ``creep_csv``      creep-test CSV → a frozen ``CreepData`` (line-numbered errors)
+``sweep_file``     TOML sweep files → a validated ``SweepSpec`` (every case)
+``sweep_table``    a sweep's record, attempt logs and table (CSV, Parquet)
 =================  ==================================================
 """

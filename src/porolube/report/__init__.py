@@ -8,5 +8,6 @@ module              its one job
 ``pad_plots``       pad fields: contour maps, deformed mesh
 ``harmonic_plots``  direct K*(ω): storage, loss, damping; fit vs direct
 ``rheology_plots``  chain fits: data, fit, residuals, K', K'', damping
+``sweep_plots``     a sweep's summary figures: lines, heat maps, scatter
 ==================  ==================================================
 """
