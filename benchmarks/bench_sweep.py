@@ -8,7 +8,8 @@ run, extract the row, commit the case's folder, append to its attempt log) for r
 harmonic cases at loads from 400 to 800 N/m, without figures.  Each repeat runs them
 
 * directly: :func:`porolube.analysis.runner.run_tasks` with ``workers=0`` (in this process,
-  one after the other), after a warm-up case that pays for imports;
+  one after the other, with one BLAS thread as the workers have), after a warm-up case that
+  pays for imports;
 * on Dask: ``run_tasks(workers=1)``, a LocalCluster of one single-threaded worker, so the
   computing is the same and serial, and the difference is Dask's.
 
@@ -51,6 +52,10 @@ def main() -> None:
     parser.add_argument("--cases", type=int, default=20)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
+    import os
+
+    # the Dask workers compute with one BLAS thread (analysis/runner.py); so does the direct path here
+    os.environ.update({k: "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")})
     from porolube.analysis.runner import run_task
 
     with tempfile.TemporaryDirectory() as tmp:

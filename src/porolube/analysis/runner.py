@@ -212,10 +212,11 @@ def run_tasks(
             os.environ.update(_SINGLE_THREAD)
             n = min(default_workers() if workers is None else int(workers), len(tasks))
             # no dashboard, and the scheduler's HTTP server on a free loopback port (its default,
-            # 8787, may be another cluster's)
+            # 8787, may be another cluster's); Dask's own log only for critical messages (a worker
+            # that dies shows as an "error" outcome; heartbeats cut off by the close are not news)
             with _workers_ignore_sigint():
                 cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       dashboard_address=None, silence_logs=40,
+                                       dashboard_address=None, silence_logs=50,
                                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
             client = Client(cluster)
         else:
