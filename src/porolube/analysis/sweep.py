@@ -236,7 +236,7 @@ def _usable(record: dict | None, spec) -> bool:
     """A record that answers this sweep: finished, same analyses, every requested frequency."""
     if not record or record.get("status") not in FINISHED:
         return False
-    if list(record.get("analyses", [])) != list(spec.analyses):
+    if set(record.get("analyses", [])) != set(spec.analyses):
         return False
     return set(spec.frequencies_hz) <= set(record.get("frequencies_hz", []))
 
