@@ -33,7 +33,7 @@ def _tasks(n: int, out: Path):
 
     spec = parse_sweep({"base": "rigid_nonporous", "method": "harmonic", "frequencies_hz": [0.5, 1, 2],
                         "grid": {"operation.load": {"start": "400 N/m", "stop": "800 N/m", "num": n}}})
-    return [case_task(spec, out, p.key, p.case) for p in spec.points]
+    return [case_task(spec, out, p) for p in spec.points]
 
 
 def _timed(tasks, workers: int) -> tuple[float, list[float], list[float]]:

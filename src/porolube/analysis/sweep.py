@@ -437,7 +437,10 @@ def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, sched
         usable = {k: r for k, r in records.items() if _usable(_with_folder(r, out), spec)}
         todo = [k for k in unique if k not in usable]
         finished = sum(1 for k in unique if k in usable and usable[k]["status"] == "complete")
-        tasks = [case_task(spec, out, k, unique[k]) for k in todo]
+        first = {}
+        for p in spec.points:
+            first.setdefault(p.key, p)
+        tasks = [case_task(spec, out, first[k]) for k in todo]
         interrupted = False
         computed: list[str] = []
         bar = progress(len(unique), finished, len(usable) - finished) if progress else None
@@ -473,13 +476,14 @@ def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, sched
         files=tuple(files))
 
 
-def case_task(spec, out: Path, key: str, case) -> CaseTask:
-    """The task of one distinct case of ``spec``: run it, extract its row, commit its folder, log the attempt."""
+def case_task(spec, out: Path, point) -> CaseTask:
+    """The task of one distinct case of ``spec`` (its first :class:`SweepPoint`): run it, extract its
+    row, commit its folder, log the attempt."""
+    key = point.key
     folder = f"{CASES}/{case_folder_name(key)}"
-    point = next(p for p in spec.points if p.key == key)
     out = Path(out).resolve()  # a worker of an existing cluster need not share this process's working folder
     return CaseTask(
-        key=key, case=case, analyses=spec.analyses, out_dir=str(out / folder), plots=spec.plots,
+        key=key, case=point.case, analyses=spec.analyses, out_dir=str(out / folder), plots=spec.plots,
         inputs={"sweep_file": spec.source, "sweep_file_sha256": spec.source_sha256, "base": spec.base,
                 "overrides": list(spec.overrides), "swept": json_ready(point.settings)},
         extract=functools.partial(_row_extract, frequencies_hz=tuple(spec.frequencies_hz), key=key, folder=folder),
