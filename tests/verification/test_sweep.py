@@ -222,6 +222,22 @@ def test_cli_bad_sweep_file_one_line(tmp_path, capsys):
     assert err == f'error: {bad}: grid."pad.permeability": empty list (give at least one value)'
 
 
+@pytest.mark.parametrize("argv, message", [
+    (["sweep"], "error: give a SWEEP.toml to run, or --report DIR to redraw a sweep's figures"),
+    (["sweep", "x.toml", "--report", "d"], "error: --report DIR redraws an existing sweep's figures; give it alone "
+                                          "(no SWEEP.toml, --out, --workers or --scheduler)"),
+    (["sweep", "x.toml", "--workers", "-1"], "error: --workers must be 0 (in this process) or a number of workers, "
+                                             "got -1"),
+    (["sweep", "x.toml", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"],
+     "error: --workers and --scheduler exclude each other (the scheduler's cluster has its workers)"),
+    (["sweep", "none.toml"], "error: sweep file not found: none.toml"),
+])
+def test_cli_usage_errors_one_line(argv, message, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    assert capsys.readouterr().err.strip() == message
+
+
 def test_method_both_reports_fitted_beside_direct(tmp_path):
     path = tmp_path / "both.toml"
     path.write_text('base = "rigid_nonporous"\nmethod = "both"\nfrequencies_hz = [1, 100]\n'

@@ -201,11 +201,11 @@ def test_bad_sweep_files_one_line(data, message):
 
 
 def test_cross_key_rejection_names_the_case():
-    # each value alone is fine; together they are not a case
-    message = _error({**BASE, "grid": {"geometry.length": ["0.5 mm", "25 mm"], "geometry.inlet_film": ["10 um",
-                                                                                                      "60 um"]}})
-    assert message.startswith('s.toml: case 1 (geometry.length = "0.5 mm", geometry.inlet_film = "60 um"): the case '
-                              "rejects it: geometry.inlet_film: must be < 0.1 × geometry.length")
+    # each value alone is fine; together the shear weights sum to 1.112 ≥ 1
+    message = _error({"base": "flexible_porous_k1e-15",
+                      "grid": {"pad.prony[0].g": [0.152, 0.3], "pad.prony[2].g": [0.31, 0.45]}})
+    assert message.startswith("s.toml: case 3 (pad.prony[0].g = 0.3, pad.prony[2].g = 0.45): the case rejects it: "
+                              "pad.prony: shear weights must sum to < 1")
 
 
 def test_toml_errors_name_the_file(tmp_path):
