@@ -7,7 +7,8 @@
   (``harmonic_impedance(system, omega)``), to 1e-9.  Closed form: a rigid film's K*(ω) is
   K + iωB exactly, so storage equals K and damping equals B at every frequency (1e-10), and
   the loss factor grows without a peak.
-* A case with no steady state is recorded with its step, reason and diagnostics, and the
+* A case with no steady state (a coarse flexible pad with k = 1e-13 m², whose film closes
+  below 600 N/m) is recorded with its step, reason, diagnostics and load capacity, and the
   other cases of the sweep complete.
 * Resuming computes nothing (attempt logs unchanged); a changed sweep file computes only
   its new cases; ``--report`` redraws the figures from the table.
@@ -42,9 +43,12 @@ frequencies_hz = [0.5, 1, 2]
 ZIPPED = '''base = "rigid_nonporous"
 method = "harmonic"
 frequencies_hz = [0.5, 1, 2]
-[zip]
-"pad.permeability" = ["0 m^2", "1e-14 m^2", "0 m^2"]
-"operation.load" = ["600 N/m", "800 N/m", "1e6 N/m"]   # the last carries no steady state
+[zip]   # the last: a coarse flexible pad with k = 1e-13 m^2, whose film closes below 600 N/m
+"pad.kind" = ["rigid", "rigid", "flexible"]
+"pad.permeability" = ["0 m^2", "1e-14 m^2", "1e-13 m^2"]
+"operation.load" = ["600 N/m", "800 N/m", "600 N/m"]
+"numerics.nx" = [80, 80, 20]
+"numerics.ny" = [24, 24, 6]
 '''
 FREQ = (0.5, 1.0, 2.0)
 QUANTITIES = ("storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_m2", "loss_factor")
@@ -165,8 +169,10 @@ def test_failed_case_recorded_and_the_sweep_goes_on(one_worker):
     assert (summary.complete, summary.failed, summary.exit_status) == (2, 1, 1)
     bad = _rows(out)[2]
     assert bad["status"] == "failed" and bad["failed_step"] == "steady"
-    assert "no steady state" in bad["failure_message"] and "operation.load" in bad["failure_message"]
-    assert json.loads(bad["diagnostics"]) == {"load_N_per_m": 1e6}
+    assert bad["failure_message"].startswith("no steady state") and "the film closes" in bad["failure_message"]
+    diagnostics = json.loads(bad["diagnostics"])
+    assert diagnostics["film_closes"] is True and 400 < diagnostics["capacity_N_per_m"] < 600
+    assert bad["capacity_N_per_m"] == diagnostics["capacity_N_per_m"]  # the load capacity where known
     assert bad["h_o_m"] is None and bad[at_frequency("storage_N_per_m2", 1)] is None
     result = json.loads((out / bad["folder"] / "result.json").read_text())
     assert result["status"] == "failed"  # the case's own folder says so too
