@@ -206,6 +206,28 @@ def test_resume_computes_nothing_and_a_changed_sweep_only_what_is_new(two_worker
     assert [r["pad.permeability_m2"] for r in _rows(copy)][::3] == [0.0, 1e-15, 1e-14, 1e-13]
 
 
+def test_a_committed_case_whose_row_was_lost_is_recovered_not_recomputed(two_workers, tmp_path):
+    """Killed after a worker committed a case's folder but before its row was recorded (and before
+    the worker logged its finish): the resumed sweep takes the row from the folder."""
+    import shutil
+
+    spec, _, out = two_workers
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    lost = spec.points[4].key
+    records = [line for line in (copy / "records.jsonl").read_text().splitlines() if lost not in line]
+    (copy / "records.jsonl").write_text("\n".join(records) + "\n")
+    log = copy / "attempts" / f"{lost}.jsonl"
+    started = log.read_text().splitlines()[0]
+    log.write_text(started + "\n")
+    again = run_sweep(spec, copy, workers=0, figures=False)
+    assert (again.computed, again.complete) == (0, 9)
+    events = read_json_lines(log)[0]
+    assert [e["event"] for e in events] == ["start", "finish"] and events[1]["recovered_from_folder"] is True
+    assert events[1]["attempt"] == events[0]["attempt"]
+    assert _rows(copy)[4]["h_o_m"] == _rows(out)[4]["h_o_m"]
+
+
 def test_report_redraws_figures_from_the_table(one_worker, capsys):
     _, _, out = one_worker
     before = _attempts(out)

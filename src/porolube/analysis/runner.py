@@ -61,7 +61,8 @@ class CaseTask:
     extract : callable or None — ``extract(result) -> dict`` of plain data, run in the worker
         after the run (a module-level function or a ``functools.partial`` of one: it is pickled)
     extract_file : str or None — with ``out_dir``: the file name the extracted dict is
-        committed under, as JSON, together with the run files
+        committed under, as JSON, together with the run files (with the attempt's id added
+        as ``"attempt"``, so the folder says which attempt made it)
     attempt_log : str or None — a file to append this task's ``start`` and ``finish`` lines to
     """
 
@@ -117,7 +118,7 @@ def run_task(task: CaseTask) -> CaseOutcome:
         result = run(task.case, task.analyses, inputs=task.inputs)
         extracted = dict(task.extract(result)) if task.extract is not None else {}
         if task.out_dir is not None:
-            _write_case(task, result, extracted)
+            _write_case(task, result, extracted, attempt)
         _log_attempt(task, attempt, "finish", status=result.status)
         return CaseOutcome(task.key, task.case.name, result.status, result.to_dict(), result.exit_status,
                            time.perf_counter() - t0, None, task.out_dir, extracted, attempt)
@@ -128,7 +129,7 @@ def run_task(task: CaseTask) -> CaseOutcome:
                            text, task.out_dir, {}, attempt)
 
 
-def _write_case(task: CaseTask, result, extracted: dict) -> None:
+def _write_case(task: CaseTask, result, extracted: dict, attempt: str | None) -> None:
     """The run's files, and the extracted record if asked, committed to the case's folder as one set."""
     from porolube.io.outputs import write_outputs
 
@@ -140,7 +141,7 @@ def _write_case(task: CaseTask, result, extracted: dict) -> None:
 
     files = run_files(result, plots=task.plots)
     last = files.pop("result.json")
-    files[task.extract_file] = json_bytes(extracted)
+    files[task.extract_file] = json_bytes({**extracted, "attempt": attempt})
     files["result.json"] = last
     commit_files(task.out_dir, files, kind="run")
 

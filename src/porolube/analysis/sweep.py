@@ -18,7 +18,7 @@ analyses and every requested frequency, and its folder is there; finished cases 
 computed again, so re-running a sweep, or running a changed one, computes only what is
 new.  A case whose folder was committed but whose row did not reach ``records.jsonl``
 (the sweep was killed in between) gets its row back from the folder's
-``sweep_row.json``.  A failed case (no steady state, a film that closes, a fit that fails
+``sweep_row.json``, and its attempt log the ``finish`` line of the attempt the folder names.  A failed case (no steady state, a film that closes, a fit that fails
 its checks) is finished too: its row holds the step, the reason and the diagnostics.  A
 case that raised (status ``"error"``: a defect, or a worker that died) is tried again.
 
@@ -55,8 +55,8 @@ from porolube.analysis.results import json_ready
 from porolube.analysis.runner import CaseOutcome, CaseTask, run_tasks
 from porolube.errors import UserInputError
 from porolube.io.names import at_frequency
-from porolube.io.sweep_table import (ATTEMPTS, CASES, RECORDS, append_json_line, case_folder_name, read_records,
-                                     read_table, table_files)
+from porolube.io.sweep_table import (ATTEMPTS, CASES, RECORDS, append_json_line, case_folder_name, read_json_lines,
+                                     read_records, read_table, table_files)
 
 __all__ = ["case_row", "case_task", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress",
            "sweep_columns", "write_table", "redraw_report", "ROW_FILE", "FINISHED"]
@@ -391,8 +391,22 @@ def _recover(out: Path, records: dict[str, dict]) -> int:
         row["recovered_from_folder"] = True
         append_json_line(out / RECORDS, row)
         records[key] = row
+        _finish_attempt(out, key, row.get("attempt"))
         added += 1
     return added
+
+
+def _finish_attempt(out: Path, key: str, attempt: str | None) -> None:
+    """The attempt log's ``finish`` line of a case whose folder was committed but whose worker was
+    stopped before it could log it (the committed folder names the attempt)."""
+    if not attempt:
+        return
+    log = out / ATTEMPTS / f"{key}.jsonl"
+    lines, _ = read_json_lines(log)
+    if any(a.get("attempt") == attempt and a.get("event") == "finish" for a in lines):
+        return
+    append_json_line(log, {"event": "finish", "case_hash": key, "attempt": attempt, "recovered_from_folder": True,
+                           "time_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="milliseconds")})
 
 
 def _with_folder(record: dict | None, out: Path) -> dict | None:
