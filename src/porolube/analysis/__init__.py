@@ -9,6 +9,7 @@ module             its one job
 ``fit_creep``      ``fit_creep(data)``: the pipeline behind ``porolube fit``
 ``runner``         many cases as tasks: Dask LocalCluster, a scheduler, or here
 ``sweep``          ``run_sweep(spec, out)``: ``porolube sweep``, resumable
+``reproduce``      the reference study: every configuration, read back, compared
 =================  =======================================================
 
 Solvers live in :mod:`porolube.coupled` and write no files; files are written by
