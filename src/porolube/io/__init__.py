@@ -12,5 +12,7 @@ module             its one job
 ``provenance``     provenance records and atomic file writes
 ``creep_csv``      creep-test CSV → a frozen ``CreepData`` (line-numbered errors)
 ``fit_files``      a creep fit's files as bytes: fit.json, CSVs, figures
+``sweep_file``     TOML sweep files → a validated ``SweepSpec`` (every case)
+``sweep_table``    a sweep's record, attempt logs and table (CSV, Parquet)
 =================  ==================================================
 """

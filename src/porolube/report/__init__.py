@@ -23,5 +23,6 @@ module                   its one job
 ``reproduce_figures``    the study's figures, the published chains dashed
 ``report``               report.md and report.html of a reproduce study
 ``reproduce_job``        ``porolube reproduce``: run, write, progress, summary
+``sweep_plots``          a sweep's summary figures: lines, heat maps, scatter
 =======================  ==================================================
 """
