@@ -438,11 +438,15 @@ def sweep_command(
 
 
 # --- explore: the design explorer in the browser (issue 16) ---------------------------
+#: The explorer's starting design when no --case is given.
+EXPLORE_CASE = "flexible_porous_k1e-15"
+
+
 @app.command("explore")
 def explore_command(
     case: str = typer.Option(
         None, "--case", metavar="CASE",
-        help="starting design: a case file or a reference case (default: flexible_porous_k1e-15)",
+        help=f"starting design: a case file or a reference case (default: {EXPLORE_CASE})",
     ),
     port: int = typer.Option(5006, "--port", metavar="PORT", help="TCP port (0 picks a free one)"),
     host: str = typer.Option("127.0.0.1", "--host", metavar="ADDRESS", help="address to listen on (loopback)"),
@@ -460,7 +464,7 @@ def explore_command(
     if not 0 <= port <= 65535:
         raise UserInputError(f"--port must be 0-65535, got {port}")
     if case is None:
-        base = reference_case(DEMO_CASE)
+        base = reference_case(EXPLORE_CASE)
     elif case.endswith(".toml") or _Path(case).exists():
         base = _load_case(case, [])
     else:

@@ -28,7 +28,11 @@ def main() -> int:
 
     for sig in handled:
         signal.signal(sig, signal.default_int_handler)
-    return cli_main()
+    try:
+        return cli_main()
+    except KeyboardInterrupt:  # in the instant before cli.main's own handling begins
+        sys.stderr.write("interrupted\n")
+        return 130
 
 
 if __name__ == "__main__":
