@@ -145,6 +145,15 @@ def candidate(problem_full: Problem, local: Local, do_polish: bool) -> Candidate
                      polished, _rejection(problem_full, local, ass), _notes(problem_full, local.theta))
 
 
+def _collapsed(theta: Theta) -> bool:
+    """An element of two or more with under a tenth of :data:`MIN_COMPLIANCE_SHARE` of the
+    elements' compliance: it stands for nothing, and the candidate will be rejected as degenerate."""
+    if theta.elements.shape[0] < 2:
+        return False
+    compliances = 1.0 / theta.elements[:, 0]
+    return bool(np.min(compliances) < 0.1 * MIN_COMPLIANCE_SHARE * np.sum(compliances))
+
+
 def _rejection(problem: Problem, local: Local, ass: Assessment) -> str | None:
     if local.status <= 0:
         return "least squares did not converge within its budget"
@@ -230,8 +239,10 @@ def run_candidates(
             continue
         local = search_fn(search_problem, starts_for(form, n, found))
         cand = candidate(full_problem, local, polish_all)
-        if local.status <= 0 and cand.bic < best_bic + delta_bic:
-            # out of budget but in contention: follow the valley to its end
+        if local.status <= 0 and cand.bic < best_bic + delta_bic and not _collapsed(local.theta):
+            # out of budget but in contention: follow the valley to its end (not for a candidate
+            # with an element that carries next to no compliance: that is the N − 1 chain, already
+            # tried, and a degenerate valley the budget cannot finish; rigid creep spent 0.85 s here)
             local = refine(search_problem, local)
             cand = candidate(full_problem, local, polish_all)
         found[(form.name, n)] = cand
