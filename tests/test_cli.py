@@ -180,3 +180,5 @@ def test_fit_reads_the_creep_csv_that_run_writes(tmp_path):
     fit = json.loads((tmp_path / "f" / "fit.json").read_text())
     run_fit = json.loads((out / "result.json").read_text())["fit"]
     assert fit["n_elements"] == run_fit["n_elements"] == 1
+    # the same keys for the same quantity: per-depth compliance, so K_f in N/m² in both
+    assert "K_f_N_per_m2" in fit["elements"][0] and "K_f_N_per_m2" in run_fit["elements"][0]

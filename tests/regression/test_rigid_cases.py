@@ -77,7 +77,7 @@ def test_cli_run_writes_complete_outputs(tmp_path):
     assert result["linear"]["stiffness_N_per_m2"] == pytest.approx(pinned["stiffness_N_per_m"], rel=SAME_CODE_REL)
     assert result["linear"]["damping_Ns_per_m2"] == pytest.approx(pinned["damping_Ns_per_m"], rel=SAME_CODE_REL)
     assert result["fit"]["n_elements"] == len(result["fit"]["elements"]) == 1
-    assert set(result["fit"]["elements"][0]) >= {"K_f_N_per_m", "nu_s", "alpha"}
+    assert set(result["fit"]["elements"][0]) >= {"K_f_N_per_m2", "nu_s", "alpha"}
     assert len(result["provenance"]["input_sha256"]) == 64
     for name, header in (
         ("profiles.csv", ["x_m", "h_m", "P_Pa"]),
@@ -88,7 +88,7 @@ def test_cli_run_writes_complete_outputs(tmp_path):
         assert rows[0] == header  # the header is on line 1
         assert len(rows) > 10
     # the spectra are those of the fitted element: K'(ω → 0) = K_f
-    assert float(rows[1][1]) == pytest.approx(result["fit"]["elements"][0]["K_f_N_per_m"], rel=1e-6)
+    assert float(rows[1][1]) == pytest.approx(result["fit"]["elements"][0]["K_f_N_per_m2"], rel=1e-6)
     import meshio
 
     vtu = meshio.read(out / "pore_pressure.vtu")

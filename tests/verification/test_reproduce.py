@@ -219,7 +219,7 @@ def test_the_numbers_equal_a_single_porolube_run_of_the_same_case(study, name, t
     if name.startswith("rigid"):
         (e,) = single["fit_one_element"]["elements"]
         r = rows[0]
-        for key, value in (("K_f_N_per_m2", e["K_f_N_per_m"]), ("nu_s", e["nu_s"]), ("alpha", e["alpha"]),
+        for key, value in (("K_f_N_per_m2", e["K_f_N_per_m2"]), ("nu_s", e["nu_s"]), ("alpha", e["alpha"]),
                            ("stiffness_N_per_m2", single["linear"]["stiffness_N_per_m2"]),
                            ("damping_Ns_per_m2", single["linear"]["damping_Ns_per_m2"])):
             assert _close(float(r[key]), value), key
@@ -227,7 +227,7 @@ def test_the_numbers_equal_a_single_porolube_run_of_the_same_case(study, name, t
         auto = [r for r in rows if r["fit_model"].startswith("automatic")]
         assert len(auto) == single["fit"]["n_elements"]
         for r, e in zip(auto, single["fit"]["elements"]):
-            assert _close(float(r["K_f_N_per_m2"]), e["K_f_N_per_m"]) and _close(float(r["nu_s"]), e["nu_s"])
+            assert _close(float(r["K_f_N_per_m2"]), e["K_f_N_per_m2"]) and _close(float(r["nu_s"]), e["nu_s"])
             assert _close(float(r["alpha"]), e["alpha"])
     for stem in ("creep", "spectra_direct", "load_curve"):
         a = np.loadtxt(folder / f"{stem}.csv", delimiter=",", skiprows=1)

@@ -229,10 +229,16 @@ class RunResult:
             record["linear"] = self.linear.to_dict()
         if self.creep is not None:
             record["creep"] = self.creep.to_dict()
+        if self.fit is not None or self.fit_one is not None:
+            from porolube.rheology.fitting import FitUnits
+
+            # a bearing's compliance is per unit depth (m²/N), so its stiffnesses are N/m²: the
+            # keys `porolube fit` writes for the creep.csv of this run (io.names.fit_keys)
+            units = FitUnits("N_per_m2", "m2_per_N", "Ns_per_m2")
         if self.fit is not None:
-            record["fit"] = self.fit.to_dict()
+            record["fit"] = self.fit.to_dict(units)
         if self.fit_one is not None:
-            record["fit_one_element"] = self.fit_one.to_dict()
+            record["fit_one_element"] = self.fit_one.to_dict(units)
         if self.spectra_route is not None:
             record["spectra_route"] = self.spectra_route
         if self.harmonic is not None:
