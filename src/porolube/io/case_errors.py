@@ -15,10 +15,11 @@ from pydantic import BaseModel, ValidationError
 from porolube.io.overrides import dotted, split_key
 from porolube.io.units import printable, show_value
 
-__all__ = ["one_line"]
+__all__ = ["one_line", "submodel"]
 
 
-def _submodel(annotation: Any) -> type[BaseModel] | None:
+def submodel(annotation: Any) -> type[BaseModel] | None:
+    """The pydantic section model a field annotation holds (a model, or a tuple of them), else None."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return annotation
     if get_origin(annotation) is tuple:
@@ -36,7 +37,7 @@ def _model_at(root: type[BaseModel], loc: Sequence[str | int]) -> type[BaseModel
             continue
         if model is None or part not in model.model_fields:
             return None
-        model = _submodel(model.model_fields[part].annotation)
+        model = submodel(model.model_fields[part].annotation)
     return model
 
 

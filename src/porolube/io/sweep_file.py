@@ -55,7 +55,7 @@ import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args, get_origin
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StringConstraints, ValidationError
@@ -63,6 +63,7 @@ from pydantic import field_validator
 
 from porolube.errors import UserInputError
 from porolube.io.case import Case, apply_overrides, case_hash, load_case, parse_case, reference_case
+from porolube.io.case_errors import submodel
 from porolube.io.names import case_key_column
 from porolube.io.provenance import sha256_bytes
 from porolube.io.units import UnitTag, show_value
@@ -218,16 +219,6 @@ def canonical_key(path: Sequence[str | int]) -> str:
     return out
 
 
-def _submodel(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    if get_origin(annotation) is tuple:
-        args = [a for a in get_args(annotation) if a is not Ellipsis]
-        if args and isinstance(args[0], type) and issubclass(args[0], BaseModel):
-            return args[0]
-    return None
-
-
 def key_unit(key: str) -> str:
     """The SI unit of a case key as case files write it (``"m^2"``), or "" (a pure number, a word, a table).
 
@@ -242,7 +233,7 @@ def key_unit(key: str) -> str:
         if model is None or part not in model.model_fields:
             return ""
         info = model.model_fields[part]
-        model = _submodel(info.annotation)
+        model = submodel(info.annotation)
     if info is None or model is not None:
         return ""
     tag = next((m for m in info.metadata if isinstance(m, UnitTag)), None)
