@@ -99,3 +99,15 @@ def test_the_trials_did_interrupt_runs():
     if len(OUTCOMES) < 8:
         pytest.skip("runs only after the trials")
     assert OUTCOMES.count(130) >= 4, OUTCOMES
+
+
+def test_a_signal_after_the_command_returned_cannot_take_its_status():
+    """Once cli.main has returned, SIGINT and SIGTERM are ignored through the interpreter's
+    shutdown (which would otherwise reset them to the default action: status -2, no message;
+    seen as a flaky trial above when the signal came just as the run ended)."""
+    code = ("import signal, sys; sys.argv = ['porolube', '--version']; from porolube.console import main; "
+            "status = main(); print(status, signal.getsignal(signal.SIGINT) is signal.SIG_IGN, "
+            "signal.getsignal(signal.SIGTERM) is signal.SIG_IGN)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split()[-3:] == ["0", "True", "True"], done.stdout

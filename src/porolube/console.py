@@ -2,7 +2,8 @@
 
 SIGINT or SIGTERM that arrives while the command line is still being imported (a second
 or so) ends the process with status 130 and one line, not a traceback; once
-:func:`porolube.cli.main` runs, it handles them itself (what was computed is kept).
+:func:`porolube.cli.main` runs, it handles them itself (what was computed is kept); once it
+has returned, they are ignored, so that the exit status is the command's.
 """
 from __future__ import annotations
 
@@ -29,10 +30,16 @@ def main() -> int:
     for sig in handled:
         signal.signal(sig, signal.default_int_handler)
     try:
-        return cli_main()
-    except KeyboardInterrupt:  # in the instant before cli.main's own handling begins
+        status = cli_main()
+    except KeyboardInterrupt:  # in the instant before (or after) cli.main's own handling
         sys.stderr.write("interrupted\n")
-        return 130
+        status = 130
+    # Everything is written.  The interpreter's shutdown resets handled signals to the
+    # default action, so a signal arriving now would kill it (status -2, -15) and the status
+    # would be lost; ignored signals are left alone, so the real status reaches the caller.
+    for sig in handled:
+        signal.signal(sig, signal.SIG_IGN)
+    return status
 
 
 if __name__ == "__main__":
