@@ -47,7 +47,7 @@ def test_every_figure_names_its_case_and_what_differs(rigid_both):
     caption = case_caption(result.case)
     assert "operation.load = 700" in caption
     for stem, fig in figs.items():
-        assert caption in fig.get_suptitle(), stem
+        assert " ".join(caption.split()) in " ".join(fig.get_suptitle().split()), stem  # wrapped to the width
 
 
 def test_axes_carry_units_per_unit_depth(rigid_both):
@@ -99,7 +99,7 @@ def test_pore_pressure_colour_bar_ticks_are_round(rigid_both):
 def test_pad_fields_say_which_time_and_put_the_flux_on_a_log_scale(flexible):
     result, figs = flexible
     fig = figs["pad_fields"]
-    assert "t = 0, before the load step" in fig.get_suptitle()
+    assert "t = 0, before the load step" in " ".join(fig.get_suptitle().split())
     maps = [ax for ax in fig.axes if ax.get_title()]
     assert len(maps) == 3 and all("t = 0" in ax.get_title() for ax in maps)
     flux = next(ax for ax in maps if "Darcy flux" in ax.get_title())
@@ -108,3 +108,24 @@ def test_pad_fields_say_which_time_and_put_the_flux_on_a_log_scale(flexible):
     levels = np.asarray(pressure.collections[0].levels) if hasattr(pressure.collections[0], "levels") else None
     if levels is not None:
         assert _is_round(float(np.diff(levels)[0]))
+
+
+def test_a_long_caption_is_wrapped_inside_the_figure():
+    """A suptitle longer than the figure is wide is broken into lines that fit (issue 13: the
+    quick run's note lost both its ends in the study's figures)."""
+    from matplotlib.figure import Figure
+
+    from porolube.report.titles import suptitle
+
+    fig = Figure(figsize=(6.0, 3.0), layout="constrained")
+    fig.subplots()
+    text = "quick run: 40 × 12 cells, time tolerance 10× the default; " * 6
+    suptitle(fig, text, fontsize="small")
+    assert len(fig.get_suptitle().splitlines()) > 1
+    assert " ".join(fig.get_suptitle().split()) == " ".join(text.split())
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)  # a canvas of its own: no pyplot, no backend switched
+    canvas.draw()
+    box = fig._suptitle.get_window_extent(canvas.get_renderer())
+    assert box.x0 >= 0 and box.x1 <= fig.bbox.width, (box, fig.bbox.width)

@@ -1,15 +1,5 @@
 """Figures, tables and reports (matplotlib, imported lazily; the library never chooses a backend).
 
-module              its one job
-==================  ==================================================
-``figures``         a run's figures by name, rendered to PNG and PDF
-``bearing_plots``   film profiles, against the rigid pad, load curve
-``pad_plots``       pad fields: contour maps, deformed mesh
-``harmonic_plots``  direct K*(ω): storage, loss, damping; fit vs direct
-``rheology_plots``  chain fits: data, fit, residuals, K', K'', damping
-``fit_plots``       ``porolube fit``'s figures: creep, log–log, residuals, spectra
-==================  ==================================================
-=======
 =======================  ==================================================
 module                   its one job
 =======================  ==================================================
@@ -24,5 +14,6 @@ module                   its one job
 ``report``               report.md and report.html of a reproduce study
 ``reproduce_job``        ``porolube reproduce``: run, write, progress, summary
 ``sweep_plots``          a sweep's summary figures: lines, heat maps, scatter
+``titles``               figure titles wrapped to the figure's width
 =======================  ==================================================
 """

@@ -19,6 +19,7 @@ from porolube.report import bearing_plots as bp
 from porolube.report import harmonic_plots as hp
 from porolube.report import pad_plots as pp
 from porolube.report import rheology_plots as rp
+from porolube.report.titles import suptitle
 
 #: Formats every figure is written in.
 FORMATS = ("png", "pdf")
@@ -173,7 +174,7 @@ def run_figures(result) -> dict:
         figs["load_curve"] = fig
     for name, fig in figs.items():
         if not fig.get_suptitle() and name != "pad_fields":
-            fig.suptitle(caption, fontsize="small")
+            suptitle(fig, caption, fontsize="small")
     return figs
 
 
@@ -195,7 +196,7 @@ def figure_files(figures: dict, provenance: dict | None = None) -> dict[str, byt
     text = ", ".join(f"{k}={prov[k]}" for k in ("version", "git_revision", "input_sha256", "date_utc") if k in prov)
     files = {}
     for stem, fig in figures.items():
-        title = fig.get_suptitle() or stem
+        title = " ".join(fig.get_suptitle().split()) or stem
         png_meta = {"Title": title, "Software": f"porolube {prov.get('version', '')}".strip(), "Source": text,
                     "Comment": text}
         pdf_meta = {"Title": title, "Creator": f"porolube {prov.get('version', '')}".strip(), "Subject": text}

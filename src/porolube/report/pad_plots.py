@@ -164,5 +164,7 @@ def pad_fields_figure(fields, fig=None, title: str | None = None, when: str | No
         axes[2].set_axis_off()
         axes[2].text(0.5, 0.5, "no Darcy flow (k = 0)", ha="center", transform=axes[2].transAxes)
     if title:
-        fig.suptitle(title, fontsize="medium")
+        from porolube.report.titles import suptitle
+
+        suptitle(fig, title, fontsize="medium")
     return fig

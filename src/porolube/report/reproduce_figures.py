@@ -195,7 +195,9 @@ def plot_storage_loss(axes, cases, which: str = "fit", published: bool = True, d
 # --------------------------------------------------------------------------- the figures
 
 def _suptitle(fig, title: str, note: str) -> None:
-    fig.suptitle(title + (f"\n{note}" if note else ""), fontsize="small")
+    from porolube.report.titles import suptitle
+
+    suptitle(fig, title + (f"\n{note}" if note else ""), fontsize="small")
 
 
 def fig_creep_displacement(study, note: str):

@@ -338,8 +338,10 @@ def sweep_figures(table: dict, design: dict) -> dict:
                     if j == 0:
                         axs[i, j].set_ylabel(_wrap(label(q), 28), fontsize="x-small")
             figs[stem] = fig
+    from porolube.report.titles import suptitle
+
     for fig in figs.values():
-        fig.suptitle(caption, fontsize="small")
+        suptitle(fig, caption, fontsize="small")
     return figs
 
 
