@@ -113,7 +113,8 @@ def is_white(r: np.ndarray) -> bool:
     * Ljung–Box, m(m + 2) Σ ρ_l²/(m − l) below the 0.999 quantile of χ²(L): residuals
       that oscillate (autocorrelations of both signs) are not white either.
     """
-    from scipy.stats import chi2
+    # the χ² quantile chi2.ppf(q, L) is chdtri(L, 1 − q): scipy.stats would cost 0.4 s to import
+    from scipy.special import chdtri
 
     m = r.size
     lags = int(min(WHITE_LAGS, max(1, m // 10)))
@@ -123,7 +124,7 @@ def is_white(r: np.ndarray) -> bool:
         return False
     rho = np.array([float(r[k:] @ r[:-k]) / denom for k in range(1, lags + 1)])
     ljung_box = m * (m + 2) * float(np.sum(rho**2 / (m - np.arange(1, lags + 1))))
-    return bool(rho.sum() < WHITE_SIGMAS * np.sqrt(lags / m) and ljung_box < chi2.ppf(0.999, lags))
+    return bool(rho.sum() < WHITE_SIGMAS * np.sqrt(lags / m) and ljung_box < chdtri(lags, 0.001))
 
 
 def candidate(problem_full: Problem, local: Local, do_polish: bool) -> Candidate:
