@@ -26,6 +26,7 @@ SPEC §1 (configurations), §6–§8, §10.
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import Callable, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
@@ -74,7 +75,7 @@ class BearingModel(Protocol):
     def load_curve(self, max_factor: float = 10.0) -> LoadCurve: ...
 
 
-class _BearingModelBase:
+class _BearingModelBase(ABC):
     """The bookkeeping every model shares: the case, its numerics, the expected creep span.
 
     A subclass sets :attr:`kind`, builds :attr:`bearing` in :meth:`build` and writes the
@@ -95,8 +96,9 @@ class _BearingModelBase:
         return cls(case, cls.build(case, **options))
 
     @classmethod
-    def build(cls, case, **options) -> SliderBearing:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def build(cls, case, **options) -> SliderBearing:
+        """The discretised bearing of ``case``; each model defines it."""
 
     @property
     def numerics(self):

@@ -21,6 +21,7 @@ per unit depth for m²/N (the docstrings say N/m for short).
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Iterable
 
@@ -31,11 +32,12 @@ from porolube.errors import UserInputError
 from porolube.rheology.mittag_leffler import creep_shape
 
 
-class Views:
+class Views(ABC):
     """Frequency-domain views derived from ``impedance`` (shared by every model)."""
 
-    def impedance(self, omega: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def impedance(self, omega: ArrayLike) -> np.ndarray:
+        """K*(ω), complex, in the model's stiffness unit; each model defines it."""
 
     def storage(self, omega: ArrayLike) -> np.ndarray:
         """Storage stiffness K'(ω) = Re K*(ω) (N/m); ``omega`` in rad/s."""
