@@ -20,10 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from porolube.coupled.flexible_steady import solve_flexible_steady
-from porolube.coupled.flexible import flexible_bearing_from_case
-from porolube.coupled.rigid import rigid_bearing_from_case
-from porolube.coupled.steady import solve_steady
+from porolube.coupled.models import model_for
 from porolube.errors import InputWarning, NoSteadyStateError, UserInputError
 from porolube.film.closed_form import wedge_load
 from porolube.io.case import Case, load_case, parse_case, reference_case
@@ -267,14 +264,8 @@ def test_a_valid_case_solves_or_says_there_is_no_steady_state(data):
     case = outcome(lambda: parse_case(data))
     if case is None:
         return
-    num = case.numerics
     try:
-        if case.pad.kind == "flexible":
-            result = solve_flexible_steady(flexible_bearing_from_case(case), case.operation.load,
-                                           tol=num.newton_tol, max_iter=num.max_newton)
-        else:
-            bearing = rigid_bearing_from_case(case)
-            result = solve_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
+        result = model_for(case).steady()  # the case's load, Newton tolerance and iteration cap
     except NoSteadyStateError as exc:
         assert str(exc).splitlines() == [str(exc)]
         return

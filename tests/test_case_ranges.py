@@ -15,11 +15,10 @@ import warnings
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible_steady import solve_flexible_steady
 from porolube import run as run_case
-from porolube.coupled.flexible import flexible_bearing_from_case
 from porolube.coupled.rigid import rigid_bearing_from_case
 from porolube.coupled.steady import solve_steady
+from porolube.coupled.models import model_for
 from porolube.errors import InputWarning, NoSteadyStateError, UserInputError
 from porolube.film.closed_form import wedge_load, wedge_outlet_film, wedge_stiffness
 from porolube.io.case import Case, parse_case
@@ -51,13 +50,7 @@ def refused(key: str, kind="rigid", k=0.0, **sections) -> str:
 
 
 def steady(case: Case):
-    num = case.numerics
-    if case.pad.kind == "flexible":
-        result = solve_flexible_steady(flexible_bearing_from_case(case), case.operation.load,
-                                       tol=num.newton_tol, max_iter=num.max_newton)
-    else:
-        bearing = rigid_bearing_from_case(case)
-        result = solve_steady(bearing, case.operation.load, tol=num.newton_tol, max_iter=num.max_newton)
+    result = model_for(case).steady()  # the case's load, Newton tolerance and iteration cap
     assert result.load == pytest.approx(case.operation.load, rel=1e-8)
     assert np.all(np.isfinite(result.h)) and result.min_film > 0
     return result
