@@ -277,18 +277,19 @@ def modal_pieces(pad) -> ModalPieces:
     A = lam.half_solve(np.ascontiguousarray(lam.half_solve(M).T))
     A = 0.5 * (A + A.T)
     basis = EigenBasis(A)
-
-    def right(X: np.ndarray) -> np.ndarray:
-        """X V = (L⁻¹ Xᵀ)ᵀ W for a few-row X."""
-        return np.ascontiguousarray(basis.wt(lam.half_solve(np.asarray(X).T)).T)
+    # every product with Vᵀ = Wᵀ L⁻¹ in one pass through the reflectors: r₀ = Vᵀ Cᵀ K_r⁻¹ F,
+    # r₁ = Vᵀ G and the transposed output rows (E, S_B, the top Laplacian rows) times V.  One
+    # pass of 5 n_top columns took 0.17–0.26 s against 0.21–0.42 s for five passes of n_top
+    # (dormqr on a narrow block gains nothing from a second thread; docs/performance.md)
+    lap_rows = m.mobility * np.asarray((SL @ Tp).toarray())
+    parts = np.hsplit(basis.wt(lam.half_solve(np.hstack([CKF, G, EKC.T, SKC.T, lap_rows.T]))), 5)
+    r0, r1, disp1, div1, lap1 = parts[:2] + [np.ascontiguousarray(x.T) for x in parts[2:]]
 
     return ModalPieces(
-        theta=basis.theta, basis=basis, cb=cb,
-        r0=basis.wt(lam.half_solve(CKF)), r1=basis.wt(lam.half_solve(G)),
-        disp0=np.ascontiguousarray(disp0), disp1=right(EKC),
-        div0=np.ascontiguousarray(div0), div1=right(SKC),
-        lap0=m.mobility * np.asarray((SL @ DPp).toarray()),
-        lap1=right(m.mobility * np.asarray((SL @ Tp).toarray())),
+        theta=basis.theta, basis=basis, cb=cb, r0=r0, r1=r1,
+        disp0=np.ascontiguousarray(disp0), disp1=disp1,
+        div0=np.ascontiguousarray(div0), div1=div1,
+        lap0=m.mobility * np.asarray((SL @ DPp).toarray()), lap1=lap1,
         chol=chol, C=C.tocsr(), F=F, Tu=Tu, Tp=Tp, DPp=DPp, SB=SB, top_u=top_u, solves=n_pf + 3 * n_top,
     )
 
