@@ -75,3 +75,63 @@ def test_error_table():
 
     rows = fit_error_table(Scaled(), direct)
     assert np.allclose([r.max_relative_error for r in rows], 0.01, rtol=1e-10)
+
+
+def _same_approximant(a, b) -> None:
+    assert np.array_equal(a.support_points, b.support_points)
+    assert np.array_equal(a.weights, b.weights)
+    assert np.array_equal(np.sort_complex(a.poles()), np.sort_complex(b.poles()))
+
+
+@pytest.mark.parametrize("kind", ["chain", "fractional", "doublets"])
+def test_gated_clean_up_is_scipys_clean_up(kind):
+    """poles.aaa equals SciPy's AAA with its default clean-up, bit for bit, with and without doublets.
+
+    The doublet case is SciPy's own example (rtol = 0, 50 terms on exp-type data), where
+    the clean-up removes poles; the other two have none to remove.
+    """
+    import warnings
+
+    from scipy.interpolate import AAA
+
+    from porolube.rheology.poles import CLEANUP_TOL, aaa
+
+    if kind == "doublets":
+        z = np.exp(1j * 2 * np.pi * np.linspace(0, 1, num=1000))
+        f = np.exp(z)
+        rtol, terms = 0.0, 50
+    else:
+        omega = default_omega()
+        model = CLASSICAL if kind == "chain" else FRACTIONAL[1]
+        z = 1j * omega / np.sqrt(omega[0] * omega[-1])
+        f = 1.0 / np.asarray(model.impedance(omega))
+        rtol, terms = 1e-11, 60
+    with warnings.catch_warnings(record=True) as ours:
+        warnings.simplefilter("always")
+        mine = aaa(z, f, rtol=rtol, max_terms=terms)
+    with warnings.catch_warnings(record=True) as theirs:
+        warnings.simplefilter("always")
+        reference = AAA(z, f, rtol=rtol, max_terms=terms, clean_up=True, clean_up_tol=CLEANUP_TOL)
+    _same_approximant(mine, reference)
+    assert [str(w.message) for w in ours] == [str(w.message) for w in theirs]
+    if kind == "doublets":
+        assert any("Froissart" in str(w.message) for w in theirs)  # the clean-up did remove poles
+
+
+def test_rational_poles_does_not_import_scipy_stats():
+    """The pole report of a chain's K* leaves scipy.stats unimported (0.6 s of a harmonic run)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from porolube.rheology import Chain, FractionalKelvinVoigt, default_omega\n"
+        "from porolube.rheology.poles import rational_poles\n"
+        "c = Chain([FractionalKelvinVoigt(2e7, 1.0, 1.0), FractionalKelvinVoigt(5e6, 30.0, 1.0)])\n"
+        "w = default_omega()\n"
+        "r = rational_poles(w, c.impedance(w))\n"
+        "assert r.modes.size == 2, r\n"
+        "print('scipy.stats' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -31,6 +31,39 @@ from numpy.typing import ArrayLike
 
 from porolube.errors import UserInputError
 
+#: SciPy's Froissart-doublet test: a pole whose residue, over its distance to the nearest
+#: sample, is below this times the geometric mean of |f| is spurious (SciPy's default)
+CLEANUP_TOL = 1e-13
+#: :func:`aaa` runs SciPy's clean-up wherever the same test with this looser tolerance flags
+#: a pole, so it never skips a clean-up that SciPy's own test would do
+CLEANUP_GATE = 100.0
+
+
+def aaa(z: np.ndarray, f: np.ndarray, *, rtol: float, max_terms: int):
+    """SciPy's AAA approximant of f(z) with its Froissart-doublet clean-up, run only where needed.
+
+    The result is SciPy's ``AAA(z, f, rtol=…, max_terms=…)`` with the default clean-up.  That
+    clean-up takes its threshold from ``scipy.stats.gmean``, whose first use imports
+    scipy.stats: 0.6 s of a harmonic run that otherwise never needs it.  So the approximant is
+    built without the clean-up, the same test is applied first with a :data:`CLEANUP_GATE`
+    times looser tolerance (the geometric mean taken by numpy), and SciPy's clean-up runs,
+    unchanged, only where that flags a pole.  Where it flags none, SciPy's would have found
+    none either and changed nothing.
+    """
+    from scipy.interpolate import AAA
+
+    a = AAA(z, f, rtol=rtol, max_terms=max_terms, clean_up=False)
+    poles = np.asarray(a.poles())
+    if poles.size:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.exp(np.mean(np.log(np.abs(f))))
+            distance = np.min(np.abs(np.subtract.outer(poles, z)), axis=1)
+            flagged = np.abs(np.asarray(a.residues())) / distance < CLEANUP_GATE * CLEANUP_TOL * scale
+        if not np.isfinite(scale) or np.any(flagged):
+            a.clean_up(CLEANUP_TOL)
+    return a
+
+
 @dataclass(frozen=True, eq=False)
 class PoleReport:
     """Rational-approximant singularities of an impedance sampled on s = iω.
@@ -99,7 +132,7 @@ def rational_poles(
     The compliance form is approximated (not K*) because the slow modes, those
     nearest the imaginary axis, dominate it at low ω, where sC is largest.
     Froissart doublets (spurious pole–zero pairs with tiny residues) are removed by
-    SciPy's clean-up.  Pole locations of a function with many closely spaced poles
+    SciPy's clean-up (:func:`aaa`).  Pole locations of a function with many closely spaced poles
     are ill-determined by samples on the imaginary axis alone, so each singularity is
     *confirmed* only if the approximants of the even- and of the odd-indexed samples
     both reproduce it within ``confirm_rtol`` (relative); the rest are reported apart,
@@ -121,8 +154,6 @@ def rational_poles(
     ----------
     Nakatsukasa, Sète, Trefethen (2018); module docstring.
     """
-    from scipy.interpolate import AAA
-
     omega = np.asarray(omega, dtype=float)
     k = np.asarray(impedance, dtype=complex)
     if omega.shape != k.shape or omega.ndim != 1 or omega.size < 4:
@@ -132,7 +163,7 @@ def rational_poles(
     # scale s to O(1) on a log-centred band; the approximant is invariant otherwise
     scale = float(np.sqrt(omega.min() * omega.max()))
     def fit(sel):
-        a = AAA(z[sel] / scale, f[sel], rtol=rtol, max_terms=max_terms)
+        a = aaa(z[sel] / scale, f[sel], rtol=rtol, max_terms=max_terms)
         return a, np.asarray(a.poles()) * scale, np.asarray(a.roots()) * scale
 
     r, poles, zeros = fit(slice(None))
