@@ -15,5 +15,6 @@ module                   its one job
 ``reproduce_job``        ``porolube reproduce``: run, write, progress, summary
 ``sweep_plots``          a sweep's summary figures: lines, heat maps, scatter
 ``titles``               figure titles wrapped to the figure's width
+``ticks``                log-axis tick labels as plain text ("10⁻³"), not mathtext
 =======================  ==================================================
 """

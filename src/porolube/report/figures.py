@@ -19,6 +19,7 @@ from porolube.report import bearing_plots as bp
 from porolube.report import harmonic_plots as hp
 from porolube.report import pad_plots as pp
 from porolube.report import rheology_plots as rp
+from porolube.report.ticks import unicode_log_labels
 from porolube.report.titles import suptitle
 
 #: Formats every figure is written in.
@@ -175,6 +176,7 @@ def run_figures(result) -> dict:
     for name, fig in figs.items():
         if not fig.get_suptitle() and name != "pad_fields":
             suptitle(fig, caption, fontsize="small")
+        unicode_log_labels(fig)  # "10⁻³" as text: mathtext labels cost more than the rest of a figure
     return figs
 
 
