@@ -16,5 +16,6 @@ module                   its one job
 ``sweep_plots``          a sweep's summary figures: lines, heat maps, scatter
 ``titles``               figure titles wrapped to the figure's width
 ``ticks``                log-axis tick labels as plain text ("10⁻³"), not mathtext
+``layout``               a grid of line plots' margins, measured from its labels
 =======================  ==================================================
 """

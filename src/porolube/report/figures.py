@@ -5,6 +5,8 @@ figures by name; :func:`figure_files` renders each as PNG and PDF, with the run'
 provenance in the files' metadata.  Figures are pyplot-free :class:`matplotlib.figure.Figure`
 objects, so nothing here touches a backend or pyplot's global state.  Every figure
 names its case and the parameters that differ from the reference study (:func:`case_caption`).
+The line plots' margins are measured from their labels once (:mod:`porolube.report.layout`);
+the maps with colour bars keep matplotlib's constrained layout.
 
 References
 ----------
@@ -19,6 +21,7 @@ from porolube.report import bearing_plots as bp
 from porolube.report import harmonic_plots as hp
 from porolube.report import pad_plots as pp
 from porolube.report import rheology_plots as rp
+from porolube.report.layout import measured_layout
 from porolube.report.ticks import unicode_log_labels
 from porolube.report.titles import suptitle
 
@@ -72,10 +75,12 @@ def _short(v) -> str:
     return str(v)
 
 
-def _figure(figsize, **kw):
+def _figure(figsize, layout=None):
+    """A pyplot-free figure; a grid of line plots gets its margins from
+    :func:`porolube.report.layout.measured_layout` when it is complete (``layout=None``)."""
     from matplotlib.figure import Figure
 
-    return Figure(figsize=figsize, layout="constrained", **kw)
+    return Figure(figsize=figsize, layout=layout)
 
 
 def _fit_figures(fit) -> dict:
@@ -141,11 +146,11 @@ def run_figures(result) -> dict:
             from porolube.pad.fields import pad_fields
 
             figs["pad_fields"] = pp.pad_fields_figure(
-                pad_fields(model.bearing.pad, s.pad_state), _figure((8, 8.5)),
+                pad_fields(model.bearing.pad, s.pad_state), _figure((8, 8.5), layout="constrained"),
                 title=f"{caption}\nthe steady state at W = {s.load:g} N/m (t = 0, before the load step)",
                 when="steady state at W (t = 0)")
         elif s.pore_pressure is not None and getattr(model.bearing, "pad", None) is not None:
-            fig = _figure((7, 3))
+            fig = _figure((7, 3), layout="constrained")  # an equal-aspect map and its colour bar
             bp.plot_pore_pressure(s, model.bearing.pad.pad_mesh, ax=fig.subplots())
             figs["pore_pressure"] = fig
     if result.fit is not None and result.fit.success:
@@ -174,9 +179,10 @@ def run_figures(result) -> dict:
         bp.plot_load_curve(result.load_curve, ax=fig.subplots())
         figs["load_curve"] = fig
     for name, fig in figs.items():
-        if not fig.get_suptitle() and name != "pad_fields":
-            suptitle(fig, caption, fontsize="small")
+        title = suptitle(fig, caption, fontsize="small") if name != "pad_fields" else None
         unicode_log_labels(fig)  # "10⁻³" as text: mathtext labels cost more than the rest of a figure
+        if fig.get_layout_engine() is None:
+            measured_layout(fig, title)  # fixed margins, measured once: no layout solved while drawing
     return figs
 
 
