@@ -114,9 +114,9 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dic
     if vtu and s is not None:
         files |= _vtu_files(result, record["provenance"])
     if plots:
-        from porolube.report.figures import figure_files, run_figures
+        from porolube.report.figures import run_figure_files
 
-        files |= figure_files(run_figures(result), record["provenance"])
+        files |= run_figure_files(result, record["provenance"])  # on two cores where it can
     files["result.json"] = json_bytes(record)
     return files
 

@@ -17,5 +17,6 @@ module                   its one job
 ``titles``               figure titles wrapped to the figure's width
 ``ticks``                log-axis tick labels as plain text ("10⁻³"), not mathtext
 ``layout``               a grid of line plots' margins, measured from its labels
+``parallel``             figure files drawn on two cores (a forked process)
 =======================  ==================================================
 """

@@ -2,7 +2,8 @@
 
 :func:`run_figures` takes a :class:`porolube.analysis.results.RunResult` and returns its
 figures by name; :func:`figure_files` renders each as PNG and PDF, with the run's
-provenance in the files' metadata.  Figures are pyplot-free :class:`matplotlib.figure.Figure`
+provenance in the files' metadata; :func:`run_figure_files` does both, sharing the
+figures between two cores where it can (:mod:`porolube.report.parallel`).  Figures are pyplot-free :class:`matplotlib.figure.Figure`
 objects, so nothing here touches a backend or pyplot's global state.  Every figure
 names its case and the parameters that differ from the reference study (:func:`case_caption`).
 The line plots' margins are measured from their labels once (:mod:`porolube.report.layout`);
@@ -83,37 +84,142 @@ def _figure(figsize, layout=None):
     return Figure(figsize=figsize, layout=layout)
 
 
-def _fit_figures(fit) -> dict:
-    """The fit's figures, their axes labelled per unit depth (a bearing's creep is C in m²/N).
+def _creep_fit(result, caption):
+    """Creep data and fit, residuals; the axes labelled per unit depth (a bearing's C is in m²/N)."""
+    from porolube.io.names import label
 
-    The fitted spectra are shaded outside the band the creep record constrains.
-    """
-    from porolube.io.names import label, name
-
-    creep = _figure((6.5, 6))
-    a, b = creep.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
-    rp.plot_creep_fit(fit, a)
-    rp.plot_residuals(fit, b)
+    fig = _figure((6.5, 6))
+    a, b = fig.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
+    rp.plot_creep_fit(result.fit, a)
+    rp.plot_residuals(result.fit, b)
     a.set_xlabel("")
     a.set_ylabel(label("compliance_m2_per_N"))
     b.set_xlabel(label("time_s"))
-    storage = _figure((6.5, 4.5))
-    ax = storage.subplots()
-    rp.plot_storage_loss(fit, ax=ax)
+    return fig
+
+
+def _storage_loss(result, caption):
+    """The fit's storage and loss, shaded outside the band the creep record constrains."""
+    from porolube.io.names import label, name
+
+    fig = _figure((6.5, 4.5))
+    ax = fig.subplots()
+    rp.plot_storage_loss(result.fit, ax=ax)
     ax.set_ylabel(f"storage K′, loss K″ {name('storage_N_per_m2').unit_text}")
     for line in ax.get_lines():  # the primes as on every other figure
         line.set_label(line.get_label().replace("K''", "K″").replace("K'", "K′"))
     ax.legend(loc="upper left", fontsize="small")
     ax.set_xlabel(label("omega_rad_s"))
-    damping = _figure((6.5, 4.5))
-    ax = damping.subplots()
-    rp.plot_damping(fit, ax=ax)
+    return fig
+
+
+def _damping(result, caption):
+    from porolube.io.names import label
+
+    fig = _figure((6.5, 4.5))
+    ax = fig.subplots()
+    rp.plot_damping(result.fit, ax=ax)
     ax.set_ylabel(label("damping_Ns_per_m2"))
     ax.set_xlabel(label("omega_rad_s"))
-    return {"creep_fit": creep, "storage_loss": storage, "damping": damping}
+    return fig
 
 
-def run_figures(result) -> dict:
+def _profiles(result, caption):
+    return bp.profiles_figure(result.steady, _figure((11, 4)))
+
+
+def _film_vs_rigid(result, caption):
+    s, rigid_pad = result.steady, result.companions["rigid_pad"]
+    fig = _figure((11, 4))
+    a, b = fig.subplots(1, 2)
+    bp.plot_pressure_against_rigid(s, rigid_pad, ax=a)
+    bp.plot_film_against_rigid(s, rigid_pad, ax=b)
+    return fig
+
+
+def _pad_fields(result, caption):
+    from porolube.pad.fields import pad_fields
+
+    s = result.steady
+    return pp.pad_fields_figure(
+        pad_fields(result.model.bearing.pad, s.pad_state), _figure((8, 8.5), layout="constrained"),
+        title=f"{caption}\nthe steady state at W = {s.load:g} N/m (t = 0, before the load step)",
+        when="steady state at W (t = 0)")
+
+
+def _pore_pressure(result, caption):
+    fig = _figure((7, 3), layout="constrained")  # an equal-aspect map and its colour bar
+    bp.plot_pore_pressure(result.steady, result.model.bearing.pad.pad_mesh, ax=fig.subplots())
+    return fig
+
+
+def _creep(result, caption):
+    """The creep compliance of a creep test without a fitted chain."""
+    fig = _figure((6.5, 4.5))
+    ax = fig.subplots()
+    c = result.creep
+    ax.semilogx(c.t[1:], c.C[1:], "o-", ms=2)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("compliance C (m²/N, per unit depth)")
+    reason = result.failure.message if result.failure is not None else ""
+    ax.set_title(f"creep compliance; no chain fitted: {reason[:90]}", fontsize="small")
+    return fig
+
+
+def _spectra_direct(result, caption):
+    fig = _figure((12, 3.8))
+    hp.plot_direct_spectra(result.harmonic, axes=fig.subplots(1, 3))
+    return fig
+
+
+def _harmonic_comparison(result, caption):
+    fig = _figure((12, 3.8))
+    hp.plot_harmonic_comparison(result.harmonic, axes=fig.subplots(1, 3))
+    return fig
+
+
+def _load_curve(result, caption):
+    fig = _figure((6, 4))
+    bp.plot_load_curve(result.load_curve, ax=fig.subplots())
+    return fig
+
+
+#: stem → (drawing function, its relative cost to build and render as PNG and PDF, measured
+#: on the reference cases: how the figures are shared between two cores)
+_FIGURES = {
+    "profiles": (_profiles, 2.5), "film_vs_rigid": (_film_vs_rigid, 2.5), "pad_fields": (_pad_fields, 6.0),
+    "pore_pressure": (_pore_pressure, 2.3), "creep_fit": (_creep_fit, 2.8), "storage_loss": (_storage_loss, 1.9),
+    "damping": (_damping, 1.7), "creep": (_creep, 1.5), "spectra_direct": (_spectra_direct, 3.5),
+    "harmonic_comparison": (_harmonic_comparison, 3.5), "load_curve": (_load_curve, 1.5),
+}
+
+
+def figure_stems(result) -> list[str]:
+    """The stems of the figures :func:`run_figures` draws for ``result``, in order (none drawn)."""
+    stems = []
+    s = result.steady
+    if s is not None:
+        stems.append("profiles")
+        if result.companions.get("rigid_pad") is not None:
+            stems.append("film_vs_rigid")
+        if getattr(s, "pad_state", None) is not None:
+            stems.append("pad_fields")
+        elif s.pore_pressure is not None and getattr(result.model.bearing, "pad", None) is not None:
+            stems.append("pore_pressure")
+    if result.fit is not None and result.fit.success:
+        stems += ["creep_fit", "storage_loss", "damping"]
+    elif result.creep is not None:
+        stems.append("creep")
+    if result.harmonic is not None:
+        stems.append("spectra_direct")
+        if result.harmonic.fit is not None:
+            stems.append("harmonic_comparison")
+    if result.load_curve is not None and result.load_curve.load.size:
+        stems.append("load_curve")
+    return stems
+
+
+def run_figures(result, stems=None) -> dict:
     """The figures of a run, by file stem.
 
     profiles (P and h), pore_pressure (a rigid porous pad), film_vs_rigid and pad_fields
@@ -124,61 +230,17 @@ def run_figures(result) -> dict:
     Parameters
     ----------
     result : RunResult
+    stems : iterable of str, optional — draw only these of :func:`figure_stems` (default: all)
 
     Returns
     -------
     dict — stem → matplotlib Figure
     """
-    figs: dict = {}
     caption = case_caption(result.case)
-    s = result.steady
-    if s is not None:
-        figs["profiles"] = bp.profiles_figure(s, _figure((11, 4)))
-        rigid_pad = result.companions.get("rigid_pad")
-        if rigid_pad is not None:
-            fig = _figure((11, 4))
-            a, b = fig.subplots(1, 2)
-            bp.plot_pressure_against_rigid(s, rigid_pad, ax=a)
-            bp.plot_film_against_rigid(s, rigid_pad, ax=b)
-            figs["film_vs_rigid"] = fig
-        model = result.model
-        if getattr(s, "pad_state", None) is not None:
-            from porolube.pad.fields import pad_fields
-
-            figs["pad_fields"] = pp.pad_fields_figure(
-                pad_fields(model.bearing.pad, s.pad_state), _figure((8, 8.5), layout="constrained"),
-                title=f"{caption}\nthe steady state at W = {s.load:g} N/m (t = 0, before the load step)",
-                when="steady state at W (t = 0)")
-        elif s.pore_pressure is not None and getattr(model.bearing, "pad", None) is not None:
-            fig = _figure((7, 3), layout="constrained")  # an equal-aspect map and its colour bar
-            bp.plot_pore_pressure(s, model.bearing.pad.pad_mesh, ax=fig.subplots())
-            figs["pore_pressure"] = fig
-    if result.fit is not None and result.fit.success:
-        figs |= _fit_figures(result.fit)
-    elif result.creep is not None:
-        fig = _figure((6.5, 4.5))
-        ax = fig.subplots()
-        c = result.creep
-        ax.semilogx(c.t[1:], c.C[1:], "o-", ms=2)
-        ax.set_xlabel("time t (s)")
-        ax.set_ylabel("compliance C (m²/N, per unit depth)")
-        reason = result.failure.message if result.failure is not None else ""
-        ax.set_title(f"creep compliance; no chain fitted: {reason[:90]}", fontsize="small")
-        figs["creep"] = fig
-    h = result.harmonic
-    if h is not None:
-        fig = _figure((12, 3.8))
-        hp.plot_direct_spectra(h, axes=fig.subplots(1, 3))
-        figs["spectra_direct"] = fig
-        if h.fit is not None:
-            fig = _figure((12, 3.8))
-            hp.plot_harmonic_comparison(h, axes=fig.subplots(1, 3))
-            figs["harmonic_comparison"] = fig
-    if result.load_curve is not None and result.load_curve.load.size:
-        fig = _figure((6, 4))
-        bp.plot_load_curve(result.load_curve, ax=fig.subplots())
-        figs["load_curve"] = fig
-    for name, fig in figs.items():
+    wanted = figure_stems(result) if stems is None else [s for s in figure_stems(result) if s in set(stems)]
+    figs: dict = {}
+    for name in wanted:
+        fig = figs[name] = _FIGURES[name][0](result, caption)
         title = suptitle(fig, caption, fontsize="small") if name != "pad_fields" else None
         unicode_log_labels(fig)  # "10⁻³" as text: mathtext labels cost more than the rest of a figure
         if fig.get_layout_engine() is None:
@@ -216,4 +278,41 @@ def figure_files(figures: dict, provenance: dict | None = None) -> dict[str, byt
     return files
 
 
-__all__ = ["run_figures", "figure_files", "figure_bytes", "case_caption", "case_differences", "FORMATS"]
+def _import_backends() -> None:
+    """The renderers both processes of :func:`run_figure_files` use, imported once before forking."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.backends.backend_pdf  # noqa: F401
+    import matplotlib.figure  # noqa: F401
+
+
+def run_figure_files(result, provenance: dict | None = None, workers: int | None = None) -> dict[str, bytes]:
+    """``figure_files(run_figures(result), provenance)``, drawn on two cores where it can.
+
+    Parameters
+    ----------
+    result : RunResult
+    provenance : dict, optional — as for :func:`figure_files`
+    workers : int, optional — 1: draw in this process; default: share the figures with a
+        forked process where :func:`porolube.report.parallel.can_fork` (Linux, a
+        single-threaded caller, two cores), else draw here
+
+    Returns
+    -------
+    dict — ``{stem.png: bytes, stem.pdf: bytes, …}`` in the order of :func:`figure_stems`
+    """
+    from porolube.report.parallel import drawn_on_two_cores
+
+    stems = figure_stems(result)
+
+    def draw(part):
+        return figure_files(run_figures(result, part), provenance)
+
+    if workers == 1:
+        files = draw(stems)
+    else:
+        files = drawn_on_two_cores(draw, {s: _FIGURES[s][1] for s in stems}, prepare=_import_backends)
+    return {f"{s}.{fmt}": files[f"{s}.{fmt}"] for s in stems for fmt in FORMATS}
+
+
+__all__ = ["run_figures", "run_figure_files", "figure_stems", "figure_files", "figure_bytes", "case_caption",
+           "case_differences", "FORMATS"]
