@@ -7,6 +7,7 @@ has returned, they are ignored, so that the exit status is the command's.
 """
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import sys
@@ -39,6 +40,10 @@ def main() -> int:
     # would be lost; ignored signals are left alone, so the real status reaches the caller.
     for sig in handled:
         signal.signal(sig, signal.SIG_IGN)
+    # The shutdown's garbage collections would walk every object of every imported module
+    # (numpy, scipy, matplotlib: ~0.3 s after a run with figures); frozen, they are skipped.
+    # Nothing needs collecting: every file is written and closed, the streams are flushed.
+    gc.freeze()
     return status
 
 
