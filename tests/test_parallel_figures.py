@@ -38,7 +38,8 @@ def test_split_balances_the_costs():
     assert sorted(mine + theirs) == sorted(costs)
     assert sum(costs[k] for k in mine) == sum(costs[k] for k in theirs) == 4.5
     assert mine == [k for k in costs if k in mine]  # in the given order
-    assert parallel.split({"a": 1.0}) in ((["a"], []), ([], ["a"]))
+    assert parallel.split({"a": 1.0}) == (["a"], [])
+    assert parallel.split({"a": 3.0, "b": 2.5, "c": 1.0}) == (["b", "c"], ["a"])  # the costlier part first
 
 
 @needs_fork

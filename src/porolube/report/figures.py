@@ -184,13 +184,14 @@ def _load_curve(result, caption):
     return fig
 
 
-#: stem → (drawing function, its relative cost to build and render as PNG and PDF, measured
-#: on the reference cases: how the figures are shared between two cores)
+#: stem → (drawing function, its cost to build and render as PNG and PDF in 0.1 s, measured
+#: warm on the reference cases (benchmarks/bench_rigid.py --command): how the figures are
+#: shared between two cores
 _FIGURES = {
-    "profiles": (_profiles, 2.5), "film_vs_rigid": (_film_vs_rigid, 2.5), "pad_fields": (_pad_fields, 6.0),
-    "pore_pressure": (_pore_pressure, 2.3), "creep_fit": (_creep_fit, 2.8), "storage_loss": (_storage_loss, 1.9),
-    "damping": (_damping, 1.7), "creep": (_creep, 1.5), "spectra_direct": (_spectra_direct, 3.5),
-    "harmonic_comparison": (_harmonic_comparison, 3.5), "load_curve": (_load_curve, 1.5),
+    "profiles": (_profiles, 3.0), "film_vs_rigid": (_film_vs_rigid, 3.2), "pad_fields": (_pad_fields, 9.7),
+    "pore_pressure": (_pore_pressure, 3.0), "creep_fit": (_creep_fit, 3.4), "storage_loss": (_storage_loss, 2.2),
+    "damping": (_damping, 2.0), "creep": (_creep, 2.0), "spectra_direct": (_spectra_direct, 4.0),
+    "harmonic_comparison": (_harmonic_comparison, 5.5), "load_curve": (_load_curve, 2.5),
 }
 
 

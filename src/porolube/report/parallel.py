@@ -55,10 +55,12 @@ def can_fork() -> bool:
 
 def split(costs: dict[str, float]) -> tuple[list[str], list[str]]:
     """The keys of ``costs`` in two parts whose costs' sums are as near equal as can be
-    (an exhaustive search; a run has a dozen figures at most), each in the given order.
+    (an exhaustive search; a run has a dozen figures at most), each in the given order,
+    the costlier part first (this process's: the forked one also pays for the fork and
+    for sending its files).
 
-    >>> split({"a": 3.0, "b": 2.0, "c": 1.0})
-    (['a'], ['b', 'c'])
+    >>> split({"a": 3.0, "b": 2.5, "c": 1.0})
+    (['b', 'c'], ['a'])
     """
     keys = list(costs)
     total = sum(costs.values())
@@ -68,8 +70,10 @@ def split(costs: dict[str, float]) -> tuple[list[str], list[str]]:
             gap = abs(total - 2.0 * sum(costs[k] for k in part))
             if gap < best_gap - 1e-12:
                 best, best_gap = part, gap
-    mine = [k for k in keys if k in best]
-    return mine, [k for k in keys if k not in best]
+    part = [k for k in keys if k in best]
+    rest = [k for k in keys if k not in best]
+    cost = sum(costs[k] for k in part)
+    return (part, rest) if cost >= total - cost else (rest, part)
 
 
 def _die_with_parent(parent: int) -> None:
