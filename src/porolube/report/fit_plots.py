@@ -28,14 +28,14 @@ def _axes(ax):
 
 
 def _plain_log_labels(ax, axes: str = "x") -> None:
-    """Decade labels as plain text ("1e-03"): mathtext labels cost more to draw than the data."""
-    from matplotlib.ticker import FuncFormatter, NullFormatter
+    """Decade labels as plain text ("10⁻³", :mod:`porolube.report.ticks`), minor ticks unlabelled:
+    mathtext labels cost more to draw than the data."""
+    from matplotlib.ticker import NullFormatter
 
-    def decade(x, _pos):
-        return f"1e{int(round(np.log10(x))):+03d}".replace("+", "") if x > 0 else ""
+    from porolube.report.ticks import UnicodeLogFormatter
 
     for axis in ((ax.xaxis,) if axes == "x" else (ax.yaxis,) if axes == "y" else (ax.xaxis, ax.yaxis)):
-        axis.set_major_formatter(FuncFormatter(decade))
+        axis.set_major_formatter(UnicodeLogFormatter(axis.get_transform().base))
         axis.set_minor_formatter(NullFormatter())
 
 
