@@ -110,12 +110,21 @@ def test_run_figure_files_are_those_drawn_in_one_process(workers):
             assert data.startswith(b"%PDF") and abs(len(data) - len(serial[name])) < 64, name  # its date aside
 
 
-def _children(pid: int) -> list[int]:
+def _forks(pid: int) -> list[int]:
+    """The children of ``pid`` that are forks of it (the same command line; not, say, git)."""
     try:
-        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
+        children = [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+        own = Path(f"/proc/{pid}/cmdline").read_bytes()
     except OSError:
         return []
-    return [int(p) for p in text.split()]
+    forks = []
+    for child in children:
+        try:
+            if Path(f"/proc/{child}/cmdline").read_bytes() == own:
+                forks.append(child)
+        except OSError:
+            pass
+    return forks
 
 
 def _group_gone(pgid: int) -> bool:
@@ -138,7 +147,7 @@ def test_a_command_stopped_while_it_draws_leaves_no_process(sig, tmp_path):
     forked = []
     deadline = time.monotonic() + 120
     while not forked and proc.poll() is None and time.monotonic() < deadline:
-        forked = _children(proc.pid)
+        forked = _forks(proc.pid)
         time.sleep(0.005)
     assert forked, "the command never forked a figure process"
     if sig == signal.SIGINT:
