@@ -126,3 +126,13 @@ def test_log_labels_in_plain_text():
     assert plain_label(r"$\mathdefault{1}$") == "1"
     assert plain_label(r"$\mathdefault{-1}$") == "−1"
     assert plain_label("") == ""
+
+
+def test_a_figure_with_plain_log_labels_pickles():
+    """The formatter class is made on first use; pickle still finds it by its module's name."""
+    import pickle
+
+    name, settings, analyses = RUNS["rigid, creep and harmonic"]
+    fig = run_figures(run(load_case(CASES / name, settings), ("creep",)), ["storage_loss"])["storage_loss"]
+    again = pickle.loads(pickle.dumps(fig))
+    assert again.axes[0].yaxis.get_major_formatter()(1e-3) == "10⁻³"

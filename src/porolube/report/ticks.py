@@ -54,16 +54,16 @@ def _formatter_class():
         def __call__(self, x, pos=None):
             return plain_label(super().__call__(x, pos))
 
+    UnicodeLogFormatter.__qualname__ = "UnicodeLogFormatter"  # pickled by its module's name
     return UnicodeLogFormatter
 
 
 def __getattr__(name: str):
-    # the class derives from a matplotlib one: made on first use, so that importing this
-    # module does not import matplotlib
+    # the class derives from a matplotlib one: made on first use (then a module attribute
+    # like any other), so that importing this module does not import matplotlib
     if name == "UnicodeLogFormatter":
-        cls = _formatter_class()
-        globals()[name] = cls
-        return cls
+        globals()[name] = _formatter_class()
+        return globals()[name]
     raise AttributeError(name)
 
 
@@ -72,7 +72,7 @@ def unicode_log_labels(fig) -> None:
 
     Call it after the axes' scales are set: setting a scale resets its formatters.
     """
-    formatter = __getattr__("UnicodeLogFormatter")
+    formatter = globals().get("UnicodeLogFormatter") or __getattr__("UnicodeLogFormatter")
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             if axis.get_scale() != "log":
