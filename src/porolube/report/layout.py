@@ -1,8 +1,8 @@
 """Figure margins measured from the figure's own labels: a layout without a layout engine.
 
 matplotlib's constrained layout finds the margins by asking every artist for its extent
-while the figure is drawn, twice over; for the line plots of a run that costs about as much
-as drawing the figure itself.  The margins of a grid of line plots follow from a few
+while the figure is drawn, twice over; for the line plots of a run that was a third of
+their rendering as PNG and PDF.  The margins of a grid of line plots follow from a few
 strings, though: the tick labels the axes will show, the axis labels, the titles.
 :func:`measured_layout` measures those strings with the font matplotlib draws them in
 (:data:`matplotlib.textpath.text_to_path`, no renderer) and sets the grid's margins and gaps
