@@ -25,7 +25,9 @@ COARSE_RIGID = ["numerics.nx=16", "numerics.ny=4", "numerics.time_tol=1e-3"]
 COARSE_FLEXIBLE = ["numerics.nx=12", "numerics.ny=4", "numerics.time_tol=1e-2"]
 RUNS = {
     "rigid, creep and harmonic": ("rigid_porous_k1e-14.toml", COARSE_RIGID, ("creep", "harmonic")),
-    "rigid nonporous, load curve": ("rigid_nonporous.toml", COARSE_RIGID, ("load_curve",)),
+    # a nonporous pad is not meshed through its depth: no numerics.ny (it would warn)
+    "rigid nonporous, load curve": ("rigid_nonporous.toml", ["numerics.nx=16", "numerics.time_tol=1e-3"],
+                                    ("load_curve",)),
     "rigid, k = 1e-16, a heavier load": ("rigid_porous_k1e-16.toml", COARSE_RIGID + ["operation.load=2000"], ("creep",)),
     "flexible, creep": ("flexible_porous_k1e-15.toml", COARSE_FLEXIBLE, ("creep",)),
 }
