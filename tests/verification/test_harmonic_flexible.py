@@ -140,3 +140,47 @@ def test_film_projection_equals_the_interface_route(linearised):
     plain = dataclasses.replace(system)  # a fresh record: no cached projection
     plain.__dict__["_projection"] = None  # force the interface route
     assert np.max(np.abs(fast - plain.impedance(s)) / np.abs(plain.impedance(s))) < 1e-11
+
+
+def test_skeleton_frequencies_equal_the_full_product(monkeypatch):
+    """From FilmProjection.SKELETON_MIN frequencies on, the modal couplings are interpolated
+    from skeleton frequencies (a pivoted QR of the scaled modal weights).  On a 40 × 12 porous
+    pad over 201 frequencies: fewer than half are skeleton ones, C(s) is within 1e-13 of
+    the full product at every frequency (relative to that frequency's largest entry), and K*
+    within 1e-10 of both the full product and the interface route (measured on the 80 × 24
+    reference pad: 68 of 201, 4.6e-16 and 8.5e-13)."""
+    from porolube.pad.modal import FilmProjection
+
+    b = flexible_bearing(length=L, pad_height=H, tilt=TILT, viscosity=MU, speed=U,
+                         material=PadMaterial.reference(1e-14), nx=40, ny=12)
+    system = linearise_flexible(b, solve_flexible_steady(b, W))
+    projection = system._projection
+    s = 1j * np.logspace(-4, 6, 201)
+    phi = system.pad.phi(s)
+    rows, _ = projection.skeleton(1.0 / (projection.theta[None, :] + (phi / s)[:, None]))
+    assert rows is not None and rows.size < s.size // 2
+    fast_C, fast_K = projection.couplings(s, phi), system.impedance(s)
+    monkeypatch.setattr(FilmProjection, "SKELETON_MIN", 10**9)
+    full_C, full_K = projection.couplings(s, phi), system.impedance(s)
+    scale = np.abs(full_C).reshape(s.size, -1).max(axis=1)
+    assert np.max(np.abs(fast_C - full_C).reshape(s.size, -1).max(axis=1) / scale) < 1e-13
+    assert np.max(np.abs(fast_K - full_K) / np.abs(full_K)) < 1e-10
+    plain = dataclasses.replace(system)
+    plain.__dict__["_projection"] = None  # the interface route: A_u(s), A_f(s) formed at each s
+    route = plain.impedance(s)
+    assert np.max(np.abs(fast_K - route) / np.abs(route)) < 1e-10
+
+
+def test_few_frequencies_skip_the_skeleton(linearised):
+    """Below SKELETON_MIN frequencies the couplings are the full product itself, bit for bit."""
+    _, _, system = linearised
+    if system._projection is None:
+        return
+    projection = system._projection
+    s = 1j * np.logspace(-4, 6, projection.SKELETON_MIN - 1)
+    phi = system.pad.phi(s)
+    lin = projection.weighted(1.0 / (projection.theta[None, :] + (phi / s)[:, None])) - projection._q_r1[:, None]
+    inv_phi = (1.0 / phi)[:, None, None]
+    expected = ((projection.a1[None] + s[:, None, None] * projection.a23[None]) * inv_phi - projection.a4[None]
+                - (lin[0] * inv_phi + (s[:, None, None] * inv_phi) * lin[1] + lin[2]))
+    assert np.array_equal(projection.couplings(s, phi), expected)

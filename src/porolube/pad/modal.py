@@ -433,42 +433,95 @@ class FilmProjection:
                                                     R_L @ md.lap1]))
         n = self.a1.shape[0]
         self._q_r1 = (self.q_stack @ r1).reshape(3, n, -1)   # the s-free [q₁; q₂₃; q₄] r₁
+        # each mode's weight in the products (:meth:`skeleton`'s column scaling)
+        self._mode_weight = np.linalg.norm(self.q_stack, axis=0) * np.linalg.norm(self.rt, axis=0)
 
     #: frequencies per batched product in :meth:`couplings` (a [Re Y, Im Y] stack of
     #: 2 · BATCH · n_cols rows: 38 MB at 80 × 24)
     BATCH = 16
+    #: :meth:`couplings` interpolates between skeleton frequencies (:meth:`skeleton`) from
+    #: this many frequencies on, where the skeleton has at most half as many
+    SKELETON_MIN = 48
+    #: relative precision of the skeleton's pivoted QR (measured on the reference pad: 64–68
+    #: skeleton frequencies of 201, C(s) within 5e-16 and K* within 1.4e-12 of the full product)
+    SKELETON_TOL = 1e-14
 
     def couplings(self, s: np.ndarray, phi: np.ndarray) -> np.ndarray:
         """C(s_k) for every s_k, with φ_k = φ(s_k): complex (len(s), n_rows, n_cols).
 
-        In real arithmetic, :data:`BATCH` frequencies at a time: Yᵀ + r₁ᵀ = r̃ᵀ w with
-        w = 1/(Θ + β) along the rows, for each s of the batch stacked as [Re; Im]; then
-        one real product of [q₁; q₂₃; q₄] with the whole stack (BLAS runs far nearer its peak
-        on the wide product than on one frequency at a time), and the complex scalars 1/φ,
-        s/φ, 1 on the small n_rows × n_cols blocks (cheaper than forming Q(s) over n_pf columns),
-        after the s-free product with −r₁ (computed once).
+        The weight-linear part L(s) = [q₁; q₂₃; q₄] diag(w(s)) r̃ with w = 1/(Θ + β)
+        (:meth:`weighted`), less the s-free [q₁; q₂₃; q₄] r₁ (computed once), then the complex
+        scalars 1/φ, s/φ, 1 on the small n_rows × n_cols blocks (cheaper than forming Q(s) over
+        n_pf columns).  From :data:`SKELETON_MIN` frequencies on, L is computed only at the
+        skeleton frequencies and interpolated to the others (:meth:`skeleton`).
+        """
+        s = np.asarray(s, dtype=complex).ravel()
+        phi = np.asarray(phi, dtype=complex).ravel()
+        w = 1.0 / (self.theta[None, :] + (phi / s)[:, None])   # (len(s), n_pf)
+        rows, interp = self.skeleton(w) if s.size >= self.SKELETON_MIN else (None, None)
+        if rows is None:
+            lin = self.weighted(w)
+        else:
+            at_rows = self.weighted(w[rows])                    # (3, k, n_rows, n_cols)
+            shape = at_rows.shape
+            flat = at_rows.transpose(1, 0, 2, 3).reshape(rows.size, -1)
+            lin = (interp @ flat).reshape(s.size, shape[0], *shape[2:]).transpose(1, 0, 2, 3)
+        lin -= self._q_r1[:, None]
+        inv_phi = (1.0 / phi)[:, None, None]
+        QY = lin[0] * inv_phi + (s[:, None, None] * inv_phi) * lin[1] + lin[2]
+        return (self.a1[None] + s[:, None, None] * self.a23[None]) * inv_phi - self.a4[None] - QY
+
+    def weighted(self, w: np.ndarray) -> np.ndarray:
+        """[q₁; q₂₃; q₄] diag(w_k) r̃ for each row w_k of the modal weights: complex (3, len(w), n_rows, n_cols).
+
+        In real arithmetic, :data:`BATCH` rows at a time: r̃ᵀ diag(w) stacked as [Re; Im] for
+        each row of the batch, then one real product of [q₁; q₂₃; q₄] with the whole stack
+        (BLAS runs far nearer its peak on the wide product than on one row at a time).
         """
         from scipy.linalg.blas import dgemm
 
-        s = np.asarray(s, dtype=complex).ravel()
-        phi = np.asarray(phi, dtype=complex).ravel()
         n, m, n_pf = self.a1.shape[0], self.rt.shape[0], self.rt.shape[1]
-        out = np.empty((s.size, n, m), dtype=complex)
-        stack = np.empty((min(self.BATCH, s.size), 2, m, n_pf))   # [Re Yᵀ; Im Yᵀ] per s, reused
-        for k0 in range(0, s.size, self.BATCH):
-            sb, pb = s[k0:k0 + self.BATCH], phi[k0:k0 + self.BATCH]
-            b = sb.size
-            w = 1.0 / (self.theta[None, :] + (pb / sb)[:, None])   # (b, n_pf)
-            for part, wp in enumerate((np.ascontiguousarray(w.real), np.ascontiguousarray(w.imag))):
+        out = np.empty((3, w.shape[0], n, m), dtype=complex)
+        stack = np.empty((min(self.BATCH, w.shape[0]), 2, m, n_pf))   # [Re; Im] per row, reused
+        for k0 in range(0, w.shape[0], self.BATCH):
+            wb = w[k0:k0 + self.BATCH]
+            b = wb.shape[0]
+            for part, wp in enumerate((np.ascontiguousarray(wb.real), np.ascontiguousarray(wb.imag))):
                 np.multiply(self.rt[None], wp[:, None, :], out=stack[:b, part])
             # one wide real product; the stack's transpose is Fortran-ordered, so no copies
             prod = dgemm(1.0, self.q_stack, stack[:b].reshape(-1, n_pf).T).reshape(3, n, b, 2, m)
-            blocks = (prod[:, :, :, 0, :] + 1j * prod[:, :, :, 1, :]).transpose(0, 2, 1, 3)  # (3, b, n, m)
-            blocks -= self._q_r1[:, None]
-            inv_phi = (1.0 / pb)[:, None, None]
-            QY = blocks[0] * inv_phi + (sb[:, None, None] * inv_phi) * blocks[1] + blocks[2]
-            out[k0:k0 + b] = (self.a1[None] + sb[:, None, None] * self.a23[None]) * inv_phi - self.a4[None] - QY
+            out[:, k0:k0 + b] = (prod[:, :, :, 0, :] + 1j * prod[:, :, :, 1, :]).transpose(0, 2, 1, 3)
         return out
+
+    def skeleton(self, w: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """Skeleton rows of the modal weights and the interpolation to every row: (rows, P) or (None, None).
+
+        L(s) is linear in the weights w(s), so w_k ≈ Σ_r P_kr w_{rows_r} gives L(s_k) ≈
+        Σ_r P_kr L(s_{rows_r}).  The weights are scaled first so that the interpolation error
+        bounds L's relative error: each mode's column by its weight ‖q_j‖ ‖r̃_j‖ in L, each
+        row to unit ℓ1 norm.  The skeleton is a pivoted QR of the scaled weights' transpose,
+        truncated where |R_kk| falls below :data:`SKELETON_TOL` of |R_00|.  (None, None) when
+        that keeps more than half the rows (no gain) or the weights vanish.
+        """
+        import scipy.linalg as la
+
+        B = w * self._mode_weight[None, :]
+        total = np.abs(B).sum(axis=1)
+        if not np.all(np.isfinite(total)) or np.any(total == 0):
+            return None, None
+        B /= total[:, None]
+        R, piv = la.qr(B.T, mode="r", pivoting=True, check_finite=False)   # Q is not needed
+        d = np.abs(np.diag(R))
+        k = int(np.count_nonzero(d > self.SKELETON_TOL * d[0]))
+        if k == 0 or 2 * k > w.shape[0]:
+            return None, None
+        # Bᵀ Π = Q R: Bᵀ ≈ Bᵀ[:, piv[:k]] T with T = [I, R₁₁⁻¹ R₁₂] Πᵀ, so B ≈ Tᵀ B[piv[:k]]
+        T = np.empty((k, w.shape[0]), dtype=R.dtype)
+        T[:, piv[:k]] = np.eye(k)
+        T[:, piv[k:]] = la.solve_triangular(R[:k, :k], R[:k, k:], check_finite=False)
+        rows = piv[:k]
+        # undo the row scaling: w_i ρ / t_i ≈ Σ_r Tᵀ_ir w_{rows_r} ρ / t_{rows_r}, t the row sums
+        return rows, T.T * total[:, None] / total[rows][None, :]
 
 
 __all__ = ["EigenBasis", "FilmProjection", "ModalPieces", "ModalStepper", "modal_interface", "modal_pieces", "modal_response",
