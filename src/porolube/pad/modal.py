@@ -442,8 +442,8 @@ class FilmProjection:
     #: :meth:`couplings` interpolates between skeleton frequencies (:meth:`skeleton`) from
     #: this many frequencies on, where the skeleton has at most half as many
     SKELETON_MIN = 48
-    #: relative precision of the skeleton's pivoted QR (measured on the reference pad: 64–68
-    #: skeleton frequencies of 201, C(s) within 5e-16 and K* within 1.4e-12 of the full product)
+    #: relative precision of the skeleton's pivoted QR (measured on the reference pad: 68
+    #: skeleton frequencies of 201, C(s) within 4.6e-16 and K* within 8.5e-13 of the full product)
     SKELETON_TOL = 1e-14
 
     def couplings(self, s: np.ndarray, phi: np.ndarray) -> np.ndarray:
@@ -462,10 +462,8 @@ class FilmProjection:
         if rows is None:
             lin = self.weighted(w)
         else:
-            at_rows = self.weighted(w[rows])                    # (3, k, n_rows, n_cols)
-            shape = at_rows.shape
-            flat = at_rows.transpose(1, 0, 2, 3).reshape(rows.size, -1)
-            lin = (interp @ flat).reshape(s.size, shape[0], *shape[2:]).transpose(1, 0, 2, 3)
+            # L(s_i) = Σ_r P_ir L(s_{rows_r}): (len(s), k) against (3, k, n_rows, n_cols)
+            lin = np.tensordot(interp, self.weighted(w[rows]), axes=(1, 1)).transpose(1, 0, 2, 3)
         lin -= self._q_r1[:, None]
         inv_phi = (1.0 / phi)[:, None, None]
         QY = lin[0] * inv_phi + (s[:, None, None] * inv_phi) * lin[1] + lin[2]
