@@ -24,9 +24,10 @@ COARSE_RIGID = ["numerics.nx=16", "numerics.ny=4", "numerics.time_tol=1e-3"]
 needs_fork = pytest.mark.skipif(not parallel.can_fork(), reason="forks only on Linux, single-threaded, 2 cores")
 
 
-def _gone(pid: int) -> bool:
+def _gone(pid: int, kill=os.kill) -> bool:
+    """No process ``pid`` (with ``kill=os.killpg``: no process in the group ``pid``)."""
     try:
-        os.kill(pid, 0)
+        kill(pid, 0)
     except ProcessLookupError:
         return True
     return False
@@ -127,14 +128,6 @@ def _forks(pid: int) -> list[int]:
     return forks
 
 
-def _group_gone(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-    except ProcessLookupError:
-        return True
-    return False
-
-
 @needs_fork
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs /proc to see the forked process")
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGKILL])
@@ -156,10 +149,10 @@ def test_a_command_stopped_while_it_draws_leaves_no_process(sig, tmp_path):
         proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=120)
     for _ in range(200):
-        if _group_gone(proc.pid):
+        if _gone(proc.pid, os.killpg):
             break
         time.sleep(0.01)
-    assert _group_gone(proc.pid), "a process of the command is still running"
+    assert _gone(proc.pid, os.killpg), "a process of the command is still running"
     if sig == signal.SIGKILL:
         return
     assert "Traceback" not in stdout + stderr, stderr

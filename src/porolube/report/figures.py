@@ -238,7 +238,10 @@ def run_figures(result, stems=None) -> dict:
     dict — stem → matplotlib Figure
     """
     caption = case_caption(result.case)
-    wanted = figure_stems(result) if stems is None else [s for s in figure_stems(result) if s in set(stems)]
+    wanted = figure_stems(result)
+    if stems is not None:
+        chosen = set(stems)
+        wanted = [s for s in wanted if s in chosen]
     figs: dict = {}
     for name in wanted:
         fig = figs[name] = _FIGURES[name][0](result, caption)

@@ -12,6 +12,7 @@ tick where an axis spans less than a decade or so) and only writes them differen
 from __future__ import annotations
 
 import re
+from functools import cache
 
 _SUPERSCRIPT = str.maketrans("0123456789-−", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁻")
 _MATH = re.compile(r"^\$\\mathdefault\{(?P<body>.*)\}\$$")
@@ -45,6 +46,7 @@ def plain_label(math_label: str) -> str:
     return body.replace("-", "−")
 
 
+@cache
 def _formatter_class():
     from matplotlib.ticker import LogFormatterSciNotation
 
@@ -59,11 +61,10 @@ def _formatter_class():
 
 
 def __getattr__(name: str):
-    # the class derives from a matplotlib one: made on first use (then a module attribute
-    # like any other), so that importing this module does not import matplotlib
+    # the class derives from a matplotlib one: made on first use (always the same class), so
+    # that importing this module does not import matplotlib
     if name == "UnicodeLogFormatter":
-        globals()[name] = _formatter_class()
-        return globals()[name]
+        return _formatter_class()
     raise AttributeError(name)
 
 
@@ -72,7 +73,7 @@ def unicode_log_labels(fig) -> None:
 
     Call it after the axes' scales are set: setting a scale resets its formatters.
     """
-    formatter = globals().get("UnicodeLogFormatter") or __getattr__("UnicodeLogFormatter")
+    formatter = _formatter_class()
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             if axis.get_scale() != "log":
