@@ -255,10 +255,12 @@ def test_small_strain_edge_solves():
     e_inf = W * 1.02 / (0.2 * L)
     e0 = e_inf * 2.6 / (3 * 0.186)  # E∞ = 3 G∞ of the incompressible pad, G∞ = 0.186 G0
     geometry = {"pad_height": 2.5e-5}
-    result = steady(case_of("flexible", 0.0, pad={"youngs_modulus": e0 * IN}, geometry=geometry, numerics=COARSE))
+    # a 25 µm layer on 16 × 5 cells is too thin for a corner patch (refused, naming nx): the walls mesh
+    coarse = {**COARSE, "mesh": "walls"}
+    result = steady(case_of("flexible", 0.0, pad={"youngs_modulus": e0 * IN}, geometry=geometry, numerics=coarse))
     assert result.h_o == pytest.approx(H_O_RIGID, rel=0.03)
     message = refused("pad.youngs_modulus", "flexible", 0.0, pad={"youngs_modulus": e0 * OUT}, geometry=geometry,
-                      numerics=COARSE)
+                      numerics=coarse)
     assert "small strain" in message
 
 
@@ -418,13 +420,39 @@ def test_finest_films_solve():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kind, k, nx, ny_edge", [("rigid", 1e-14, 6, 15_713), ("flexible", 1e-15, 12, 614)])
+@pytest.mark.parametrize("kind, k, nx, ny_edge", [("rigid", 1e-14, 6, 15_713), ("flexible", 1e-15, 12, 3_075)])
 def test_largest_pad_meshes_solve(kind, k, nx, ny_edge):
-    # the vertex caps (110 000 and 8 000) on a narrow mesh, which is cheap to solve; the
-    # memory and time that set them were measured on square ones (docs/case-files.md)
-    result = steady(case_of(kind, k, numerics={"nx": nx, "ny": ny_edge}))
+    # the vertex caps (110 000 and 40 000) on a narrow mesh, which is cheap to solve; the
+    # memory and time that set them were measured on square ones (docs/case-files.md).  A
+    # narrow flexible mesh takes the walls grading (a corner patch needs cells of its size)
+    mesh = {"mesh": "walls"} if kind == "flexible" else {}
+    result = steady(case_of(kind, k, numerics={"nx": nx, "ny": ny_edge, **mesh}))
     assert 0.3 * H_O_RIGID < result.h_o < H_O_RIGID
-    assert "vertices" in refused("numerics.ny", kind, k, numerics={"nx": nx, "ny": ny_edge + 1})
+    assert "vertices" in refused("numerics.ny", kind, k, numerics={"nx": nx, "ny": ny_edge + 1, **mesh})
+
+
+def test_a_flexible_creep_needs_at_most_8000_vertices():
+    from porolube.io.ranges import MAX_CREEP_VERTICES
+
+    case = case_of("flexible", 1e-15, numerics={"nx": 160, "ny": 48})  # 8 204 vertices
+    model = model_for(case)
+    assert model.bearing.pad_mesh.mesh.nvertices > MAX_CREEP_VERTICES
+    with pytest.raises(UserInputError, match=r"^numerics\.nx: .*at most 8000 vertices"):
+        model.creep(None)
+
+
+def test_corner_mesh_edges():
+    # the wall cell: at most L/nx; at least where the outer cells grow by 2.5× (20 × 6 here)
+    message = refused("numerics.first_dx", "flexible", 1e-15, numerics={"nx": 20, "ny": 6, "first_dx": 1e-7})
+    assert "grow by more than 2.5" in message
+    refused("numerics.first_dx", "flexible", 1e-15, numerics={"nx": 20, "ny": 6, "first_dx": L / 20 * 1.01})
+    # the corner cell: [1e-9 L, half the wall cell]
+    case_of("flexible", 1e-15, numerics={"corner_cell": 1e-9 * L * IN})
+    refused("numerics.corner_cell", "flexible", 1e-15, numerics={"corner_cell": 1e-9 * L * OUT})
+    refused("numerics.corner_cell", "flexible", 1e-15, numerics={"corner_cell": 2.5e-6})
+    # too few cells for a patch on a thin pad
+    assert "numerics.mesh" in refused("numerics.nx", "flexible", 0.0, geometry={"pad_height": 2.5e-5},
+                                      numerics=COARSE)
 
 
 def growth_edge(span: float, n: int, ratio: float = 3.0) -> float:
@@ -435,7 +463,7 @@ def growth_edge(span: float, n: int, ratio: float = 3.0) -> float:
 def test_strongest_grading_solves_within_the_measured_error(kind, k, limit):
     # cells growing by 2.5× from the walls (nx = 20): h_o within 2.4 % (rigid, against the closed form)
     first = growth_edge(L / 2, 10, 2.5)
-    numerics = {"nx": 20, "ny": 6} if kind == "flexible" else {"nx": 20}
+    numerics = {"nx": 20, "ny": 6, "mesh": "walls"} if kind == "flexible" else {"nx": 20}
     case = case_of(kind, k, numerics={**numerics, "first_dx": first * IN})
     reference = plane_slider(case) if kind == "rigid" else 5.795e-6
     assert steady(case).h_o == pytest.approx(reference, rel=limit)
@@ -445,12 +473,14 @@ def test_strongest_grading_solves_within_the_measured_error(kind, k, limit):
 
 def test_smallest_first_cells_solve():
     # 1e-8 of the span: at nx = 400 (ny = 200) the cells grow by < 1.1, the floor binds
-    fine_x = case_of("flexible", 1e-15, numerics={"nx": 400, "ny": 4, "first_dx": 1e-8 * L * IN})
+    walls = {"mesh": "walls"}  # the walls grading's first cells (a corner mesh's are tested below)
+    fine_x = case_of("flexible", 1e-15, numerics={"nx": 400, "ny": 4, "first_dx": 1e-8 * L * IN, **walls})
     assert steady(fine_x).h_o == pytest.approx(5.795e-6, rel=0.07)
-    refused("numerics.first_dx", "flexible", 1e-15, numerics={"nx": 400, "ny": 4, "first_dx": 1e-8 * L * OUT})
-    fine_y = case_of("flexible", 1e-15, numerics={"nx": 12, "ny": 200, "first_dy": 1e-8 * H * IN})
+    refused("numerics.first_dx", "flexible", 1e-15, numerics={"nx": 400, "ny": 4, "first_dx": 1e-8 * L * OUT, **walls})
+    fine_y = case_of("flexible", 1e-15, numerics={"nx": 12, "ny": 200, "first_dy": 1e-8 * H * IN, **walls})
     assert steady(fine_y).h_o == pytest.approx(5.795e-6, rel=0.07)
-    refused("numerics.first_dy", "flexible", 1e-15, numerics={"nx": 12, "ny": 200, "first_dy": 1e-8 * H * OUT})
+    refused("numerics.first_dy", "flexible", 1e-15, numerics={"nx": 12, "ny": 200, "first_dy": 1e-8 * H * OUT,
+                                                             **walls})
     growth_y = growth_edge(H, 6)
     steady(case_of("rigid", 1e-14, numerics={"ny": 6, "first_dy": growth_y * IN}))
     refused("numerics.first_dy", "rigid", 1e-14, numerics={"ny": 6, "first_dy": growth_y * OUT})

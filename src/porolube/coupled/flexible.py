@@ -44,6 +44,7 @@ from porolube.coupled.steady import solve_steady
 from porolube.errors import UserInputError
 from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.cache import SETUP_CACHE
+from porolube.pad.corner_mesh import corner_mesh, corner_spec
 from porolube.pad.mesh import PadMesh, pad_mesh
 from porolube.pad.poroviscoelastic import InterfaceOperator, PadMaterial, PoroviscoelasticPad
 
@@ -115,6 +116,8 @@ def flexible_bearing(
     cavitation: str = "none",
     operators=None,
     setup_cache=SETUP_CACHE,
+    mesh: str = "walls",
+    corner_cell: float | None = None,
 ) -> FlexibleBearing:
     """Build a flexible-pad bearing from plain numbers (SI).
 
@@ -127,15 +130,21 @@ def flexible_bearing(
     speed : float — slider speed U (m/s)
     material : PadMaterial — E0 (Pa), ν0, Prony series, k (m²), saturated
     slip_coefficient : float — Beavers–Joseph α_BJ (dimensionless), > 0
-    nx, ny : int — pad cells along x and through y
+    nx, ny : int — pad cells along x and through y (of the outer mesh, for a corner mesh)
     first_dx, first_dy : float, optional — smallest cells at the walls and the surface (m);
-        default :func:`default_first_dx`, :func:`default_first_dy`
+        default :func:`default_first_dx`, :func:`default_first_dy`; a corner mesh takes
+        ``first_dx`` as its wall cell (default 1e-4 L · 80/nx) and has no ``first_dy``
+        (its top cells are the wall cell)
     cavitation : str — "none" or "swift_stieber"
     operators : PadOperators, optional — operators already assembled on the same mesh
         (they do not depend on the material, so sweeps over E0 or k can share them)
     setup_cache : SetupCache or None — the pad's operators and modal set-up are looked up here
         by value and kept for later bearings on the same mesh and moduli (sweeps over W, U, μ
         or k; :mod:`porolube.pad.cache`); None computes them for this bearing alone
+    mesh : {"walls", "corner"} — a tensor mesh graded toward both walls and the surface, or
+        one graded toward the walls with a geometric patch at the outlet corner
+        (:mod:`porolube.pad.corner_mesh`)
+    corner_cell : float, optional — the corner patch's core cell (m); default 1e-7 L · 80/nx
 
     Returns
     -------
@@ -147,9 +156,8 @@ def flexible_bearing(
     """
     if slip_coefficient <= 0:
         raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
-    first_dx = default_first_dx(length, nx) if first_dx is None else first_dx
-    first_dy = default_first_dy(pad_height, ny) if first_dy is None else first_dy
-    mesh = pad_mesh(length, pad_height, nx, ny, first_dx=first_dx, first_dy=first_dy)
+    mesh = flexible_pad_mesh(length, pad_height, nx, ny, mesh=mesh, first_dx=first_dx, first_dy=first_dy,
+                             corner_cell=corner_cell)
     k = material.permeability if material.saturated else 0.0
     slip = float(np.sqrt(k) / slip_coefficient) if k > 0 else 0.0
     return FlexibleBearing(
@@ -162,6 +170,19 @@ def flexible_bearing(
         slip_coefficient=float(slip_coefficient),
         cavitation=cavitation,
     )
+
+
+def flexible_pad_mesh(length: float, pad_height: float, nx: int, ny: int, *, mesh: str = "walls",
+                      first_dx: float | None = None, first_dy: float | None = None,
+                      corner_cell: float | None = None) -> PadMesh:
+    """The pad mesh of a flexible bearing (see :func:`flexible_bearing` for the parameters)."""
+    if mesh == "corner":
+        return corner_mesh(corner_spec(length, pad_height, nx, ny, wall_cell=first_dx, corner_cell=corner_cell))
+    if mesh != "walls":
+        raise UserInputError(f"numerics.mesh must be 'corner' or 'walls', got {mesh!r}")
+    first_dx = default_first_dx(length, nx) if first_dx is None else first_dx
+    first_dy = default_first_dy(pad_height, ny) if first_dy is None else first_dy
+    return pad_mesh(length, pad_height, nx, ny, first_dx=first_dx, first_dy=first_dy)
 
 
 def flexible_bearing_from_case(case, operators=None) -> FlexibleBearing:
@@ -194,12 +215,20 @@ def flexible_bearing_from_case(case, operators=None) -> FlexibleBearing:
         first_dy=num.first_dy,
         cavitation=num.cavitation,
         operators=operators,
+        mesh=num.mesh,
+        corner_cell=num.corner_cell,
     )
 
 
 def rigid_counterpart(bearing: FlexibleBearing):
     """The rigid-pad bearing with the same film grid, k and slip (for comparisons and start values)."""
     pm = bearing.pad_mesh
+    if pm.patch is not None:  # a corner mesh: the rigid pad on the same mesh and film grid
+        return rigid_bearing(
+            length=bearing.length, pad_height=pm.height, tilt=bearing.tilt, viscosity=bearing.film.viscosity,
+            speed=bearing.film.speed, permeability=bearing.permeability,
+            slip_coefficient=bearing.slip_coefficient, cavitation=bearing.cavitation, pad_mesh=pm,
+        )
     dx = np.diff(pm.x_nodes)
     dy = np.diff(pm.y_nodes)
     return rigid_bearing(

@@ -43,7 +43,7 @@ from porolube.coupled.records import CreepResult, LoadCurve, SteadyResult
 from porolube.coupled.rigid import RigidBearing, rigid_bearing_from_case
 from porolube.coupled.steady import rigid_load_curve, solve_steady
 from porolube.errors import UserInputError
-from porolube.io.ranges import FLEXIBLE_T_END
+from porolube.io.ranges import FLEXIBLE_T_END, MAX_CREEP_VERTICES
 
 __all__ = ["BearingModel", "RigidModel", "FlexibleModel", "MODELS", "model_for"]
 
@@ -192,6 +192,12 @@ class FlexibleModel(_BearingModelBase):
 
     def creep(self, steady, progress=None, linear=None) -> CreepResult:
         n = self.numerics
+        vertices = int(self.bearing.pad_mesh.mesh.nvertices)
+        if vertices > MAX_CREEP_VERTICES and self.bearing.pad.step_method == "modal":
+            raise UserInputError(
+                f"numerics.nx: a flexible pad's creep test steps in a dense modal basis, so its mesh may have at "
+                f"most {MAX_CREEP_VERTICES} vertices; this one has {vertices} (nx = {n.nx}, ny = {n.ny}). The "
+                f"steady state, K, B and K*(ω) take finer meshes: --method harmonic")
         return flexible_creep(
             self.bearing, steady, self.case.load_step,
             t_start=n.t_start,

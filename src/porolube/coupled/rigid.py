@@ -24,7 +24,7 @@ from porolube.coupled.bearing import SliderBearing
 from porolube.errors import UserInputError
 from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.darcy import DarcyPad, rigid_porous_pad
-from porolube.pad.mesh import pad_mesh
+from porolube.pad.mesh import PadMesh, pad_mesh as build_pad_mesh
 
 @dataclass(frozen=True, eq=False)
 class RigidBearing(SliderBearing):
@@ -64,6 +64,7 @@ def rigid_bearing(
     first_dx: float | None = None,
     first_dy: float | None = None,
     cavitation: str = "none",
+    pad_mesh: PadMesh | None = None,
 ) -> RigidBearing:
     """Build a rigid-pad bearing from plain numbers (SI).
 
@@ -79,6 +80,8 @@ def rigid_bearing(
     nx, ny : int — pad cells along x and through y (ny unused when k = 0)
     first_dx, first_dy : float, optional — smallest cells at the walls and the surface (m)
     cavitation : str — "none" or "swift_stieber"
+    pad_mesh : PadMesh, optional — a mesh to use instead of the one nx, ny, first_dx and
+        first_dy describe (a flexible pad's corner mesh, for its rigid counterpart)
 
     Returns
     -------
@@ -92,7 +95,8 @@ def rigid_bearing(
         raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
     if slip_coefficient <= 0:
         raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
-    mesh = pad_mesh(length, pad_height, nx, max(ny, 1), first_dx=first_dx, first_dy=first_dy)
+    mesh = pad_mesh if pad_mesh is not None else build_pad_mesh(length, pad_height, nx, max(ny, 1),
+                                                               first_dx=first_dx, first_dy=first_dy)
     porous = permeability > 0
     slip = float(np.sqrt(permeability) / slip_coefficient) if porous else 0.0
     return RigidBearing(

@@ -179,7 +179,7 @@ class DesignUpdate:
 def mesh_key(case) -> tuple:
     """What a pad mesh (and its assembled operators) depends on: L, H, nx, ny, the wall cells (m)."""
     g, n = case.geometry, case.numerics
-    return (g.length, g.pad_height, n.nx, n.ny, n.first_dx, n.first_dy)
+    return (g.length, g.pad_height, n.nx, n.ny, n.first_dx, n.first_dy, n.mesh, n.corner_cell)
 
 
 def pad_key(case) -> tuple:
@@ -267,17 +267,15 @@ class Explorer:
 
     def _mesh_operators(self, case):
         """Assembled pad operators for ``case``'s mesh (they do not depend on the material)."""
-        from porolube.coupled.flexible import default_first_dx, default_first_dy
-        from porolube.pad.mesh import pad_mesh
+        from porolube.coupled.flexible import flexible_pad_mesh
         from porolube.pad.poroviscoelastic import assemble_operators
 
         key = mesh_key(case)
         ops = self._operators.get(key)
         if ops is None:
             g, n = case.geometry, case.numerics
-            mesh = pad_mesh(g.length, g.pad_height, n.nx, n.ny,
-                            first_dx=default_first_dx(g.length, n.nx) if n.first_dx is None else n.first_dx,
-                            first_dy=default_first_dy(g.pad_height, n.ny) if n.first_dy is None else n.first_dy)
+            mesh = flexible_pad_mesh(g.length, g.pad_height, n.nx, n.ny, mesh=n.mesh, first_dx=n.first_dx,
+                                     first_dy=n.first_dy, corner_cell=n.corner_cell)
             ops = assemble_operators(mesh)
             self.counts["operators_assembled"] += 1
             self._operators[key] = ops

@@ -339,6 +339,14 @@ class Numerics(_Section):
     newton_tol : float — relative tolerance of Newton iterations, in [1e-14, 1e-5 × ΔW/W]
     max_newton : int — Newton iterations allowed per solve, in [10, 1000]
     cavitation : {"none", "swift_stieber"} — film cavitation model (SPEC §4)
+    mesh : {"corner", "walls"} — a flexible pad's mesh: graded toward both walls with a
+        geometric patch at the outlet corner (the default), or the tensor mesh graded toward
+        both walls and the surface (the mesh before the corner patch); a rigid pad ignores it
+    corner_cell : float or None — a corner mesh's smallest cell, at the outlet corner (m);
+        unset = 1e-7 L · 80/nx (2.5 nm at the reference); in [1e-12 L, first_dx / 10]
+    accuracy : float or None — relative accuracy (0.01 = 1 %) in (0, 0.5] that every headline
+        number's error estimate must meet: the mesh and time steps are refined until it is
+        (docs/trust.md); unset = the estimates are reported for the mesh given
     """
 
     nx: StrictInt = Field(80, ge=1, le=20_000, description="cells along x (film and pad); ≥ 6 rigid, ≥ 12 flexible")
@@ -363,6 +371,14 @@ class Numerics(_Section):
     )
     max_newton: StrictInt = Field(50, ge=10, le=1000, description="Newton iterations per solve, 10 to 1000")
     cavitation: Literal["none", "swift_stieber"] = Field("none", description="cavitation model")
+    mesh: Literal["corner", "walls"] = Field(
+        "corner", description="flexible pad mesh: walls graded, with a geometric patch at the outlet corner, or the "
+                              "tensor mesh graded toward walls and surface")
+    corner_cell: quantity("length", gt=0, optional=True) = Field(
+        None, description="smallest cell of a corner mesh, at the outlet corner; unset = 1e-7 L · 80/nx")
+    accuracy: quantity("dimensionless", gt=0, le=0.5, optional=True) = Field(
+        None, description="relative accuracy every headline number's error estimate must meet (0.01 = 1 %); "
+                          "unset = estimate only, at the mesh given")
 
     def time_tolerance(self, pad_kind: str) -> float:
         """The time-step tolerance in force: ``time_tol`` if set, else the pad kind's default.

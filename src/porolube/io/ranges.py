@@ -65,14 +65,20 @@ MAX_NEWTON_TOL_PER_LOAD_FRACTION = 1e-5
 MAX_GROWTH = {"x": 2.5, "y": 3.0}
 #: Smallest first cell as a fraction of its span (the mesh finds its walls within 1e-9 of the span).
 MIN_FIRST_CELL = 1e-8
+#: Smallest corner cell of a corner mesh as a fraction of the pad length (its coordinates near x = L
+#: keep ~7 significant digits at 1e-9 L; the default is 1e-7 L · 80/nx).
+MIN_CORNER_CELL = 1e-9
 #: Fewest cells along x and through y, per pad kind (h_o error ≤ 6 % at the reference point).
 MIN_CELLS = {"rigid": (6, 1), "flexible": (12, 4)}
 #: Most film cells of a porous rigid pad, whose condensed pad matrix is dense (nx + 1)².
 MAX_NX_RIGID_POROUS = 2000
 #: Most pad mesh vertices (nx + 1)(ny + 1): a porous rigid pad (sparse Darcy; 640 × 160 runs a
 #: whole case in ~1 min, 200 000 vertices took 200–300 s for the steady state alone), a flexible
-#: pad (dense modal basis of order ~ the vertex count: 160 × 48 peaked at 3.5 GB, creep 342 s).
-MAX_VERTICES = {"rigid": 110_000, "flexible": 8_000}
+#: pad (sparse steady state, K, B and K*(ω); its creep test is capped lower, at
+#: MAX_CREEP_VERTICES, by its dense modal basis: 160 × 48 peaked at 3.5 GB, creep 342 s).
+MAX_VERTICES = {"rigid": 110_000, "flexible": 40_000}
+#: Most pad mesh vertices of a flexible creep test (its modal basis is dense).
+MAX_CREEP_VERTICES = 8_000
 #: End of a flexible creep test when numerics.t_end is unset (s); porolube.coupled.flexible_run uses it.
 FLEXIBLE_T_END = 1e6
 
@@ -106,6 +112,11 @@ def film_nodes(case: Any) -> Any:
 
     L, num = case.geometry.length, case.numerics
     first = num.first_dx
+    if case.pad.kind == "flexible" and num.mesh == "corner":
+        from porolube.pad.corner_mesh import corner_spec, corner_top_nodes
+
+        return corner_top_nodes(corner_spec(L, case.geometry.pad_height, num.nx, num.ny, wall_cell=first,
+                                            corner_cell=num.corner_cell))
     if first is None and case.pad.kind == "flexible":
         from porolube.coupled.flexible import default_first_dx
 
@@ -188,12 +199,15 @@ def _mesh(case: Any) -> Problem | None:
     if kind == "rigid" and case.pad.porous and num.nx > MAX_NX_RIGID_POROUS:
         return Problem("numerics.nx", f"must be ≤ {MAX_NX_RIGID_POROUS} for a porous rigid pad (its condensed pad "
                                       f"matrix is dense, (nx + 1)² entries), got {num.nx}")
+    corner = kind == "flexible" and num.mesh == "corner"
     vertices = (num.nx + 1) * (num.ny + 1)
     limit = MAX_VERTICES[kind]
     if not rigid_nonporous and vertices > limit:
         key = "numerics.nx" if num.nx / 80 >= num.ny / 24 else "numerics.ny"
         return Problem(key, f"the {kind} pad mesh would have (nx + 1)(ny + 1) = {vertices} vertices, more than "
                             f"{limit} (memory and time; nx = {num.nx}, ny = {num.ny})")
+    if corner:
+        return _corner_mesh(case)
     for axis, first, span, n, ends in (
         ("x", num.first_dx, case.geometry.length, num.nx, 2),
         ("y", num.first_dy, case.geometry.pad_height, num.ny, 1),
@@ -209,6 +223,47 @@ def _mesh(case: Any) -> Problem | None:
             return Problem(key, f"must be ≥ {lowest:.3g} m for n{axis} = {n} (smaller first cells make neighbouring "
                                 f"cells grow by more than {growth:g}×, or fall below {MIN_FIRST_CELL:g} of the "
                                 f"span), got {first:g} m")
+    return None
+
+
+def _corner_mesh(case: Any) -> Problem | None:
+    """A corner mesh's wall and corner cells (docs/theory.md, "Corner-refined pad mesh")."""
+    from porolube.pad.corner_mesh import corner_spec, outer_growth
+
+    num, g = case.numerics, case.geometry
+    spec = corner_spec(g.length, g.pad_height, num.nx, num.ny, corner_cell=num.corner_cell)
+    if num.first_dx is not None:
+        span = g.length / num.nx
+        if not num.first_dx <= span:
+            return Problem("numerics.first_dx", f"must be ≤ the uniform cell size {span:g} m, got {num.first_dx:g} m")
+        lowest = max(MIN_FIRST_CELL * g.length, _first_cell_at_growth(g.length / 2, (num.nx - spec.cells) // 2,
+                                                                       MAX_GROWTH["x"]),
+                     _first_cell_at_growth(g.pad_height, num.ny - spec.cells, MAX_GROWTH["y"]))
+        if not num.first_dx >= lowest:
+            return Problem("numerics.first_dx", f"must be ≥ {lowest:.3g} m for nx = {num.nx}, ny = {num.ny} (a corner "
+                                                f"mesh's wall cell is also its top cell; smaller ones make neighbouring "
+                                                f"cells grow by more than {MAX_GROWTH['x']:g}×), got {num.first_dx:g} m")
+        spec = corner_spec(g.length, g.pad_height, num.nx, num.ny, wall_cell=num.first_dx,
+                           corner_cell=num.corner_cell)
+    if not spec.cells * spec.wall_cell <= min(g.length, g.pad_height) / 4.0 * (1 + 1e-9):
+        return Problem("numerics.first_dx", f"gives a corner patch of {spec.cells} × {spec.wall_cell:g} m, more than a "
+                                            f"quarter of the pad's smaller side, got {spec.wall_cell:g} m")
+    try:
+        gx, gy = outer_growth(spec)
+    except ValueError as exc:
+        return Problem("numerics.nx", f"no corner mesh of nx = {num.nx}, ny = {num.ny} fits this pad ({exc}); use more "
+                                      f"cells or numerics.mesh = \"walls\", got {num.nx}")
+    for axis, growth in (("x", gx), ("y", gy)):
+        if growth > MAX_GROWTH[axis] * (1 + 1e-9):
+            return Problem(f"numerics.n{axis}", f"too few cells for a corner mesh of this pad: neighbouring cells would "
+                                                f"grow by {growth:.3g}× (at most {MAX_GROWTH[axis]:g}×); use more cells, a "
+                                                f"larger numerics.first_dx or numerics.mesh = \"walls\", got "
+                                                f"{getattr(num, 'n' + axis)}")
+    if num.corner_cell is not None:
+        low, high = MIN_CORNER_CELL * g.length, spec.wall_cell / 2.0
+        if not low <= num.corner_cell <= high:
+            return Problem("numerics.corner_cell", f"must be in [{low:.3g}, {high:.3g}] m ({MIN_CORNER_CELL:g} × "
+                                                   f"geometry.length to half the wall cell), got {num.corner_cell:g} m")
     return None
 
 
@@ -406,4 +461,14 @@ def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
                 out.append((f"numerics.{field}", "a rigid nonporous pad is not meshed through its depth"))
         if differs(case.output, Output, "vtu"):
             out.append(("output.vtu", "a rigid nonporous pad has no pad fields to write"))
+    if pad.kind == "rigid":
+        for field in ("mesh", "corner_cell"):
+            if differs(num, Numerics, field):
+                out.append((f"numerics.{field}", "a rigid pad's mesh has no corner patch (it does not deform)"))
+    elif num.mesh == "corner":
+        if differs(num, Numerics, "first_dy"):
+            out.append(("numerics.first_dy", "a corner mesh's top cells are its wall cell, numerics.first_dx "
+                                             "(numerics.mesh = \"walls\" takes first_dy)"))
+    elif differs(num, Numerics, "corner_cell"):
+        out.append(("numerics.corner_cell", "only a corner mesh has a corner cell (numerics.mesh = \"corner\")"))
     return out

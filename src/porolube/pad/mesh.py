@@ -79,7 +79,7 @@ def graded_nodes(start: float, stop: float, n: int, first: float, ends: str = "b
 
 @dataclass(frozen=True)
 class PadMesh:
-    """A structured quadrilateral pad mesh.
+    """A quadrilateral pad mesh: tensor-product, or tensor-product with a corner patch.
 
     Attributes
     ----------
@@ -89,6 +89,9 @@ class PadMesh:
     y_nodes : ndarray — vertex y-coordinates through the pad (m), from −H to 0
     length : float — pad length L (m)
     height : float — pad height H (m)
+    patch : CornerPatch or None — the refined square at the outlet corner of a corner mesh
+        (:mod:`porolube.pad.corner_mesh`); None for a tensor-product mesh, whose ``x_nodes``
+        and ``y_nodes`` then span it
     """
 
     mesh: MeshQuad
@@ -96,6 +99,7 @@ class PadMesh:
     y_nodes: np.ndarray
     length: float
     height: float
+    patch: object = None
 
     @property
     def n_cells_x(self) -> int:
