@@ -180,6 +180,11 @@ def rigid_modes(system: RigidLinearSystem) -> np.ndarray:
 # ----------------------------------------------------------------------------- linearised flexible bearing
 
 
+#: Pads with more vertices take the monolithic sparse route for K*(s) instead of the dense
+#: modal basis (whose set-up grows as the cube of the vertex count; docs/performance.md).
+SPARSE_ABOVE_VERTICES = 5_000
+
+
 @dataclass(frozen=True, eq=False)
 class FlexibleLinearSystem:
     """The film's linearised mass balances about a flexible-pad steady state, pad in the s-domain.
@@ -223,6 +228,10 @@ class FlexibleLinearSystem:
             x = np.linalg.solve(A, (b0[None] + flat[:, None] * b1[None])[..., None])[..., 0]
             return (x @ self.v).reshape(s_arr.shape)
         out = np.empty(flat.shape, dtype=complex)
+        if self.sparse:
+            for j, sj in enumerate(flat):
+                out[j] = self._impedance_sparse(complex(sj), b0, b1)
+            return out.reshape(s_arr.shape)
         for j, sj in enumerate(flat):
             iface = self.pad.interface(sj)
             Rh = self.R_h + sj * self.R_hdot
@@ -230,10 +239,47 @@ class FlexibleLinearSystem:
             out[j] = self.v @ la.lu_solve(la.lu_factor(A, check_finite=False), b0 + sj * b1, check_finite=False)
         return out.reshape(s_arr.shape)
 
+    @property
+    def sparse(self) -> bool:
+        """K*(s) by one monolithic sparse solve per s (film rows bordering the reduced pad), for
+        pads whose dense modal basis would cost more than that: more than
+        :data:`SPARSE_ABOVE_VERTICES` vertices and not a "scaled" pad."""
+        pad = getattr(self.pad, "pad", None)
+        if pad is None or getattr(self.pad, "method", None) == "scaled":
+            return False
+        return pad.pad_mesh.mesh.nvertices > SPARSE_ABOVE_VERTICES
+
+    def _impedance_sparse(self, s: complex, b0: np.ndarray, b1: np.ndarray) -> complex:
+        """K*(s) = −vᵀδP for δh_o = 1 from [[S, −L], [−(R_h + sR_ḣ)E − R_L F, R_P − R_L F_P]] [z; δP] = [0; −b]
+        (interior film nodes; the end nodes carry P = 0)."""
+        import scipy.sparse as sp
+        from scipy.sparse.linalg import splu
+
+        S, L, E, F, FP = self.pad.coupled_blocks(s)
+        inner = slice(1, self.R_h.shape[1] - 1)
+        Rh = sp.csr_matrix(self.R_h + s * self.R_hdot)
+        RL = sp.csr_matrix(self.R_L)
+        lower_left = -(Rh @ E) - (RL @ F)
+        lower_right = sp.csr_matrix(self.R_P) - (RL @ FP)[:, inner]
+        A = sp.bmat([[S, -L[:, inner]], [lower_left, lower_right]], format="csr")
+        rhs = np.concatenate([np.zeros(S.shape[0], dtype=complex), -(b0 + s * b1)])
+        # the film's rows are ~1e-20 of the pad's: equilibrate rows, then columns, or the LU's
+        # pivoting loses up to half the digits (measured 6e-3 at 1e-3 rad/s without it)
+        row = 1.0 / np.maximum(abs(A).max(axis=1).toarray().ravel(), np.finfo(float).tiny)
+        A = sp.diags(row) @ A
+        col = 1.0 / np.maximum(abs(A).max(axis=0).toarray().ravel(), np.finfo(float).tiny)
+        A = (A @ sp.diags(col)).tocsc()
+        try:
+            x = col * splu(A).solve(row * rhs)
+        except RuntimeError as exc:
+            raise ConvergenceError(f"harmonic: singular coupled system at s = {s}",
+                                   diagnostics={"s_real": s.real, "s_imag": s.imag, "superlu": str(exc)}) from exc
+        return complex(-(self.v @ x[S.shape[0]:]))
+
     @functools.cached_property
     def _projection(self):
         """The pad's modal interface projected on R_h, R_ḣ, R_L (built once), or None."""
-        if getattr(self.pad, "method", None) != "modal":
+        if getattr(self.pad, "method", None) != "modal" or self.sparse:
             return None
         return self.pad.film_projection(self.R_h, self.R_hdot, self.R_L, slice(1, -1))
 

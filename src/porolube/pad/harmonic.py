@@ -211,6 +211,29 @@ class FrequencyPad:
         self.solves += rhs.shape[1]
         return np.asarray(X[: self.pad.n_u][self.pad.ops.top_uy])
 
+    def coupled_blocks(self, s: complex) -> tuple:
+        """The pad's reduced equations and outputs at ``s``, for a monolithic solve with the film.
+
+        Returns (S, L, E, F, F_P), all sparse: S z = L P is the reduced pad system driven by
+        the nodal film pressure P (traction and Dirichlet pore pressure), u_y = E z the top
+        displacement and flux = F z + F_P P the consistent nodal flux (pad → film positive).
+        Nothing is factorised: a big mesh's K*(s) is one sparse solve of these blocks bordered
+        by the film's rows (:meth:`porolube.coupled.harmonic.FlexibleLinearSystem.impedance`).
+        """
+        s = complex(s)
+        S = self.system(s).tocsr()
+        S_red = (self._Tt @ S @ self._T).tocsc()
+        L = (self._Tt @ (self._load_full - S @ self._DP)).tocsc()
+        pad, ops = self.pad, self.pad.ops
+        n_u, n_top = pad.n_u, pad.n_top
+        E = sp.csr_matrix((np.ones(n_top), (np.arange(n_top), ops.top_uy)), shape=(n_top, pad.n_full))
+        if self._drained:
+            flux = -sp.hstack([s * (self._sel @ ops.coupling), pad.material.mobility * (self._sel @ ops.laplacian)])
+        else:
+            flux = sp.csr_matrix((n_top, pad.n_full), dtype=complex)
+        flux = sp.csr_matrix(flux)
+        return S_red, L, (E @ self._T).tocsr(), (flux @ self._T).tocsr(), (flux @ self._DP).tocsr()
+
     def interface_direct(self, s: complex) -> HarmonicInterface:
         """A_u(s), A_f(s) (module docstring): one complex LU and n_top solves.
 
