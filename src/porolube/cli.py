@@ -138,6 +138,10 @@ def run_command(
              "is given too)",
     ),
     no_plots: bool = typer.Option(False, "--no-plots", help="write no figures (batch use)"),
+    accuracy: str = typer.Option(
+        None, "--accuracy", metavar="REL",
+        help="refine the mesh until every headline number's error estimate is at most REL (1%, 0.5 %, 0.01)",
+    ),
 ) -> None:
     """Run a case: steady state, creep test, fits and spectra; write results and plots."""
     from porolube.analysis.run import METHODS, resolve_analyses
@@ -149,22 +153,42 @@ def run_command(
     if load_curve:
         analyses.append("load_curve")
     analyses = resolve_analyses(analyses)
+    wanted = None if accuracy is None else _relative_accuracy(accuracy)
     case, case_inputs = _load_case(case_file, settings or [])
     target = check_output_folder(out if out is not None else case.output.directory,
                                  "--out" if out is not None else "output.directory")
     _STATE["out"] = target
     inputs = {**case_inputs.to_dict(), "analyses": list(analyses)}
-    _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
+    if wanted is not None:
+        inputs["accuracy"] = accuracy
+    _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None, accuracy=wanted)
 
 
-def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> None:
+def _relative_accuracy(text: str) -> float:
+    """``--accuracy``: "1%", "1 %", "0.5%" or a plain fraction "0.01", in (0, 50 %]."""
+    import re
+
+    from porolube.analysis.run import MAX_ACCURACY
+
+    shown = text if len(text) <= 40 else text[:40] + "..."
+    m = re.fullmatch(r"\s*(" + _ASCII_NUMBER + r")\s*(%?)\s*", text, flags=re.ASCII)
+    if m is None:
+        raise UserInputError(f"--accuracy: expected a relative accuracy such as 1% or 0.01, got {shown!r}")
+    value = float(m.group(1)) / (100.0 if m.group(2) else 1.0)
+    if not (0.0 < value <= MAX_ACCURACY):
+        raise UserInputError(f"--accuracy: must be above 0 and at most {100 * MAX_ACCURACY:g} % (e.g. 1% or 0.01), "
+                             f"got {shown!r}")
+    return value
+
+
+def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accuracy=None) -> None:
     from porolube.analysis.run import run
     from porolube.io.outputs import write_outputs
 
     interrupted = False
     try:
         with _Progress(case.numerics.t_start) as bar:
-            result = run(case, analyses, progress=bar, inputs=inputs)
+            result = run(case, analyses, progress=bar, inputs=inputs, accuracy=accuracy)
     except RunInterrupted as exc:
         result, interrupted = exc.partial, True
     if interrupted and result.steady is None and result.load_curve is None:
@@ -182,6 +206,8 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> No
             files = write_outputs(result, target, plots=False)
         interrupted = True
     _say(f"{result.summary(failure=False)}; {len(files)} files in {target}")
+    for line in result.warnings:
+        _say(f"warning: {line}", err=True)
     if result.failure is not None:
         _print_failure(result)
     raise typer.Exit(EXIT_INTERRUPTED if interrupted else result.exit_status)

@@ -82,7 +82,9 @@ def test_cli_run_writes_complete_outputs(tmp_path):
     for name, header in (
         ("profiles.csv", ["x_m", "h_m", "P_Pa"]),
         ("creep.csv", ["time_s", "displacement_m", "compliance_m2_per_N"]),
-        ("spectra.csv", ["omega_rad_s", "storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_m2", "loss_factor"]),
+        # the fitted chain's spectra, their error estimates and where the creep record supports them
+        ("spectra.csv", ["omega_rad_s", "storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_m2", "loss_factor",
+                         "storage_N_per_m2_rel_error", "loss_N_per_m2_rel_error", "supported_by_creep"]),
     ):
         rows = list(csv.reader((out / name).read_text().splitlines()))
         assert rows[0] == header  # the header is on line 1

@@ -48,7 +48,9 @@ def test_method_harmonic(tmp_path, linear):
     out = tmp_path / "h"
     assert main(["run", str(CASE), "--out", str(out), "--method", "harmonic"]) == 0
     header, data = _table(out / "spectra_direct.csv")
-    assert header == SPECTRA and data.shape == (201, 5)
+    # the spectra, then each part's relative error estimate (docs/trust.md)
+    assert header == SPECTRA + ["storage_N_per_m2_rel_error", "loss_N_per_m2_rel_error"] and data.shape == (201, 7)
+    assert np.all(data[:, 5:] < 1e-3)
     assert np.allclose(data[:, 1], linear.stiffness, rtol=1e-10, atol=0)
     assert np.allclose(data[:, 3], linear.damping, rtol=1e-10, atol=0)
     result = json.loads((out / "result.json").read_text())

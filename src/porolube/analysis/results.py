@@ -52,6 +52,7 @@ class Timings:
     spectra: float = 0.0
     harmonic: float = 0.0
     load_curve: float = 0.0
+    accuracy: float = 0.0
 
     @property
     def total(self) -> float:
@@ -90,6 +91,28 @@ class StepFailure:
     def to_dict(self) -> dict:
         return {"step": self.step, "kind": self.kind, "message": self.message,
                 "diagnostics": json_ready(self.diagnostics)}
+
+
+def negative_spectra_warnings(result) -> list[str]:
+    """One line per reported spectrum (direct or fitted) whose storage, loss or damping is
+    negative somewhere in the band: the band of ω where it is, and the most negative value."""
+    out = []
+    pairs = []
+    if result.harmonic is not None:
+        pairs.append(("direct K*(ω)", result.harmonic.direct.omega, result.harmonic.direct.impedance))
+    if result.spectra is not None and result.spectra_route == ROUTE_FIT:
+        sp = result.spectra
+        pairs.append(("fitted chain", np.asarray(sp.omega), np.asarray(sp.storage) + 1j * np.asarray(sp.loss)))
+    for label, omega, k in pairs:
+        for part, values in (("storage", k.real), ("loss and damping", k.imag)):
+            bad = values < 0
+            if np.any(bad):
+                w = omega[bad]
+                out.append(f"{label}: {part} negative for {bad.sum()} of {omega.size} frequencies, ω = "
+                           f"{w.min():.3g} to {w.max():.3g} rad/s (most negative {values.min():.4g} N/m²): the "
+                           f"film {'softens' if part == 'storage' else 'feeds energy into'} the slider's motion "
+                           f"there (a sliding bearing is not passive); see its error estimate (docs/trust.md)")
+    return out
 
 
 def json_ready(value: Any) -> Any:
@@ -131,6 +154,8 @@ class RunResult:
     harmonic : HarmonicAnalysis or None — the direct K*(ω) and its comparison with the fit
     load_curve : LoadCurve or None — h_o(W) up to the load capacity
     companions : dict — results a model owns besides (a flexible pad's "rigid_pad" steady state)
+    accuracy : AccuracyReport or None — error estimates of the headline numbers
+        (:mod:`porolube.analysis.accuracy`), with the requested accuracy and whether it was met
     failures : tuple of StepFailure — what did not succeed, in order
     timings : Timings
     inputs : dict — how the case was given (case file, overrides as typed), recorded verbatim
@@ -149,6 +174,7 @@ class RunResult:
     harmonic: Any = field(default=None, repr=False)
     load_curve: Any = field(default=None, repr=False)
     companions: dict = field(default_factory=dict, repr=False)
+    accuracy: Any = field(default=None, repr=False)
     failures: tuple[StepFailure, ...] = ()
     timings: Timings = field(default_factory=Timings, repr=False)
     inputs: dict = field(default_factory=dict, repr=False)
@@ -181,14 +207,29 @@ class RunResult:
 
         return replace(self, failures=self.failures + (StepFailure(step, message, kind, dict(diagnostics or {})),))
 
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """What a user should know that is not a failure: error estimates above 2 %, negative
+        storage, loss or damping (one line each)."""
+        out: list[str] = []
+        if self.accuracy is not None:
+            out.extend(self.accuracy.warnings())
+        out.extend(negative_spectra_warnings(self))
+        return tuple(out)
+
+    def _pm(self, key: str, text: str) -> str:
+        return text if self.accuracy is None else self.accuracy.plus_minus(key, text)
+
     def summary(self, failure: bool = True) -> str:
-        """One line: the case, h_o, K and B, the fit or the direct spectra, and (``failure``) what failed."""
+        """One line: the case, h_o, K and B (with their error estimates), the fit or the direct
+        spectra, and (``failure``) what failed."""
         parts = [f"{self.case.name} ({self.case.configuration})"]
         s = self.steady
         if s is not None:
-            parts.append(f"h_o = {s.h_o * 1e6:.4f} µm")
+            parts.append(f"h_o = {self._pm('steady.h_o_m', f'{s.h_o * 1e6:.4f} µm')}")
         if self.linear is not None:
-            parts.append(f"K = {self.linear.stiffness:.4e} N/m², B = {self.linear.damping:.4e} N·s/m²")
+            parts.append(f"K = {self._pm('linear.stiffness_N_per_m2', f'{self.linear.stiffness:.4e} N/m²')}, "
+                         f"B = {self._pm('linear.damping_Ns_per_m2', f'{self.linear.damping:.4e} N·s/m²')}")
         if self.fit is not None and self.fit.success:
             parts.append(f"fit: {self.fit.n_elements} element(s)")
         if self.harmonic is not None:
@@ -245,6 +286,9 @@ class RunResult:
             record["harmonic"] = self.harmonic.to_dict()
         if self.load_curve is not None:
             record["load_curve"] = self.load_curve.to_dict()
+        if self.accuracy is not None:
+            record["accuracy"] = self.accuracy.to_dict()
+        record["warnings"] = list(self.warnings)
         record["timings"] = self.timings.to_dict()
         record["inputs"] = {**self.inputs, "resolved_case": self.case.to_dict()}
         record["provenance"] = provenance(input_hash=case_hash(self.case), input_kind="case")

@@ -102,6 +102,8 @@ def run(
     *,
     inputs: dict | None = None,
     model_options: dict | None = None,
+    accuracy: float | None = None,
+    estimate: bool = True,
 ) -> RunResult:
     """Run the analyses of one case: pure computation, no files written.
 
@@ -115,6 +117,12 @@ def run(
         verbatim in the result
     model_options : dict, optional — passed to the model's ``from_case`` (e.g. shared pad
         operators)
+    accuracy : float, optional — a relative accuracy (0.01 = 1 %) every headline number's
+        error estimate must meet: the mesh (and the time steps) are refined until it is, or
+        until the solvers' limits, which records a failed check (default the case's
+        ``numerics.accuracy``; docs/trust.md)
+    estimate : bool — estimate the numerical error of the headline numbers
+        (:mod:`porolube.analysis.accuracy`; ``result.accuracy``); False skips it
 
     Returns
     -------
@@ -132,14 +140,64 @@ def run(
     """
     case = _as_case(case)
     analyses = resolve_analyses(analyses)
+    target = case.numerics.accuracy if accuracy is None else check_accuracy(accuracy)
+    if target is not None:
+        from porolube.analysis.refine import run_to_accuracy
+
+        return run_to_accuracy(case, analyses, target, run_once, progress=progress, inputs=inputs,
+                               model_options=model_options)
+    return run_once(case, analyses, progress, inputs=inputs, model_options=model_options, estimate=estimate)
+
+
+def check_accuracy(value) -> float:
+    """A requested relative accuracy: a number in (0, 0.5] (0.01 = 1 %).
+
+    Raises
+    ------
+    UserInputError — zero, negative, above 50 % or not a number
+    """
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise UserInputError(f"accuracy: expected a relative accuracy such as 0.01 or 1%, got {value!r}") from None
+    if not (0.0 < v <= MAX_ACCURACY) or v != v:
+        raise UserInputError(f"accuracy: must be in (0, {MAX_ACCURACY:g}] (0.01 = 1 %), got {value!r}")
+    return v
+
+
+#: Loosest accuracy a run may be asked for (50 %): above it an estimate means nothing.
+MAX_ACCURACY = 0.5
+
+
+def run_once(case, analyses, progress=None, *, inputs=None, model_options=None, estimate: bool = True,
+             companion=None) -> RunResult:
+    """One run on the case's own mesh: the analyses, then (``estimate``) the error estimates
+    from ``companion`` (default: the same solves on the mesh family's coarser level)."""
     r = _Run(case, analyses, inputs)
     try:
         _compute(r, case, analyses, progress, model_options or {})
+        if estimate and r.fields.get("steady") is not None:
+            r.fields["accuracy"] = r.timed("accuracy", _estimate, r, companion)
     except KeyboardInterrupt:
         r.fail("interrupted", f"stopped by SIGINT or SIGTERM during the {r.current.replace('_', ' ')} step; "
                "what was computed before it is kept", kind="interrupted")
         raise RunInterrupted(r.result()) from None
     return r.result()
+
+
+def _estimate(r: "_Run", companion=None):
+    """The accuracy report of what ``r`` computed, with a coarser companion (a finer one where the
+    coarser level is outside the solvers' ranges)."""
+    from porolube.analysis import accuracy as acc
+
+    partial = r.result()
+    if companion is None:
+        creep = partial.creep is not None and partial.creep.success
+        omega = partial.harmonic.direct.omega if partial.harmonic is not None else None
+        companion = acc.companion_run(partial.case, -1, creep=creep, omega=omega, time_error=creep)
+        if companion.case is None:
+            companion = acc.companion_run(partial.case, +1, creep=creep, omega=omega, time_error=creep)
+    return acc.estimate(partial, companion)
 
 
 def _compute(r: _Run, case, analyses, progress, model_options) -> None:
@@ -197,7 +255,8 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
             r.fail("harmonic", str(exc), kind="check")
             return
         r.fields["harmonic"] = h
-        if r.fields.get("spectra") is None:
-            r.fields["spectra"] = h.direct.spectra()
-            r.fields["spectra_route"] = ROUTE_DIRECT
+        # where the direct impedance was computed it is the headline spectrum; the fitted
+        # chain is reported beside it (spectra_fitted_vs_direct.csv, fit_error.csv)
+        r.fields["spectra"] = h.direct.spectra()
+        r.fields["spectra_route"] = ROUTE_DIRECT
 

@@ -124,6 +124,31 @@ def _at_frequencies(k: np.ndarray, omega: np.ndarray, frequencies_hz: Sequence[f
     return out
 
 
+#: Headline numbers with an error-estimate column: the result.json key → the table's column.
+ESTIMATED = {"steady.h_o_m": "h_o_m", "steady.min_film_m": "min_film_m",
+             "linear.stiffness_N_per_m2": "stiffness_N_per_m2", "linear.damping_Ns_per_m2": "damping_Ns_per_m2"}
+
+
+def _error_columns(result, omega: np.ndarray, frequencies_hz: np.ndarray) -> dict:
+    """``<column>_rel_error``: the relative error estimate of each headline column (None where
+    there is none), storage and loss at each frequency interpolated in log ω."""
+    from porolube.io.names import error_column
+
+    acc = result.accuracy
+    out: dict[str, Any] = {error_column(col): (None if acc is None else acc.of(key)) for key, col in ESTIMATED.items()}
+    spectra = result.spectra
+    for part in ("storage", "loss"):
+        values = None if acc is None else acc.estimates.get(f"spectra.{part}_N_per_m2")
+        for f, w in zip(frequencies_hz, omega):
+            col = error_column(at_frequency(f"{part}_N_per_m2", f))
+            if values is None or spectra is None or np.size(values) != np.size(spectra.omega):
+                out[col] = None
+                continue
+            v = np.interp(np.log(w), np.log(np.asarray(spectra.omega)), np.asarray(values, dtype=float))
+            out[col] = None if not np.isfinite(v) else float(v)
+    return out
+
+
 def case_row(result, frequencies_hz: Sequence[float] = ()) -> dict:
     """One sweep row from a :class:`porolube.RunResult` (plain data; this runs in the worker).
 
@@ -178,6 +203,7 @@ def case_row(result, frequencies_hz: Sequence[float] = ()) -> dict:
     else:
         peak = (None, None)
     outputs["peak_loss_factor"], outputs["peak_loss_factor_frequency_hz"] = peak
+    outputs |= _error_columns(result, omega, f)
     if "creep" in result.analyses and "harmonic" in result.analyses and f.size:
         fitted = _at_frequencies(np.full(f.size, np.nan + 0j), omega, f, "fitted_")
         outputs |= {k: None for k in fitted}

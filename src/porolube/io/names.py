@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 __all__ = ["Name", "NAMES", "RECORD_NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix",
            "COMPLIANCE_UNITS", "fit_keys", "SWEEP_NAMES", "at_frequency", "case_key_column",
-           "frequency_text"]
+           "frequency_text", "error_column", "ERROR_SUFFIX"]
 
 
 @dataclass(frozen=True)
@@ -272,7 +272,42 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("thinned", "whether samples were merged into log-time cells"),
         ("storage_max_rel_diff_in_band", "largest |K′_free/K′_fit − 1| inside the data band"),
         ("loss_max_rel_diff_in_band", "largest |K″_free/K″_fit − 1| inside the data band"),
+        # numerical error estimates (result.json["accuracy"]; docs/trust.md)
+        ("accuracy", "numerical error estimates of the headline numbers"),
+        ("warnings", "what a user should know that is not a failure"),
+        ("target", "the requested relative accuracy"),
+        ("met", "whether every headline estimate meets the target"),
+        ("estimates", "relative error estimate of each headline number, by its result.json key"),
+        ("components", "the parts each estimate adds up: mesh, time steps, settling, fit"),
+        ("method", "how the estimates were made"),
+        ("mesh", "the mesh the run used, or the part of an estimate from it"),
+        ("time", "the part of an estimate from the creep's time steps"),
+        ("settle", "the part of an estimate from how far the creep settled"),
+        ("fit", "the part of an estimate from the fitted chain's departure from the direct K*(ω)"),
+        ("companion", "the other level of the mesh family the estimates compare with"),
+        ("levels", "the meshes (and time tolerances) a run refined to a target tried"),
+        ("level", "mesh level relative to the run (−1: every cell twice as large)"),
+        ("nx", "cells along x"),
+        ("ny", "cells through y"),
+        ("vertices", "pad mesh vertices"),
+        ("elements", "pad mesh cells"),
+        ("film_nodes", "film nodes (the pad's top vertices)"),
+        ("corner_patch", "the refined square at the outlet corner"),
+        ("cells", "cells along each edge of a corner-patch ring"),
+        ("ring_ratio", "side of a ring over the next inner one"),
+        ("rings", "rings of the corner patch"),
+        ("time_tol", "relative local time-step tolerance"),
+        ("worst", "the key with the largest estimate"),
+        ("worst_estimate", "the largest estimate"),
+        ("accuracy_target", "the requested relative accuracy"),
+        ("target_reached", "whether the target was met"),
+        ("supported_by_creep", "whether ω lies in 1/t_end … 1/t_start of the creep record (1) or outside (0)"),
     )),
+    Name("size_m", "side of the corner patch", "m"),
+    Name("core_m", "side of the corner patch's core", "m"),
+    Name("smallest_film_cell_m", "smallest film cell", "m"),
+    Name("largest_film_cell_m", "largest film cell", "m"),
+    Name("accuracy_s", "time spent: error estimates", "s"),
     *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
         "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),
     Name("seconds", "wall-clock time", "s"),
@@ -316,6 +351,11 @@ def name(key: str) -> Name:
     if found is not None:
         return found
     raise KeyError(f"{key!r} is not in porolube.io.names.NAMES")
+
+
+def error_name(key: str) -> Name:
+    """The Name of ``key``'s relative error estimate (``h_o_m_rel_error``)."""
+    return name(error_column(key))
 
 
 def label(key: str) -> str:
@@ -438,8 +478,26 @@ def case_key_column(key: str, unit_label: str) -> str:
     return f"{key}_{CASE_KEY_SUFFIXES[unit_label][0]}"
 
 
+#: Suffix of an error-estimate column: the relative error estimate of the column it follows.
+ERROR_SUFFIX = "_rel_error"
+
+
+def error_column(key: str) -> str:
+    """The column of ``key``'s relative error estimate: ``error_column("h_o_m") == "h_o_m_rel_error"``."""
+    return key + ERROR_SUFFIX
+
+
 def _sweep_name(key: str) -> Name | None:
-    """A sweep-table name: the table above, a column at a frequency, or a case-key column."""
+    """A sweep-table name: the table above, a column at a frequency, a case-key column, or the
+    relative error estimate of one of them."""
+    if key.endswith(ERROR_SUFFIX):
+        base = _sweep_name(key[: -len(ERROR_SUFFIX)])
+        if base is None:
+            try:
+                base = name(key[: -len(ERROR_SUFFIX)])
+            except KeyError:
+                return None
+        return Name(key, f"{base.text}: relative error estimate")
     if key in SWEEP_NAMES:
         return SWEEP_NAMES[key]
     match = _AT_FREQUENCY.match(key)

@@ -52,9 +52,31 @@ def json_bytes(record: dict) -> bytes:
     return (json.dumps(record, indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
-def _spectra_table(sp) -> dict:
-    return {"omega_rad_s": sp.omega, "storage_N_per_m2": sp.storage, "loss_N_per_m2": sp.loss,
-            "damping_Ns_per_m2": sp.damping, "loss_factor": sp.loss_tangent}
+def _spectra_table(sp, errors: dict | None = None, band=None) -> dict:
+    """A spectra CSV: ω, storage, loss, damping and loss factor; with ``errors`` (part → array
+    over ω) each part's relative error estimate beside it, with ``band`` (ω_low, ω_high) whether
+    each ω is pinned down by the creep record."""
+    import numpy as np
+
+    from porolube.io.names import error_column
+
+    table = {"omega_rad_s": sp.omega, "storage_N_per_m2": sp.storage, "loss_N_per_m2": sp.loss,
+             "damping_Ns_per_m2": sp.damping, "loss_factor": sp.loss_tangent}
+    for part in ("storage", "loss"):
+        values = (errors or {}).get(part)
+        if values is not None and np.size(values) == np.size(sp.omega):
+            table[error_column(f"{part}_N_per_m2")] = np.asarray(values, dtype=float)
+    if band is not None:
+        w = np.asarray(sp.omega)
+        table["supported_by_creep"] = ((w >= band[0]) & (w <= band[1])).astype(int)
+    return table
+
+
+def _errors(result, prefix: str) -> dict | None:
+    acc = result.accuracy
+    if acc is None:
+        return None
+    return {part: acc.estimates.get(f"{prefix}.{part}_N_per_m2") for part in ("storage", "loss")}
 
 
 def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dict[str, bytes]:
@@ -90,12 +112,18 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dic
                 "leakage_m2_per_s": c.leakage, "film_volume_rate_m2_per_s": c.film_volume_rate,
                 "mass_imbalance": c.mass_imbalance, "mass_tolerance": c.mass_tolerance,
                 "load_imbalance": c.load_imbalance, "newton_iterations": c.newton_per_step})
-    if result.spectra is not None:
-        files["spectra.csv"] = table_bytes(_spectra_table(result.spectra))
     h = result.harmonic
+    if result.spectra is not None:
+        from porolube.analysis.results import ROUTE_FIT
+
+        band = None
+        if result.spectra_route == ROUTE_FIT and c is not None:
+            t = c.t[c.t > 0]
+            band = (1.0 / t[-1], 1.0 / t[0]) if t.size else None
+        files["spectra.csv"] = table_bytes(_spectra_table(result.spectra, _errors(result, "spectra"), band))
     if h is not None:
         d = h.direct.spectra()
-        files["spectra_direct.csv"] = table_bytes(_spectra_table(d))
+        files["spectra_direct.csv"] = table_bytes(_spectra_table(d, _errors(result, "harmonic.direct")))
         if h.fit is not None:
             from porolube.rheology.spectrum import spectra as tabulate
 

@@ -1,0 +1,712 @@
+"""Numerical error estimates of a run's headline numbers (docs/trust.md, docs/theory.md "Error estimates").
+
+Every run estimates the discretisation error of the numbers a user reads first, as a
+relative error of each:
+
+=========================================  =============================================
+key (as in result.json)                    how
+=========================================  =============================================
+``steady.h_o_m``, ``steady.min_film_m``,   mesh: the same solve on the family's coarser
+``steady.max_pressure_Pa``,                level (every cell twice as large),
+``steady.friction_N_per_m``                F_s |Q − Q_c| / ((ρ − 1) |Q|), ρ = 4, F_s = 1.25
+``linear.stiffness_N_per_m2``,             the same
+``linear.damping_Ns_per_m2``
+``creep.final_compliance_m2_per_N``        mesh as above, plus how far C(t_end) is from
+                                           the settled value (h_o(W) − h_o(W+ΔW))/ΔW
+``fit.elements[i].K_f_N_per_m2`` …         the creep curve's mesh and time-step errors
+                                           propagated through the fit's linearisation
+``harmonic.direct.storage_N_per_m2``,      mesh, per frequency (arrays over ω)
+``harmonic.direct.loss_N_per_m2``
+``spectra.storage_N_per_m2``,              the reported spectra: the direct ones' estimate,
+``spectra.loss_N_per_m2``                  or the fitted chain's parameter errors plus its
+                                           departure from the direct K*(ω) where computed
+=========================================  =============================================
+
+The time-step error of the creep test is the coarse level's creep at ten times the time
+tolerance against the same at the tolerance, |C(10 tol) − C(tol)| / (R − 1) with R the
+error ratio of that tolerance step (measured, :data:`TIME_ERROR_RATIO`).
+
+ρ = 4 is the second-order convergence of the pad's Q2/Q1 elements and of the film's
+finite volumes on the graded meshes; the geometric corner patch of a flexible pad keeps
+the outlet-corner singularity from spoiling it.  docs/validation.md ("Error estimates:
+effectivity") measures the estimates against converged values computed independently.
+
+References
+----------
+P. J. Roache, "Perspective: a method for uniform reporting of grid refinement studies",
+J. Fluids Eng. 116 (1994) 405–413 (the safety factor F_s); docs/theory.md, "Error
+estimates"; docs/trust.md.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from porolube.errors import ConvergenceError, UserInputError
+
+__all__ = ["AccuracyReport", "Companion", "level_case", "companion_run", "estimate", "headline_values",
+           "REDUCTION", "SAFETY", "WARN_ABOVE", "STEADY_KEYS", "LINEAR_KEYS"]
+
+#: Assumed ratio of a level's error to the next finer level's (second order, cells halved).
+REDUCTION = 4.0
+#: Safety factor on the two-level estimate (Roache's F_s for an assumed order is 3; 1.25 is his
+#: value when the order is confirmed, which docs/validation.md does across the design grid).
+SAFETY = 1.25
+#: A default run warns when an estimate of a headline number exceeds this.
+WARN_ABOVE = 0.02
+#: The time tolerance of the time-error companion, over the run's.
+TIME_TOL_FACTOR = 10.0
+#: Measured ratio of the creep's global error at TIME_TOL_FACTOR × tol to that at tol, per
+#: integrator (docs/validation.md, "Error estimates: time steps").
+TIME_ERROR_RATIO = {"rigid": 4.0, "flexible": 4.0}
+
+STEADY_KEYS = ("h_o_m", "min_film_m", "max_pressure_Pa", "friction_N_per_m")
+LINEAR_KEYS = ("stiffness_N_per_m2", "damping_Ns_per_m2")
+_STEADY_ATTR = {"h_o_m": "h_o", "min_film_m": "min_film", "friction_N_per_m": "friction"}
+#: Element parameters estimated, as (fit.to_dict key suffix, attribute).
+_ELEMENT_KEYS = (("K_f_N_per_m2", "K_f"), ("nu_s", "nu"), ("alpha", "alpha"))
+
+
+# --------------------------------------------------------------------------- levels
+
+
+def level_case(case, level: int):
+    """``case`` on another level of its mesh family: every cell 2^−level times as large.
+
+    Cell counts double per level; a wall cell, surface cell or corner cell the case sets is
+    halved with them (unset ones follow the family's defaults, which scale the same way).
+
+    Raises
+    ------
+    UserInputError — the level's case is outside the solvers' ranges (too coarse or too fine)
+    """
+    from porolube.io.case import apply_overrides
+
+    if level == 0:
+        return case
+    f = 2.0 ** level
+    n = case.numerics
+    sets = [f"numerics.nx={max(1, int(round(n.nx * f)))}", f"numerics.ny={max(1, int(round(n.ny * f)))}"]
+    for key in ("first_dx", "first_dy", "corner_cell"):
+        value = getattr(n, key)
+        if value is not None:
+            sets.append(f"numerics.{key}={value / f!r}")
+    sets.append(f"name={case.name}")
+    return apply_overrides(case, sets)
+
+
+# --------------------------------------------------------------------------- the companion
+
+
+@dataclass(frozen=True, eq=False)
+class Companion:
+    """What the estimates need from another level (or time tolerance) of the same case.
+
+    Attributes
+    ----------
+    case : Case — the companion's case
+    level : int — its level relative to the run (−1: cells twice as large)
+    steady, linear : the steady state and K, B there (None if they failed)
+    creep : CreepResult or None — at the run's ΔW
+    creep_loose : CreepResult or None — at TIME_TOL_FACTOR × the time tolerance
+    impedance : ndarray or None — K*(iω) at the run's ω (N/m²)
+    seconds : float — wall-clock time spent on it
+    message : str — what failed, "" when everything needed was computed
+    """
+
+    case: Any
+    level: int
+    steady: Any = None
+    linear: Any = None
+    creep: Any = None
+    creep_loose: Any = None
+    impedance: np.ndarray | None = None
+    seconds: float = 0.0
+    message: str = ""
+
+
+def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = None,
+                  time_error: bool = False) -> Companion:
+    """The steady state, K and B, the creep (and a loose-tolerance creep) and K*(iω) of
+    ``case`` on ``level``, without fits: the estimates' companion.
+
+    Raises nothing for a failed solve: the record's ``message`` says what is missing.
+    """
+    import time
+
+    from porolube.coupled.models import model_for
+
+    clock = time.perf_counter()
+    try:
+        c = level_case(case, level)
+    except UserInputError as exc:
+        return Companion(case=None, level=level, message=f"no level {level:+g} mesh for this case: {exc}")
+    out: dict[str, Any] = {}
+    message = ""
+    try:
+        model = model_for(c)
+        out["steady"] = model.steady()
+        out["linear"] = model.linear(out["steady"])
+        if creep:
+            out["creep"] = model.creep(out["steady"], None, out["linear"])
+            if time_error:
+                loose = _loosened(c)
+                lmodel = model_for(loose) if loose is not c else model
+                out["creep_loose"] = lmodel.creep(out["steady"], None, out["linear"])
+        if omega is not None:
+            from porolube.coupled.harmonic import harmonic_impedance
+
+            system = model.linearise(out["steady"])
+            out["impedance"] = harmonic_impedance(system, omega).impedance
+    except (ConvergenceError, UserInputError) as exc:
+        message = f"the level {level:+g} companion failed: {exc}"
+    return Companion(case=c, level=level, seconds=time.perf_counter() - clock, message=message, **out)
+
+
+def _loosened(case):
+    """``case`` with TIME_TOL_FACTOR × its time tolerance (capped at the allowed 0.1)."""
+    from porolube.io.case import apply_overrides
+
+    tol = min(0.1, TIME_TOL_FACTOR * case.numerics.time_tolerance(case.pad.kind))
+    return apply_overrides(case, [f"numerics.time_tol={tol!r}", f"name={case.name}"])
+
+
+# --------------------------------------------------------------------------- headline values
+
+
+def headline_values(steady=None, linear=None, creep=None) -> dict[str, float]:
+    """The scalar headline numbers of a run, by their result.json keys."""
+    out: dict[str, float] = {}
+    if steady is not None:
+        for key in STEADY_KEYS:
+            out[f"steady.{key}"] = float(steady.P.max()) if key == "max_pressure_Pa" else float(
+                getattr(steady, _STEADY_ATTR[key]))
+    if linear is not None:
+        out["linear.stiffness_N_per_m2"] = float(linear.stiffness)
+        out["linear.damping_Ns_per_m2"] = float(linear.damping)
+    if creep is not None and creep.C.size > 1:
+        out["creep.final_compliance_m2_per_N"] = float(creep.C[-1])
+    return out
+
+
+def _relative(a: float | np.ndarray, b: float | np.ndarray, scale=None):
+    """|a − b| / |scale or a| (inf where the scale is zero)."""
+    a, b = np.asarray(a, dtype=complex if np.iscomplexobj(a) else float), np.asarray(b)
+    s = np.abs(a if scale is None else scale)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(s > 0, np.abs(a - b) / s, np.where(np.abs(a - b) > 0, np.inf, 0.0))
+    return float(r) if r.ndim == 0 else r
+
+
+#: Storage and loss are estimated relative to themselves (floored at this fraction of |K*|, so a
+#: part that is exactly zero has a finite estimate).
+PART_FLOOR = 1e-6
+#: A part below this fraction of |K*(ω)| (a loss near a zero crossing, the storage of a dashpot at
+#: high ω) has its estimate reported and warned of, but a target does not hold it: it hardly moves
+#: the impedance.
+NEGLIGIBLE_PART = 1e-2
+
+
+def part_scale(part: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """The scale of a storage or loss estimate: max(|part|, PART_FLOOR |K*|)."""
+    return np.maximum(np.abs(part), PART_FLOOR * np.abs(k))
+
+
+def _mesh_factor(level: int) -> float:
+    """Multiplier of |Q − Q_companion| that estimates the run's own error."""
+    if level < 0:  # coarser companion: the run's error is |ΔQ| / (ρ − 1)
+        rho = REDUCTION ** (-level)
+        return SAFETY / (rho - 1.0)
+    rho = REDUCTION**level  # finer companion: the run's error is |ΔQ| ρ/(ρ − 1)
+    return SAFETY * rho / (rho - 1.0)
+
+
+# --------------------------------------------------------------------------- the report
+
+
+@dataclass(frozen=True)
+class AccuracyReport:
+    """Relative error estimates of a run's headline numbers (``result.json["accuracy"]``).
+
+    Attributes
+    ----------
+    estimates : dict — key → relative estimate (float, or an array over ω for spectra); the
+        keys are the dotted paths of the numbers in result.json and the CSVs
+    components : dict — key → {"mesh": …, "time": …, "settle": …, "fit": …}: the parts added
+    method : str — one line: how the estimates were made
+    mesh : dict — the mesh the run used (kind, cells, vertices, film nodes, smallest cells)
+    companion : dict — the companion's mesh and time, or why there is none
+    target : float or None — the requested relative accuracy
+    met : bool or None — every estimate at or below the target (None without a target)
+    levels : tuple of dict — the meshes tried by a run refined to a target, coarsest first
+    note : str — a limitation of these estimates ("" when there is none)
+    negligible : dict — key → boolean array over ω: where the spectrum's part is below
+        NEGLIGIBLE_PART |K*|, which a target does not hold
+    """
+
+    estimates: dict
+    components: dict = field(default_factory=dict)
+    method: str = ""
+    mesh: dict = field(default_factory=dict)
+    companion: dict = field(default_factory=dict)
+    target: float | None = None
+    met: bool | None = None
+    levels: tuple = ()
+    note: str = ""
+    negligible: dict = field(default_factory=dict)
+
+    def held(self, key: str):
+        """``key``'s estimate without the entries a target does not hold (NaN there)."""
+        value = self.estimates[key]
+        mask = self.negligible.get(key)
+        if mask is None or np.shape(mask) != np.shape(value):
+            return value
+        return np.where(mask, np.nan, np.asarray(value, dtype=float))
+
+    def worst(self) -> tuple[str | None, float]:
+        """(key, estimate) of the largest estimate, scalars and arrays alike (None, 0 if none);
+        NaN entries (a fitted spectrum outside the band its creep data support) are not counted."""
+        best_key, best = None, 0.0
+        for key, value in self.estimates.items():
+            v = largest(value)
+            if v > best or best_key is None:
+                best_key, best = key, v
+        return best_key, best
+
+    def of(self, key: str) -> float | None:
+        """The scalar estimate of ``key``, or None."""
+        value = self.estimates.get(key)
+        return None if value is None or np.ndim(value) else float(value)
+
+    def plus_minus(self, key: str, value_text: str) -> str:
+        """``"5.812 µm ± 0.4 %"``: the value as given with ``key``'s estimate, if it has one."""
+        return plus_minus(value_text, self.of(key))
+
+    def warnings(self, limit: float = WARN_ABOVE) -> tuple[str, ...]:
+        """At most two lines: the headline numbers whose numerical error estimate exceeds ``limit``
+        (arrays: their largest held entry), and the fitted spectra that depart from the bearing's
+        own K*(ω) by more than ``limit``."""
+        numerics, departs = [], []
+        for key in self.estimates:
+            parts = self.components.get(key, {})
+            fit = largest(parts.get("fit", 0.0))
+            rest = [np.asarray(p, dtype=float) for n, p in parts.items() if n != "fit"]
+            if rest:
+                total = sum(rest)
+                mask = self.negligible.get(key)
+                if mask is not None and np.shape(mask) == np.shape(total):
+                    total = np.where(mask, np.nan, total)  # parts below 1 % of |K*| are not held
+                v = largest(total)
+                if v > limit:
+                    numerics.append(f"{key} {_percent(v)}{' (largest over ω)' if np.ndim(total) else ''}")
+            if fit > limit:
+                departs.append(f"{key} by up to {_percent(fit)}")
+        out = []
+        if numerics:
+            out.append(f"numerical error estimates above {_percent(limit)}: {', '.join(numerics)}; run with "
+                       f"--accuracy 1% (numerics.accuracy) to refine until they are met (docs/trust.md)")
+        if departs:
+            out.append(f"the fitted chain departs from the bearing's own K*(ω) inside the band its creep record "
+                       f"supports: {', '.join(departs)}; --method both reports the direct K*(ω) as the headline "
+                       f"spectra (docs/trust.md)")
+        return tuple(out)
+
+    def with_target(self, target: float | None, levels: tuple = ()) -> "AccuracyReport":
+        from dataclasses import replace
+
+        met = None if target is None else bool(self.worst()[1] <= target)
+        return replace(self, target=target, met=met, levels=levels or self.levels)
+
+    def to_dict(self) -> dict:
+        from porolube.analysis.results import json_ready
+
+        return json_ready({
+            "target": self.target,
+            "met": self.met,
+            "estimates": self.estimates,
+            "components": self.components,
+            "method": self.method,
+            "mesh": self.mesh,
+            "companion": self.companion,
+            "levels": list(self.levels),
+            "note": self.note,
+        })
+
+
+def largest(value) -> float:
+    """The largest finite-or-infinite entry of a scalar or array estimate, NaN ignored (0 if none)."""
+    a = np.asarray(value, dtype=float).ravel()
+    a = a[~np.isnan(a)]
+    return float(a.max()) if a.size else 0.0
+
+
+def _percent(v: float) -> str:
+    if not np.isfinite(v):
+        return "unbounded"
+    return f"{100 * v:.2g} %" if v < 0.1 else f"{100 * v:.3g} %"
+
+
+def plus_minus(value_text: str, estimate: float | None) -> str:
+    """``"5.812 µm ± 0.4 %"`` (the value as given; nothing added without an estimate)."""
+    if estimate is None:
+        return value_text
+    return f"{value_text} ± {_percent(estimate)}"
+
+
+def mesh_record(model) -> dict:
+    """The mesh a model's bearing uses, for ``accuracy.mesh``."""
+    b = model.bearing
+    n = model.case.numerics
+    out: dict[str, Any] = {"film_nodes": int(b.grid.n_nodes), "nx": int(n.nx), "ny": int(n.ny)}
+    pm = getattr(b, "pad_mesh", None) or getattr(getattr(b, "pad", None), "pad_mesh", None)
+    if pm is not None:
+        dx = np.diff(pm.x_nodes)
+        out |= {"kind": "corner" if pm.patch is not None else "walls" if model.kind == "flexible" else "tensor",
+                "vertices": int(pm.mesh.nvertices), "elements": int(pm.mesh.nelements),
+                "smallest_film_cell_m": float(dx.min()), "largest_film_cell_m": float(dx.max())}
+        if pm.patch is not None:
+            p = pm.patch
+            out["corner_patch"] = {"size_m": p.size, "cells": p.cells, "ring_ratio": p.ring_ratio, "rings": p.rings,
+                                   "core_m": p.core}
+    else:
+        dx = np.diff(b.grid.x)
+        out |= {"kind": "film only", "vertices": 0, "smallest_film_cell_m": float(dx.min()),
+                "largest_film_cell_m": float(dx.max())}
+    return out
+
+
+# --------------------------------------------------------------------------- estimating
+
+
+def estimate(result, companion: Companion) -> AccuracyReport:
+    """Error estimates of ``result`` (a RunResult) from ``companion`` (module docstring).
+
+    Parameters
+    ----------
+    result : porolube.analysis.results.RunResult — the run, with its model
+    companion : Companion — another level of the same case (and its loose-tolerance creep)
+
+    Returns
+    -------
+    AccuracyReport — without a target
+    """
+    parts: dict[str, dict] = {}
+    factor = _mesh_factor(companion.level)
+    ours = headline_values(result.steady, result.linear, result.creep)
+    theirs = headline_values(companion.steady, companion.linear, companion.creep)
+    for key, value in ours.items():
+        if key in theirs:
+            parts.setdefault(key, {})["mesh"] = factor * _relative(value, theirs[key])
+    _settle_part(result, parts)
+    dC_mesh, dC_time = _creep_errors(result, companion, factor)
+    for route in ("fit", "fit_one_element"):
+        fit = result.fit if route == "fit" else result.fit_one
+        if fit is not None and result.creep is not None and dC_mesh is not None:
+            for key, value in _fit_parts(fit, result.creep, dC_mesh, dC_time, route).items():
+                parts[key] = value
+    _spectra_parts(result, companion, factor, parts, dC_mesh, dC_time)
+    est = _totals(parts)
+    negligible = _negligible(result, est)
+    model = result.model
+    mesh = mesh_record(model) if model is not None else {}
+    comp: dict[str, Any] = {"level": companion.level, "seconds": companion.seconds}
+    if companion.case is not None:
+        comp |= {"nx": companion.case.numerics.nx, "ny": companion.case.numerics.ny}
+    if companion.message:
+        comp["message"] = companion.message
+    note = ""
+    if companion.message:
+        note = f"some estimates are missing: {companion.message}"
+    method = (f"two-level: the same solves on the mesh family's {'coarser' if companion.level < 0 else 'finer'} "
+              f"level ({'nx/2, ny/2' if companion.level == -1 else f'level {companion.level:+g}'}), "
+              f"{SAFETY:g} |Q - Q_c| / (rho - 1) with rho = {REDUCTION:g}; creep time steps: the same at "
+              f"{TIME_TOL_FACTOR:g} x the time tolerance; fitted parameters: the creep's errors through the "
+              f"fit's linearisation")
+    return AccuracyReport(estimates=est, components=parts, method=method, mesh=mesh, companion=comp, note=note,
+                          negligible=negligible)
+
+
+def _negligible(result, est: dict) -> dict:
+    """Per spectrum key, where its part is below NEGLIGIBLE_PART |K*(ω)| (see :attr:`AccuracyReport.negligible`)."""
+    sources = {}
+    if result.harmonic is not None:
+        sources["harmonic.direct"] = np.asarray(result.harmonic.direct.impedance)
+        if result.fit is not None and result.fit.success:
+            sources["fitted"] = np.asarray(result.fit.chain.impedance(result.harmonic.direct.omega))
+    if result.spectra is not None:
+        sources["spectra"] = np.asarray(result.spectra.storage) + 1j * np.asarray(result.spectra.loss)
+    out = {}
+    for prefix, k in sources.items():
+        for part, values in (("storage", k.real), ("loss", k.imag)):
+            key = f"{prefix}.{part}_N_per_m2"
+            if key in est and np.size(est[key]) == k.size:
+                out[key] = np.abs(values) < NEGLIGIBLE_PART * np.abs(k)
+    return out
+
+
+def _settle_part(result, parts: dict) -> None:
+    """How far the creep's last compliance is from the settled one, (h_o(W) − h_o(W + ΔW))/ΔW.
+
+    One more steady solve on the run's own mesh (its operators cached)."""
+    creep, model, steady = result.creep, result.model, result.steady
+    if creep is None or model is None or steady is None or creep.C.size < 2:
+        return
+    try:
+        after = model.steady(steady.load + creep.delta_W)
+    except (ConvergenceError, UserInputError):
+        return
+    settled = abs(after.h_o - steady.h_o) / creep.delta_W
+    parts.setdefault("creep.final_compliance_m2_per_N", {})["settle"] = _relative(settled, float(creep.C[-1]),
+                                                                                  scale=settled)
+
+
+def _on_log_time(t_src: np.ndarray, C_src: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """C_src(t) interpolated linearly in ln t (0 before the first positive time)."""
+    keep = t_src > 0
+    ts, cs = np.log(t_src[keep]), C_src[keep]
+    out = np.interp(np.log(np.maximum(t, 1e-300)), ts, cs, left=np.nan, right=cs[-1])
+    early = np.isnan(out)
+    if np.any(early):  # before the companion's first sample: C grows from 0 like a power of t
+        out[early] = cs[0] * (t[early] / np.exp(ts[0]))
+    return out
+
+
+def _creep_errors(result, companion: Companion, factor: float):
+    """Signed estimates of the run's creep-curve errors at its own times: (mesh, time) (m²/N)."""
+    creep = result.creep
+    if creep is None or companion.creep is None:
+        return None, None
+    t = creep.t
+    late = t > 0
+    dC_mesh = np.zeros_like(creep.C)
+    dC_mesh[late] = factor * (creep.C[late] - _on_log_time(companion.creep.t, companion.creep.C, t[late]))
+    dC_time = None
+    if companion.creep_loose is not None:
+        ratio = TIME_ERROR_RATIO[result.case.pad.kind]
+        dC_time = np.zeros_like(creep.C)
+        loose = _on_log_time(companion.creep_loose.t, companion.creep_loose.C, t[late])
+        tight = _on_log_time(companion.creep.t, companion.creep.C, t[late])
+        dC_time[late] = (loose - tight) / (ratio - 1.0)
+    return dC_mesh, dC_time
+
+
+def _log_weights(t: np.ndarray) -> np.ndarray:
+    """Width in ln t of the cell each sample represents (the fits' log-time weights)."""
+    lt = np.log(t)
+    edges = np.concatenate([[lt[0] - (lt[1] - lt[0]) / 2], (lt[1:] + lt[:-1]) / 2, [lt[-1] + (lt[-1] - lt[-2]) / 2]])
+    w = np.diff(edges)
+    return w * (w.size / w.sum())
+
+
+def _chain_params(chain) -> np.ndarray:
+    return np.array([[e.K_f, e.nu, e.alpha] for e in chain.elements], dtype=float)
+
+
+def _chain_from(params: np.ndarray, template):
+    from porolube.rheology.models import Chain, FractionalKelvinVoigt
+
+    elements = [FractionalKelvinVoigt(K_f=float(k), nu=float(n), alpha=float(min(1.0, a))) for k, n, a in params]
+    return Chain(elements, C0=template.C0, eta=template.eta)
+
+
+def parameter_sensitivity(chain, t: np.ndarray, dC_list: list[np.ndarray]) -> list[np.ndarray]:
+    """δθ = (JᵀWJ)⁺ JᵀW δC for each δC: the change of each element's (K_f, ν, α) that a
+    change δC(t) of the fitted curve would cause, to first order (arrays n_elements × 3)."""
+    p0 = _chain_params(chain)
+    n = p0.shape[0]
+    w = np.sqrt(_log_weights(t))
+    cols = []
+    for i in range(n):
+        for j in range(3):
+            p = p0.copy()
+            if j < 2:
+                h = 1e-6 * p[i, j]
+            else:
+                h = 1e-6 if p[i, 2] < 1.0 - 1e-6 else -1e-6
+            p[i, j] += h
+            cols.append((_chain_from(p, chain).compliance(t) - chain.compliance(t)) / h)
+    J = np.column_stack(cols) * w[:, None]
+    scale = np.linalg.norm(J, axis=0)
+    scale[scale == 0] = 1.0
+    out = []
+    for dC in dC_list:
+        sol, *_ = np.linalg.lstsq(J / scale, dC * w, rcond=1e-10)
+        out.append((sol / scale).reshape(n, 3))
+    return out
+
+
+def _impedance_change(chain, p0: np.ndarray, d: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """The first-order change of the chain's K*(ω) for a parameter change d (n × 3): a
+    directional difference small enough to keep every parameter in range, scaled back."""
+    rel = np.max(np.abs(d) / np.abs(p0)) if np.any(d) else 0.0
+    if rel == 0.0:
+        return np.zeros(omega.shape, dtype=complex)
+    eps = min(1.0, 1e-4 / rel)
+    p = p0 + eps * d
+    p[:, 2] = np.minimum(p[:, 2], 1.0)
+    return (np.asarray(_chain_from(p, chain).impedance(omega)) - np.asarray(chain.impedance(omega))) / eps
+
+
+def _fit_parts(fit, creep, dC_mesh, dC_time, route: str) -> dict:
+    """Per element parameter: {"mesh": …, "time": …} relative estimates."""
+    if not getattr(fit, "success", False) or fit.chain is None or len(fit.chain.elements) == 0:
+        return {}
+    late = creep.t > 0
+    t = creep.t[late]
+    dCs = [dC_mesh[late]] + ([dC_time[late]] if dC_time is not None else [])
+    try:
+        deltas = parameter_sensitivity(fit.chain, t, dCs)
+    except (ValueError, np.linalg.LinAlgError, FloatingPointError):
+        return {}
+    p0 = _chain_params(fit.chain)
+    out: dict[str, dict] = {}
+    for i in range(p0.shape[0]):
+        for j, (suffix, _) in enumerate(_ELEMENT_KEYS):
+            key = f"{route}.elements[{i}].{suffix}"
+            out[key] = {"mesh": abs(deltas[0][i, j]) / abs(p0[i, j])}
+            if len(deltas) > 1:
+                out[key]["time"] = abs(deltas[1][i, j]) / abs(p0[i, j])
+    return out
+
+
+def _spectra_parts(result, companion: Companion, factor: float, parts: dict, dC_mesh, dC_time) -> None:
+    """Storage and loss: the direct ones' mesh estimate per ω, and the reported spectra's."""
+    h = result.harmonic
+    direct_parts = None
+    if h is not None and companion.impedance is not None:
+        k, kc = h.direct.impedance, companion.impedance
+        direct_parts = {  # relative to |K*|, so that a loss crossing zero has a finite estimate
+            "storage": factor * _relative(k.real, kc.real, scale=part_scale(k.real, k)),
+            "loss": factor * _relative(k.imag, kc.imag, scale=part_scale(k.imag, k)),
+        }
+        parts["harmonic.direct.storage_N_per_m2"] = {"mesh": direct_parts["storage"]}
+        parts["harmonic.direct.loss_N_per_m2"] = {"mesh": direct_parts["loss"]}
+    spectra = result.spectra
+    if spectra is None:
+        return
+    from porolube.analysis.results import ROUTE_DIRECT
+
+    fit, creep = result.fit, result.creep
+    if result.spectra_route == ROUTE_DIRECT:
+        if direct_parts is not None:
+            parts["spectra.storage_N_per_m2"] = {"mesh": direct_parts["storage"]}
+            parts["spectra.loss_N_per_m2"] = {"mesh": direct_parts["loss"]}
+            if fit is not None and fit.success and creep is not None and dC_mesh is not None:
+                _fitted_parts(fit, creep, np.asarray(h.direct.omega), dC_mesh, dC_time, parts,
+                              "fitted", direct=np.asarray(h.direct.impedance))
+        return
+    if fit is None or creep is None or dC_mesh is None or not fit.success:
+        return
+    omega = np.asarray(spectra.omega)
+    _fitted_parts(fit, creep, omega, dC_mesh, dC_time, parts, "spectra",
+                  direct=reference_impedance(result, omega))
+
+
+def reference_impedance(result, omega: np.ndarray) -> np.ndarray | None:
+    """The bearing's own K*(iω) where it costs little beside a creep test: a rigid pad's exact
+    K + iωB, or a flexible pad's from the modal basis its creep test built (None otherwise).
+
+    Only the estimates use it: the fitted chain's departure from it is part of the fitted
+    spectra's estimate, so a chain that misrepresents the bearing says so."""
+    from porolube.coupled.harmonic import SPARSE_ABOVE_VERTICES
+
+    model, steady, linear = result.model, result.steady, result.linear
+    if model is None or steady is None or linear is None:
+        return None
+    if model.kind == "rigid":
+        return linear.stiffness + 1j * omega * linear.damping
+    pad = getattr(model.bearing, "pad", None)
+    if pad is None or pad.pad_mesh.mesh.nvertices > SPARSE_ABOVE_VERTICES or pad.step_method not in ("modal", "scaled"):
+        return None
+    try:
+        k = np.asarray(model.linearise(steady).impedance(1j * omega))
+    except (ConvergenceError, UserInputError):
+        return None
+    return k if np.all(np.isfinite(k)) else None
+
+
+def _fitted_parts(fit, creep, omega, dC_mesh, dC_time, parts, prefix: str, direct=None) -> None:
+    """The fitted chain's storage and loss: its parameters' errors (mesh, time) carried to K*(ω)
+    and, beside the bearing's own K*(ω), its departure from it ("fit"); each relative to the part
+    itself (:func:`part_scale`), NaN outside the band the creep record supports."""
+    late = creep.t > 0
+    try:
+        dCs = [dC_mesh[late]] + ([dC_time[late]] if dC_time is not None else [])
+        deltas = parameter_sensitivity(fit.chain, creep.t[late], dCs)
+    except (ValueError, np.linalg.LinAlgError, FloatingPointError):
+        return
+    k0 = np.asarray(fit.chain.impedance(omega))
+    p0 = _chain_params(fit.chain)
+    st, lo = {}, {}
+    band = supported_band(creep)
+    outside = (omega < band[0]) | (omega > band[1]) if band is not None else np.zeros(omega.shape, bool)
+    for name, d in zip(("mesh", "time"), deltas):
+        dk = _impedance_change(fit.chain, p0, d, omega)
+        st[name] = np.where(outside, np.nan, np.abs(dk.real) / part_scale(k0.real, k0))
+        lo[name] = np.where(outside, np.nan, np.abs(dk.imag) / part_scale(k0.imag, k0))
+    if direct is not None:
+        st["fit"] = np.where(outside, np.nan, _relative(k0.real, direct.real, scale=part_scale(direct.real, direct)))
+        lo["fit"] = np.where(outside, np.nan, _relative(k0.imag, direct.imag, scale=part_scale(direct.imag, direct)))
+    parts[f"{prefix}.storage_N_per_m2"] = st
+    parts[f"{prefix}.loss_N_per_m2"] = lo
+
+
+def supported_band(creep) -> tuple[float, float] | None:
+    """The band of ω a creep record pins down: 1/t_end … 1/t_start (rad/s)."""
+    if creep is None or creep.t.size < 2:
+        return None
+    t = creep.t[creep.t > 0]
+    return float(1.0 / t[-1]), float(1.0 / t[0])
+
+
+def describe_level(case) -> str:
+    n = case.numerics
+    return f"{n.nx} x {n.ny}"
+
+
+def vertices_of(case) -> int:
+    """Vertices of a case's pad mesh, without building it (0 for a rigid nonporous pad)."""
+    n = case.numerics
+    if case.pad.kind == "rigid" and not case.pad.porous:
+        return 0
+    if case.pad.kind == "flexible" and n.mesh == "corner":
+        from porolube.pad.corner_mesh import corner_spec, corner_vertices
+
+        return corner_vertices(corner_spec(case.geometry.length, case.geometry.pad_height, n.nx, n.ny,
+                                           wall_cell=n.first_dx, corner_cell=n.corner_cell))
+    return (n.nx + 1) * (n.ny + 1)
+
+
+# --------------------------------------------------------------------------- refinement helpers
+
+
+def apply_settings(case, settings: list[str]):
+    """``case`` with ``--set`` style settings, keeping its name."""
+    from porolube.io.case import apply_overrides
+
+    return apply_overrides(case, [*settings, f"name={case.name}"])
+
+
+def _totals(parts: dict) -> dict:
+    """Each key's estimate: the sum of its parts (bounds of errors of different origins)."""
+    out = {}
+    for key, p in parts.items():
+        total = sum(np.asarray(v, dtype=float) for v in p.values())
+        out[key] = float(total) if np.ndim(total) == 0 else total
+    return out
+
+
+def carry_time(new: AccuracyReport, old: AccuracyReport) -> AccuracyReport:
+    """``new`` with the time-step parts of ``old`` where ``new`` has none (the time error hardly
+    depends on the mesh, so a run refined to a target measures it once per tolerance)."""
+    from dataclasses import replace
+
+    parts = {k: dict(v) for k, v in new.components.items()}
+    for key, p in old.components.items():
+        if "time" in p and key in parts and "time" not in parts[key]:
+            t = p["time"]
+            if np.shape(t) == np.shape(next(iter(parts[key].values()))):
+                parts[key]["time"] = t
+    return replace(new, components=parts, estimates=_totals(parts))
