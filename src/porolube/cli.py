@@ -130,7 +130,8 @@ def run_command(
     settings: list[str] = typer.Option(None, "--set", help="override a case value, KEY=VALUE (repeatable)"),
     method: str = typer.Option(
         None, "--method",
-        help="creep (creep test + fit; the default), harmonic (direct K*(ω) only) or both",
+        help="creep (creep test + fit; the default), harmonic (direct K*(ω) only), both, or history (the case's "
+             "[history]; the default when the case has one)",
     ),
     load_curve: bool = typer.Option(
         False, "--load-curve",
@@ -145,11 +146,13 @@ def run_command(
 
     if method is not None and method not in METHODS:
         raise UserInputError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
-    analyses = list(METHODS[method]) if method is not None else ([] if load_curve else ["creep"])
+    case, case_inputs = _load_case(case_file, settings or [])
+    # a case with a [history] runs it unless --method says otherwise (docs/transient.md)
+    default = ["history"] if case.history.kind != "none" else ["creep"]
+    analyses = list(METHODS[method]) if method is not None else ([] if load_curve else default)
     if load_curve:
         analyses.append("load_curve")
     analyses = resolve_analyses(analyses)
-    case, case_inputs = _load_case(case_file, settings or [])
     target = check_output_folder(out if out is not None else case.output.directory,
                                  "--out" if out is not None else "output.directory")
     _STATE["out"] = target

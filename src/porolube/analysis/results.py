@@ -29,7 +29,7 @@ import numpy as np
 SCHEMA_VERSION = 2
 
 #: The analyses :func:`porolube.run` can do.
-ANALYSES = ("creep", "harmonic", "load_curve")
+ANALYSES = ("creep", "harmonic", "load_curve", "history")
 
 #: ``spectra_route`` values: where the reported storage, loss and damping came from.
 ROUTE_FIT = "fitted chain"
@@ -52,6 +52,7 @@ class Timings:
     spectra: float = 0.0
     harmonic: float = 0.0
     load_curve: float = 0.0
+    history: float = 0.0
 
     @property
     def total(self) -> float:
@@ -130,6 +131,7 @@ class RunResult:
     spectra_route : str or None — "fitted chain" or "direct impedance"
     harmonic : HarmonicAnalysis or None — the direct K*(ω) and its comparison with the fit
     load_curve : LoadCurve or None — h_o(W) up to the load capacity
+    history : HistoryAnalysis or None — the case's load and speed history (docs/transient.md)
     companions : dict — results a model owns besides (a flexible pad's "rigid_pad" steady state)
     failures : tuple of StepFailure — what did not succeed, in order
     timings : Timings
@@ -148,6 +150,7 @@ class RunResult:
     spectra_route: str | None = None
     harmonic: Any = field(default=None, repr=False)
     load_curve: Any = field(default=None, repr=False)
+    history: Any = field(default=None, repr=False)
     companions: dict = field(default_factory=dict, repr=False)
     failures: tuple[StepFailure, ...] = ()
     timings: Timings = field(default_factory=Timings, repr=False)
@@ -197,6 +200,8 @@ class RunResult:
         if self.load_curve is not None:
             cap = self.load_curve.capacity
             parts.append("no load capacity found" if cap is None else f"load capacity {cap:.4g} N/m")
+        if self.history is not None:
+            parts.append(self.history.summary())
         if self.failures:
             parts.append(f"{self.status}: {self.failures[0].step} failed"
                          + (f" ({self.failures[0].message})" if failure else ""))
@@ -245,6 +250,8 @@ class RunResult:
             record["harmonic"] = self.harmonic.to_dict()
         if self.load_curve is not None:
             record["load_curve"] = self.load_curve.to_dict()
+        if self.history is not None:
+            record["history"] = self.history.to_dict()
         record["timings"] = self.timings.to_dict()
         record["inputs"] = {**self.inputs, "resolved_case": self.case.to_dict()}
         record["provenance"] = provenance(input_hash=case_hash(self.case), input_kind="case")

@@ -33,7 +33,7 @@ from porolube.errors import ConvergenceError, RunInterrupted, UserInputError
 __all__ = ["run", "resolve_analyses"]
 
 #: ``porolube run --method``: the analyses each stands for.
-METHODS = {"creep": ("creep",), "harmonic": ("harmonic",), "both": ("creep", "harmonic")}
+METHODS = {"creep": ("creep",), "harmonic": ("harmonic",), "both": ("creep", "harmonic"), "history": ("history",)}
 
 
 def resolve_analyses(analyses: str | Sequence[str]) -> tuple[str, ...]:
@@ -97,9 +97,10 @@ class _Run:
 
 def run(
     case,
-    analyses: str | Sequence[str] = ("creep",),
+    analyses: str | Sequence[str] | None = None,
     progress: Callable[[float, float], None] | None = None,
     *,
+    history=None,
     inputs: dict | None = None,
     model_options: dict | None = None,
 ) -> RunResult:
@@ -108,13 +109,16 @@ def run(
     Parameters
     ----------
     case : Case, or a case-file path, or a reference-case name ("rigid_porous_k1e-14")
-    analyses : sequence of "creep", "harmonic", "load_curve", or a method name
-        ("creep", "harmonic", "both")
+    analyses : sequence of "creep", "harmonic", "load_curve", "history", or a method name
+        ("creep", "harmonic", "both", "history"); default "history" when the case has a
+        ``[history]`` (or ``history`` is given), else "creep"
     progress : callable, optional — ``progress(t, t_expected)`` after each creep step (s, s)
     inputs : dict, optional — how the case was given (case file, overrides as typed), kept
         verbatim in the result
     model_options : dict, optional — passed to the model's ``from_case`` (e.g. shared pad
         operators)
+    history : History or mapping, optional — a ``[history]`` section for this run (keys as in a
+        case file, docs/transient.md), replacing the case's
 
     Returns
     -------
@@ -131,7 +135,17 @@ def run(
     SPEC §6–§8; module docstring.
     """
     case = _as_case(case)
+    if history is not None:
+        case = _with_history(case, history)
+    if analyses is None:
+        analyses = ("history",) if case.history.kind != "none" else ("creep",)
     analyses = resolve_analyses(analyses)
+    if "history" in analyses and case.history.kind == "none":
+        raise UserInputError("history: the case has no [history] (set history.kind, or pass history=...)")
+    if "history" in analyses:
+        from porolube.analysis.history import load_history
+
+        load_history(case, _case_dir(inputs))  # a bad table file is named before anything is computed
     r = _Run(case, analyses, inputs)
     try:
         _compute(r, case, analyses, progress, model_options or {})
@@ -140,6 +154,45 @@ def run(
                "what was computed before it is kept", kind="interrupted")
         raise RunInterrupted(r.result()) from None
     return r.result()
+
+
+def _case_dir(inputs: dict):
+    """The folder of the case file a run was given (where a relative history table is also looked for)."""
+    from pathlib import Path
+
+    source = (inputs or {}).get("source")
+    return Path(source).parent if isinstance(source, str) and source and source != "<dict>" else None
+
+
+def _with_history(case, history):
+    """``case`` with its ``[history]`` replaced by ``history`` (a History, or a mapping of its keys)."""
+    from porolube.io.case import History, parse_case
+
+    data = history.model_dump(mode="json") if isinstance(history, History) else dict(history)
+    return parse_case({**case.to_dict(), "history": data})
+
+
+def _history_step(r: _Run, model, case, steady, progress) -> None:
+    """The history analysis; an interrupt keeps its series (then re-raised), a failure is recorded."""
+    from pathlib import Path
+
+    from porolube.analysis.history import history_analysis, interrupted_analysis, load_history
+    from porolube.coupled.history import HistoryInterrupted
+
+    case_dir = _case_dir(r.fields["inputs"])
+    end = load_history(case, case_dir).t_end or 1e3
+    tick = None if progress is None else (lambda t: progress(t, end))
+    try:
+        h = r.timed("history", history_analysis, model, case, steady=steady, case_dir=case_dir, progress=tick)
+    except HistoryInterrupted as exc:
+        r.fields["history"] = interrupted_analysis(exc, case)
+        raise KeyboardInterrupt from None
+    except ConvergenceError as exc:
+        r.fail("history", str(exc), diagnostics=exc.diagnostics)
+        return
+    r.fields["history"] = h
+    if h.result.status == "failed":
+        r.fail("history", h.result.message, diagnostics={"steps": h.result.steps, "t_last_s": float(h.result.t[-1])})
 
 
 def _compute(r: _Run, case, analyses, progress, model_options) -> None:
@@ -162,6 +215,8 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
     r.fields["companions"] = r.timed("companions", model.companions, steady)
     linear = r.timed("linear", model.linear, steady)  # cheap, and every analysis reports K and B
     r.fields["linear"] = linear
+    if "history" in analyses:
+        _history_step(r, model, case, steady, progress)
     needs_spectra = "creep" in analyses
     if needs_spectra:
         creep = r.timed("creep", model.creep, steady, progress, linear)

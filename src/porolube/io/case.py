@@ -45,6 +45,7 @@ from porolube.errors import InputWarning, UserInputError
 from porolube.io import ranges
 from porolube.io.case_errors import one_line, suggest
 from porolube.io.case_file import parse_toml, read_capped
+from porolube.io.history_case import History, history_inapplicable
 from porolube.io.overrides import apply_to_data, depth, override_tag, parse_setting
 from porolube.io.provenance import sha256_bytes
 from porolube.io.units import UnitTag, format_quantity, printable, quantity, show_value
@@ -58,6 +59,7 @@ __all__ = [
     "Perturbation",
     "Numerics",
     "Output",
+    "History",
     "Case",
     "CaseInputs",
     "REFERENCE_PRONY",
@@ -441,6 +443,7 @@ class Case(_Section):
     perturbation: Perturbation = Perturbation()
     numerics: Numerics = Numerics()
     output: Output = Output()
+    history: History = History()
 
     @model_validator(mode="after")
     def _within_solver_ranges(self) -> "Case":
@@ -448,6 +451,16 @@ class Case(_Section):
         problem = ranges.first_problem(self)
         if problem is not None:
             raise _range_error(problem.key, problem.reason)
+        h = self.history
+        if h.kind == "sine":
+            mean = self.operation.load if h.mean_load is None else h.mean_load
+            if not mean > 0:
+                raise _range_error("history.mean_load", f"must be > 0 N/m (the steady state it starts from), got {mean:g}")
+            if h.amplitude > mean:
+                raise _range_error("history.amplitude", f"must be ≤ the mean load {mean:g} N/m (the load would turn "
+                                                        f"negative), got {h.amplitude:g} N/m")
+        if h.kind == "start_stop" and h.load is not None and not h.load > 0:
+            raise _range_error("history.load", f"must be > 0 N/m for kind = \"start_stop\", got {h.load:g} N/m")
         return self
 
     @property
@@ -463,8 +476,12 @@ class Case(_Section):
         return f"{self.pad.kind}/{'porous' if self.pad.porous else 'nonporous'}"
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain JSON-able nested dict of SI values (``None`` for unset options)."""
-        return self.model_dump(mode="json")
+        """Plain JSON-able nested dict of SI values (``None`` for unset options); no ``history``
+        section when it is ``kind = "none"`` (so such a case hashes as before the section existed)."""
+        data = self.model_dump(mode="json")
+        if self.history.kind == "none":
+            data.pop("history")
+        return data
 
     def to_toml_text(self) -> str:
         """The case as a TOML file, SI with units written explicitly; reads back to an equal case."""
@@ -602,7 +619,7 @@ def _parse(data: Mapping[str, Any], overrides: Sequence[str] | str, source: str)
     except ValidationError as exc:
         raise UserInputError(prefix + one_line(Case, exc, set_keys)) from None
     messages = []
-    for key, why in ranges.inapplicable_settings(case):
+    for key, why in ranges.inapplicable_settings(case) + history_inapplicable(case.history):
         given = any(list(path[: len(key.split("."))]) == key.split(".") for path in set_keys)
         messages.append(f"{prefix}{key}: does not apply ({why}); it is ignored{' (from --set)' if given else ''}")
     return case, CaseInputs(source, None, tuple(overrides), tag, tuple(messages))
@@ -675,6 +692,8 @@ def _toml_text(case: Case) -> str:
         if section == "name":
             continue
         model = getattr(case, section)
+        if section == "history" and model.kind == "none":
+            continue
         lines += ["", f"[{section}]"]
         for field, info in type(model).model_fields.items():
             value = getattr(model, field)

@@ -182,6 +182,26 @@ NAMES: dict[str, Name] = _table(
     Name("alpha_difference", "α − published α"),
     # the design explorer's exported curves: one text column naming each curve
     Name("curve", "curve shown"),
+    # transient operation: load and speed histories (docs/transient.md)
+    Name("t_s", "time t", "s"),
+    Name("speed_m_per_s", "slider speed U", "m/s"),
+    Name("pore_load_share", "share of the load carried by the pore fluid (depth mean)"),
+    Name("min_film_time_s", "time of the smallest minimum film", "s"),
+    Name("contact_film_m", "film at which the surfaces touch", "m"),
+    Name("contact_time_s", "time the film reached contact", "s"),
+    Name("mean_load_N_per_m", "mean load", "N/m", per_depth=True),
+    Name("amplitude_N_per_m", "load amplitude", "N/m", per_depth=True),
+    Name("peak_load_N_per_m", "peak load", "N/m", per_depth=True),
+    Name("min_h_o_m", "smallest outlet film h_o", "m"),
+    Name("max_h_o_m", "largest outlet film h_o", "m"),
+    Name("max_friction_N_per_m", "largest friction force", "N/m", per_depth=True),
+    Name("mean_h_o_m", "mean outlet film h_o", "m"),
+    Name("amplitude_m", "harmonic amplitudes of h_o", "m"),
+    Name("linear_amplitude_m", "linear prediction of the first harmonic of h_o", "m"),
+    Name("drift_m_per_cycle", "drift of h_o over the cycle", "m"),
+    Name("impedance_storage_N_per_m2", "storage K′ of the direct impedance at the mean load", "N/m²",
+         per_depth=True),
+    Name("impedance_loss_N_per_m2", "loss K″ of the direct impedance at the mean load", "N/m²", per_depth=True),
 )
 
 #: The keys of result records that are not physical quantities (words, flags, counters,
@@ -272,9 +292,26 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("thinned", "whether samples were merged into log-time cells"),
         ("storage_max_rel_diff_in_band", "largest |K′_free/K′_fit − 1| inside the data band"),
         ("loss_max_rel_diff_in_band", "largest |K″_free/K″_fit − 1| inside the data band"),
+        # transient operation (docs/transient.md)
+        ("parameters", "the history's parameters"),
+        ("time_tol", "time-step tolerance"),
+        ("cycles", "cycles of a periodic history"),
+        ("cycle", "the cycle reported"),
+        ("cycles_to_periodic", "cycles until the response repeats"),
+        ("last_cycle", "extremes of the last cycle"),
+        ("harmonics", "harmonics of the response against the linear prediction"),
+        ("restart", "whether the slider starts again"),
+        ("file", "the history table"),
+        ("rows", "rows of the history table"),
+        ("shape_source", "where the gait shape comes from"),
+        ("first_harmonic_error", "|H₁ − H₁,linear| / |H₁,linear|"),
+        ("amplitude_ratio", "|H₁| / |H₁,linear|"),
+        ("linear_distance", "RMS of h_o − its linear prediction over the cycle, over |H₁,linear|"),
+        ("linear_prediction_error", "why the linear prediction is missing"),
     )),
     *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
-        "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),
+        "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "history",
+        "total")),
     Name("seconds", "wall-clock time", "s"),
     Name("t_end_s", "end of the creep record", "s"),
     Name("after_s", "compared after", "s"),
@@ -288,6 +325,15 @@ RECORD_NAMES: dict[str, Name] = _table(
     Name("nearest_mode_per_s", "mode nearest the imaginary axis", "1/s"),
     Name("nearest_impedance_pole_per_s", "impedance pole nearest the imaginary axis", "1/s"),
     Name("modes_per_s", "modes (Re, Im)", "1/s"),
+    Name("start_s", "start of the step, ramp or stop", "s"),
+    Name("duration_s", "time simulated after the change", "s"),
+    Name("ramp_time_s", "ramp time", "s"),
+    Name("dwell_s", "time at rest", "s"),
+    Name("hold_s", "time held after the restart", "s"),
+    Name("period_s", "period", "s"),
+    Name("phase_rad", "phase", "rad"),
+    Name("linear_phase_rad", "phase of the linear prediction of the first harmonic", "rad"),
+    Name("phase_difference_rad", "phase of H₁ against the linear prediction", "rad"),
 )
 
 #: Prefixes that qualify a name (``direct_storage_N_per_m2``): prefix → words put before its text.
@@ -407,6 +453,7 @@ CASE_KEY_SUFFIXES: dict[str, tuple[str, str]] = {
     "N/m": ("N_per_m", "N/m"),
     "m/s": ("m_per_s", "m/s"),
     "s": ("s", "s"),
+    "Hz": ("Hz", "Hz"),
 }
 
 _AT_FREQUENCY = re.compile(r"^(?P<base>.+)_at_(?P<f>[0-9][0-9.]*(?:e[+-]?[0-9]+)?)Hz$")

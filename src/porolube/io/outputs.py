@@ -20,6 +20,7 @@ file                           when
 ``spectra_direct.csv``         the direct K*(ω)
 ``spectra_fitted_vs_direct``   both routes side by side, and ``fit_error.csv`` per decade
 ``load_curve.csv``             the load curve h_o(W)
+``history*.csv``, ``*.vtu``    a history run: :mod:`porolube.io.history_files`
 ``*.vtu``                      with ``output.vtu``: pad fields for ParaView
 ``*.png``, ``*.pdf``           with ``output.plots``: :mod:`porolube.report.figures`
 =============================  ================================================
@@ -111,6 +112,10 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dic
     if lc is not None and lc.load.size:
         files["load_curve.csv"] = table_bytes({"load_N_per_m": lc.load, "h_o_m": lc.h_o, "min_film_m": lc.min_film,
                                                "max_pressure_Pa": lc.max_pressure})
+    if getattr(result, "history", None) is not None:
+        from porolube.io.history_files import history_files
+
+        files |= history_files(result.history, record["provenance"], vtu=vtu)
     if vtu and s is not None:
         files |= _vtu_files(result, record["provenance"])
     if plots:

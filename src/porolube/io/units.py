@@ -104,6 +104,7 @@ DIMENSIONS: dict[str, Dimension] = {
         Dimension("load_per_depth", "a load per unit depth", "N/m", "N/m", "600 N/m"),
         Dimension("speed", "a speed", "m/s", "m/s", "0.02 m/s"),
         Dimension("time", "a time", "s", "s", "7.682 s"),
+        Dimension("frequency", "a frequency", "Hz", "Hz", "1 Hz"),
         Dimension("dimensionless", "a pure number", "", "", "2.2"),
     )
 }
