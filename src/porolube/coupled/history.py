@@ -41,6 +41,8 @@ __all__ = ["HistoryOptions", "HistoryResult", "HistoryInterrupted", "run_history
 #: How a history run ended: its end, settled, surfaces in contact, a failed step, stopped.
 STATUSES = ("complete", "settled", "contact", "failed", "interrupted")
 _MAX_RATIO, _MIN_RATIO, _SAFETY = 2.0, 0.2, 0.9
+#: the local error is never asked below this many Newton tolerances of h_o (its scatter)
+NOISE_FLOOR = 10.0
 
 
 @dataclass(frozen=True)
@@ -239,6 +241,7 @@ def run_history(system, start: StepState, history: LoadHistory, options: History
     series.add(0.0, start)
     counters = {"steps": 0, "rejected_steps": 0, "newton_iterations": 0, "lu_factorizations": 0}
     h0 = start.h_o
+    floor = max(NOISE_FLOOR * o.newton_tol, 1e3 * np.finfo(float).eps) * h0 / o.time_tol
     swing = 0.0
     t = 0.0
     # the current smooth piece: times, h_o, P and nodes since the last restart (a jump)
@@ -275,7 +278,9 @@ def run_history(system, start: StepState, history: LoadHistory, options: History
             counters["lu_factorizations"] += step.factorizations
             err = 0.0
             if n_piece >= step.rule.order:
-                scale = o.time_tol * max(min(max(swing, abs(step.h_o - h0)), step.h_o), 1e3 * np.finfo(float).eps * h0)
+                # the floor is the Newton tolerance's scatter of h_o (a response still smaller than it,
+                # the first steps of a smooth load, is controlled absolutely)
+                scale = o.time_tol * max(min(max(swing, abs(step.h_o - h0)), step.h_o), floor)
                 err = abs(_local_error(ts, hs, dt, step.h_o, step.rule)) / scale
                 if err > 1.0:
                     counters["rejected_steps"] += 1
