@@ -20,6 +20,7 @@ import io
 
 from porolube.report import bearing_plots as bp
 from porolube.report import harmonic_plots as hp
+from porolube.report import history_plots as hip
 from porolube.report import pad_plots as pp
 from porolube.report import rheology_plots as rp
 from porolube.report.layout import measured_layout
@@ -52,6 +53,8 @@ def case_differences(case) -> dict:
     ref = parse_case({"pad": {"kind": case.pad.kind, "permeability": case.pad.permeability,
                               "saturated": case.pad.saturated}})
     mine, theirs = _flat(case.to_dict()), _flat(ref.to_dict())
+    # a [history] differs by the keys it sets away from the section's defaults
+    theirs |= {f"history.{k}": v for k, v in type(case.history)().model_dump(mode="json").items()}
     skip = ("name", "output.", "numerics.")
     return {k: v for k, v in mine.items() if not k.startswith(skip) and theirs.get(k) != v}
 
@@ -184,6 +187,24 @@ def _load_curve(result, caption):
     return fig
 
 
+def _history(result, caption):
+    fig = _figure((7, 5.5))
+    hip.plot_history_series(result.history, fig.subplots(2, 1, sharex=True))
+    return fig
+
+
+def _history_loop(result, caption):
+    fig = _figure((6, 4.5))
+    hip.plot_load_film_loop(result.history, fig.subplots())
+    return fig
+
+
+def _history_snapshots(result, caption):
+    fig = _figure((7, 5.5))
+    hip.plot_snapshots(result.history, fig.subplots(2, 1, sharex=True))
+    return fig
+
+
 #: stem → (drawing function, its cost to build and render as PNG and PDF in 0.1 s, measured
 #: warm on the reference cases (benchmarks/bench_rigid.py --command): how the figures are
 #: shared between two cores
@@ -192,6 +213,7 @@ _FIGURES = {
     "pore_pressure": (_pore_pressure, 3.0), "creep_fit": (_creep_fit, 3.4), "storage_loss": (_storage_loss, 2.2),
     "damping": (_damping, 2.0), "creep": (_creep, 2.0), "spectra_direct": (_spectra_direct, 4.0),
     "harmonic_comparison": (_harmonic_comparison, 5.5), "load_curve": (_load_curve, 2.5),
+    "history": (_history, 3.0), "history_loop": (_history_loop, 2.5), "history_snapshots": (_history_snapshots, 3.0),
 }
 
 
@@ -217,6 +239,12 @@ def figure_stems(result) -> list[str]:
             stems.append("harmonic_comparison")
     if result.load_curve is not None and result.load_curve.load.size:
         stems.append("load_curve")
+    h = getattr(result, "history", None)
+    if h is not None and h.result.t.size > 1:
+        stems.append("history")
+        if h.history.periodic and h.result.t[-1] >= h.history.period:
+            stems.append("history_loop")
+        stems.append("history_snapshots")
     return stems
 
 
