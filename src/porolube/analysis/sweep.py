@@ -70,6 +70,8 @@ AT_FREQUENCY = ("storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_m2", "loss_
 #: Scalar outputs of a row, in table order.
 SCALARS = ("h_o_m", "min_film_m", "stiffness_N_per_m2", "damping_Ns_per_m2", "capacity_N_per_m",
            "peak_loss_factor", "peak_loss_factor_frequency_hz")
+#: Scalars of a history sweep (method "history"): the smallest film over the run, and the contact time.
+HISTORY_SCALARS = ("history_min_film_m", "contact_time_s")
 
 
 # --------------------------------------------------------------------------- one case → one row
@@ -183,6 +185,10 @@ def case_row(result, frequencies_hz: Sequence[float] = ()) -> dict:
         outputs |= {k: None for k in fitted}
         if fit is not None:
             outputs |= _at_frequencies(fit.chain.impedance(omega), omega, f, "fitted_")
+    if "history" in result.analyses:
+        hist = result.history
+        outputs |= {"history_min_film_m": None if hist is None else hist.result.minimum[0],
+                    "contact_time_s": None if hist is None else hist.result.contact_time}
     failure = result.failure
     return json_ready({
         "status": result.status,
@@ -206,7 +212,8 @@ def sweep_columns(spec, records: dict[str, dict]) -> dict[str, list]:
     A case without a usable record is ``"pending"`` with its outputs empty.
     """
     freq = list(spec.frequencies_hz)
-    out_keys = list(SCALARS) + [at_frequency(q, f) for f in freq for q in AT_FREQUENCY]
+    out_keys = list(SCALARS) + (list(HISTORY_SCALARS) if "history" in spec.analyses else []) + [
+        at_frequency(q, f) for f in freq for q in AT_FREQUENCY]
     if "creep" in spec.analyses and "harmonic" in spec.analyses:
         out_keys += [at_frequency("fitted_" + q, f) for f in freq for q in AT_FREQUENCY]
     inputs = spec.columns()

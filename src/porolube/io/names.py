@@ -189,6 +189,7 @@ NAMES: dict[str, Name] = _table(
     Name("min_film_time_s", "time of the smallest minimum film", "s"),
     Name("contact_film_m", "film at which the surfaces touch", "m"),
     Name("contact_time_s", "time the film reached contact", "s"),
+    Name("history_min_film_m", "smallest minimum film over the history", "m"),
     Name("mean_load_N_per_m", "mean load", "N/m", per_depth=True),
     Name("amplitude_N_per_m", "load amplitude", "N/m", per_depth=True),
     Name("peak_load_N_per_m", "peak load", "N/m", per_depth=True),

@@ -15,7 +15,8 @@ key                    meaning
 ``base``               a reference-case name (``"flexible_porous_k1e-15"``) or a case-file
                        path, relative to the sweep file's folder
 ``method``             ``"harmonic"`` (steady state and the direct K*(ω); the default),
-                       ``"creep"`` or ``"both"``
+                       ``"creep"``, ``"both"`` or ``"history"`` (the base's ``[history]``,
+                       whose keys can be swept: docs/transient.md)
 ``frequencies_hz``     where to report storage, loss, damping and loss factor (Hz, > 0)
 ``load_curve``         also trace h_o(W) to the load capacity (default false)
 ``plots``              write each case's own figures too (default false: the summary
@@ -72,7 +73,7 @@ __all__ = ["SweepFile", "SweepAxis", "SweepPoint", "SweepSpec", "load_sweep", "p
            "latin_hypercube", "METHODS"]
 
 #: ``method`` → the analyses of :func:`porolube.run`.
-METHODS = {"harmonic": ("harmonic",), "creep": ("creep",), "both": ("creep", "harmonic")}
+METHODS = {"harmonic": ("harmonic",), "creep": ("creep",), "both": ("creep", "harmonic"), "history": ("history",)}
 #: Most cases one sweep file may describe (a typo in ``num`` should not queue a million runs).
 MAX_CASES = 100_000
 #: Range and sample values are rounded to this many significant digits (module docstring).
@@ -94,7 +95,7 @@ class SweepFile(_Strict):
     Attributes
     ----------
     base : str — reference-case name or case-file path
-    method : {"harmonic", "creep", "both"}
+    method : {"harmonic", "creep", "both", "history"}
     frequencies_hz : tuple of float — report frequencies (Hz, > 0, distinct)
     load_curve : bool — trace h_o(W) up to the load capacity as well
     plots : bool — each case's own figures
@@ -105,7 +106,7 @@ class SweepFile(_Strict):
     """
 
     base: Annotated[str, StringConstraints(min_length=1)]
-    method: Literal["harmonic", "creep", "both"] = "harmonic"
+    method: Literal["harmonic", "creep", "both", "history"] = "harmonic"
     frequencies_hz: tuple[Any, ...] = ()
     load_curve: StrictBool = False
     plots: StrictBool = False
