@@ -208,7 +208,7 @@ def test_boundary_values_are_allowed():
         (
             {**RIGID, "geomtry": {}},
             "geomtry: unknown section (valid: name, geometry, operation, lubricant, pad, perturbation, "
-            "numerics, output); did you mean 'geometry'?",
+            "numerics, output, history); did you mean 'geometry'?",
         ),
         (
             {"pad": {"kind": "rigid", "permeability": 0, "permability": 1e-14}},

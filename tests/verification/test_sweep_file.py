@@ -174,7 +174,7 @@ BASE = {"base": "rigid_nonporous"}
      "s.toml: methd: unknown key (valid: base, method, frequencies_hz, load_curve, plots, name, overrides, grid, "
      "zip, sample); did you mean 'method'?"),
     ({**BASE, "method": "harmonc", "grid": {"operation.load": [600]}},
-     "s.toml: method: expected one of 'harmonic', 'creep' or 'both', got \"harmonc\""),
+     "s.toml: method: expected one of 'harmonic', 'creep', 'both' or 'history', got \"harmonc\""),
     ({**BASE, "frequencies_hz": [1, 0], "grid": {"operation.load": [600]}},
      "s.toml: frequencies_hz: item 1: expected a frequency in Hz (a number > 0), got 0"),
     ({**BASE, "frequencies_hz": [1, 1.0], "grid": {"operation.load": [600]}},
