@@ -15,7 +15,7 @@ module                 its one job (where each equation lives)
 =====================  ====================================================
 ``film``               modified Reynolds equation, closed forms (SPEC §3–§4)
 ``pad``                pad meshes and finite-element pad models (SPEC §5)
-``coupled``            solvers: steady, creep, K, B, K*(s) (SPEC §6–§7, §10)
+``coupled``            solvers: steady, creep, K, B, K*(s), load histories (SPEC §6–§7, §10)
 ``rheology``           Mittag-Leffler, fractional chains, fits (SPEC §8)
 ``analysis``           ``run()``, ``fit_creep()``: what a user asks for
 ``io``                 case files, creep CSV, names table, output folders

@@ -14,5 +14,7 @@ module             its one job
 ``fit_files``      a creep fit's files as bytes: fit.json, CSVs, figures
 ``sweep_file``     TOML sweep files → a validated ``SweepSpec`` (every case)
 ``sweep_table``    a sweep's record, attempt logs and table (CSV, Parquet)
+``history_case``   the ``[history]`` section and its table files
+``history_files``  a history run's files: history.csv, snapshots, VTU
 =================  ==================================================
 """

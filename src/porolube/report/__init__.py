@@ -14,6 +14,7 @@ module                   its one job
 ``report``               report.md and report.html of a reproduce study
 ``reproduce_job``        ``porolube reproduce``: run, write, progress, summary
 ``sweep_plots``          a sweep's summary figures: lines, heat maps, scatter
+``history_plots``        a history run: film and load against time, loops, snapshots
 ``titles``               figure titles wrapped to the figure's width
 ``ticks``                log-axis tick labels as plain text ("10⁻³"), not mathtext
 ``layout``               a grid of line plots' margins, measured from its labels
