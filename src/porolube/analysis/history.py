@@ -80,6 +80,9 @@ def load_history(case, case_dir: str | Path | None = None) -> hl.LoadHistory:
     if not path.is_absolute() and not path.exists() and case_dir is not None and (Path(case_dir) / path).exists():
         path = Path(case_dir) / path
     t, loads, speeds, shown = read_history_table(path)
+    if t.size > h.max_steps:
+        raise UserInputError(f"history.max_steps: the table {h.file} has {t.size} rows, each a step at least, above "
+                             f"history.max_steps = {h.max_steps} (raise it), got {h.max_steps}")
     if not (loads[0] > 0 and speeds[0] > 0):
         raise UserInputError(f"history.file {h.file}: the first row must have a load > 0 and a speed > 0 (the "
                              f"steady state the history starts from), got {loads[0]:g} N/m, {speeds[0]:g} m/s")
