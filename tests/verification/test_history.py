@@ -173,15 +173,20 @@ def test_a_fifty_per_cent_sine_reports_its_harmonics_and_its_distance_from_linea
 
 
 def test_the_series_as_arrays_and_as_a_data_frame():
-    pd = pytest.importorskip("pandas")
     r = porolube.run(RIGID, history={"kind": "ramp", "load": "700 N/m", "ramp_time": "1 s", "duration": "2 s",
                                      "time_tol": 1e-4})
     h = r.history
-    frame = h.frame()
-    assert isinstance(frame, pd.DataFrame)
-    assert list(frame.columns[:7]) == ["t_s", "load_N_per_m", "speed_m_per_s", "h_o_m", "min_film_m",
-                                      "max_pressure_Pa", "friction_N_per_m"]
-    assert frame["t_s"].iloc[-1] == pytest.approx(3.0)
-    assert frame["load_N_per_m"].iloc[-1] == pytest.approx(700.0)
-    assert np.array_equal(h.arrays()["h_o_m"], h.result.h_o)
+    arrays = h.arrays()
+    assert list(arrays)[:7] == ["t_s", "load_N_per_m", "speed_m_per_s", "h_o_m", "min_film_m", "max_pressure_Pa",
+                                "friction_N_per_m"]
+    assert arrays["t_s"][-1] == pytest.approx(3.0) and arrays["load_N_per_m"][-1] == pytest.approx(700.0)
+    assert np.array_equal(arrays["h_o_m"], h.result.h_o)
     assert r.to_dict()["history"]["parameters"]["ramp_time_s"] == 1.0
+    try:
+        import pandas as pd
+    except ImportError:  # pandas is optional: the error names it
+        with pytest.raises(ImportError, match="pandas"):
+            h.frame()
+        return
+    frame = h.frame()
+    assert isinstance(frame, pd.DataFrame) and list(frame.columns) == list(arrays)
