@@ -29,7 +29,7 @@ import numpy as np
 SCHEMA_VERSION = 2
 
 #: The analyses :func:`porolube.run` can do.
-ANALYSES = ("creep", "harmonic", "load_curve")
+ANALYSES = ("creep", "harmonic", "load_curve", "history")
 
 #: ``spectra_route`` values: where the reported storage, loss and damping came from.
 ROUTE_FIT = "fitted chain"
@@ -53,6 +53,7 @@ class Timings:
     harmonic: float = 0.0
     load_curve: float = 0.0
     accuracy: float = 0.0
+    history: float = 0.0
 
     @property
     def total(self) -> float:
@@ -153,6 +154,7 @@ class RunResult:
     spectra_route : str or None — "fitted chain" or "direct impedance"
     harmonic : HarmonicAnalysis or None — the direct K*(ω) and its comparison with the fit
     load_curve : LoadCurve or None — h_o(W) up to the load capacity
+    history : HistoryAnalysis or None — the case's load and speed history (docs/transient.md)
     companions : dict — results a model owns besides (a flexible pad's "rigid_pad" steady state)
     accuracy : AccuracyReport or None — error estimates of the headline numbers
         (:mod:`porolube.analysis.accuracy`), with the requested accuracy and whether it was met
@@ -173,6 +175,7 @@ class RunResult:
     spectra_route: str | None = None
     harmonic: Any = field(default=None, repr=False)
     load_curve: Any = field(default=None, repr=False)
+    history: Any = field(default=None, repr=False)
     companions: dict = field(default_factory=dict, repr=False)
     accuracy: Any = field(default=None, repr=False)
     failures: tuple[StepFailure, ...] = ()
@@ -238,6 +241,8 @@ class RunResult:
         if self.load_curve is not None:
             cap = self.load_curve.capacity
             parts.append("no load capacity found" if cap is None else f"load capacity {cap:.4g} N/m")
+        if self.history is not None:
+            parts.append(self.history.summary())
         if self.failures:
             parts.append(f"{self.status}: {self.failures[0].step} failed"
                          + (f" ({self.failures[0].message})" if failure else ""))
@@ -286,6 +291,8 @@ class RunResult:
             record["harmonic"] = self.harmonic.to_dict()
         if self.load_curve is not None:
             record["load_curve"] = self.load_curve.to_dict()
+        if self.history is not None:
+            record["history"] = self.history.to_dict()
         if self.accuracy is not None:
             record["accuracy"] = self.accuracy.to_dict()
         record["warnings"] = list(self.warnings)
