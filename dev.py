@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Set up porolube and run it, using only Python and pip.
 
-    python3 dev.py demo    # create .venv, install, run the main job on the built-in default
-    python3 dev.py test    # create .venv, install with test extras, run the whole test suite
+    python3 dev.py demo          # create .venv, install, run the main job on the built-in default
+    python3 dev.py test          # create .venv, install with test extras, run the whole test suite
+    python3 dev.py test --fast   # the quick tier: every module, without the long suites
 
-Extra arguments after the verb are passed on (to ``porolube`` or to ``pytest``).
+Extra arguments after the verb are passed on (to ``porolube`` or to ``pytest``).  The tests
+run in parallel over the cores (pytest-xdist, ``-n auto --dist loadgroup``; see
+tests/conftest.py); give ``-n 0`` to run them in one process.
 """
 from __future__ import annotations
 
@@ -48,8 +51,20 @@ def main(argv: list[str]) -> int:
     if verb == "demo":
         cmd = [str(BIN / "porolube"), "demo", *rest]
     else:
-        cmd = [str(PY), "-m", "pytest", "-q", *rest]
+        cmd = [str(PY), "-m", "pytest", "-q", *pytest_args(rest)]
     return subprocess.call(cmd, cwd=ROOT)
+
+
+def pytest_args(rest: list[str]) -> list[str]:
+    """pytest's arguments for ``dev.py test [--fast] ...``: parallel over the cores unless told otherwise."""
+    fast = "--fast" in rest
+    rest = [a for a in rest if a != "--fast"]
+    out = []
+    if not any(a == "-n" or a.startswith(("-n", "--numprocesses")) for a in rest) and "no:xdist" not in rest:
+        out += ["-n", "auto", "--dist", "loadgroup"]
+    if fast:
+        out += ["-m", "not full"]
+    return out + rest
 
 
 if __name__ == "__main__":
