@@ -89,7 +89,7 @@ def meshes() -> None:
 
 
 def load() -> None:
-    from porolube.coupled.flexible import default_first_dx
+    from porolube.pad.mesh_defaults import default_first_dx
     from porolube.film.closed_form import wedge_load
     from porolube.pad.mesh import graded_nodes
 

@@ -6,6 +6,9 @@
 * no module is longer than 800 lines;
 * the library never chooses a matplotlib backend (``matplotlib.use``), which would switch a
   notebook user's backend;
+* the layers hold (docs/architecture.md): io imports no solver, orchestration or report (its
+  two writers, which draw a run's and a fit's figures, excepted); report imports no solver or
+  orchestration; the solvers and physics kernels import no orchestration, report or writer;
 * every Python snippet in the README runs.
 """
 from __future__ import annotations
@@ -108,6 +111,53 @@ def test_the_import_graph_has_no_cycles():
         if node not in state:
             visit(node)
     assert not cycles, "\n".join(" -> ".join(c) for c in cycles)
+
+
+# --------------------------------------------------------------------------- the layers
+
+#: Modules that solve equations: the solver layer and the film, pad and fitting solvers.
+SOLVERS = ("porolube.coupled", "porolube.film.reynolds", "porolube.pad.poroviscoelastic", "porolube.pad.darcy",
+           "porolube.pad.stepping", "porolube.pad.modal", "porolube.pad.harmonic", "porolube.rheology.fitting",
+           "porolube.rheology.search", "porolube.rheology.selection")
+#: What strings the solvers together: the analyses, the explorer and the command line.
+ORCHESTRATION = ("porolube.analysis", "porolube.explore", "porolube.cli", "porolube.console")
+REPORT = ("porolube.report",)
+#: Modules that write a run's or a fit's files into an output folder.
+WRITERS = ("porolube.io.outputs", "porolube.io.fit_files", "porolube.io.folder", "porolube.io.sweep_table")
+#: The io writers that draw the figures of what they write (through report), as docs/architecture.md says.
+DRAWING_WRITERS = ("porolube.io.outputs", "porolube.io.fit_files")
+
+
+def _under(module: str, prefixes) -> bool:
+    return any(module == p or module.startswith(p + ".") for p in prefixes)
+
+
+def _layer_offences(importers, forbidden, exempt=()) -> list[str]:
+    graph = _edges()
+    return [f"{m} imports {d}" for m in sorted(graph) if _under(m, importers) and not _under(m, exempt)
+            for d in sorted(graph[m]) if _under(d, forbidden)]
+
+
+def test_io_imports_no_solver_orchestration_or_report():
+    # reading a case runs nothing: the film-mesh check that needs a solve is porolube.coupled.film_check
+    assert not _layer_offences(("porolube.io",), SOLVERS + ORCHESTRATION)
+    assert not _layer_offences(("porolube.io",), REPORT, exempt=DRAWING_WRITERS)
+
+
+def test_report_imports_no_solver_or_orchestration():
+    # the published data are porolube.io.published; the study's job is porolube.analysis.reproduce_job
+    assert not _layer_offences(("porolube.report",), SOLVERS + ORCHESTRATION)
+
+
+def test_solvers_import_no_orchestration_report_or_writer():
+    kernels = ("porolube.coupled", "porolube.film", "porolube.pad", "porolube.rheology")
+    assert not _layer_offences(kernels, ORCHESTRATION + REPORT + WRITERS)
+
+
+def test_the_layer_rules_see_the_modules_they_name():
+    # a renamed package would make the rules above pass vacuously
+    for prefix in SOLVERS + ORCHESTRATION + REPORT + WRITERS:
+        assert any(_under(m, (prefix,)) for m in MODULES), prefix
 
 
 def test_no_module_is_longer_than_800_lines():

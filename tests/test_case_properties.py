@@ -20,6 +20,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from porolube.coupled.film_check import check_film_mesh
 from porolube.coupled.models import model_for
 from porolube.errors import InputWarning, NoSteadyStateError, UserInputError
 from porolube.film.closed_form import wedge_load
@@ -262,8 +263,8 @@ def physical_cases(draw):
 @given(physical_cases())
 def test_a_valid_case_solves_or_says_there_is_no_steady_state(data):
     case = outcome(lambda: parse_case(data))
-    if case is None:
-        return
+    if case is None or outcome(lambda: check_film_mesh(case) or case) is None:
+        return  # refused on reading, or by the film-mesh check a run starts with
     try:
         result = model_for(case).steady()  # the case's load, Newton tolerance and iteration cap
     except NoSteadyStateError as exc:

@@ -17,6 +17,7 @@ import pytest
 
 from porolube import run as run_case
 from porolube.coupled.rigid import rigid_bearing_from_case
+from porolube.coupled.film_check import check_film_mesh
 from porolube.coupled.steady import solve_steady
 from porolube.coupled.models import model_for
 from porolube.errors import InputWarning, NoSteadyStateError, UserInputError
@@ -46,6 +47,20 @@ def refused(key: str, kind="rigid", k=0.0, **sections) -> str:
     message = str(info.value)
     assert message.startswith(f"{key}: "), message
     assert "\n" not in message
+    return message
+
+
+def film_refused(key: str, kind="rigid", k=0.0, **sections) -> str:
+    """The one-line refusal of a case whose film mesh does not resolve its load: the case reads
+    (reading runs no solver), and the check a run starts with names ``key``."""
+    case = case_of(kind, k, **sections)
+    with pytest.raises(UserInputError) as info:
+        check_film_mesh(case)
+    message = str(info.value)
+    assert message.startswith(f"{key}: "), message
+    assert "\n" not in message
+    with pytest.raises(UserInputError, match=f"^{key}: the film mesh does not resolve"):
+        run_case(case, ("harmonic",))  # porolube.run refuses it before solving
     return message
 
 
@@ -184,13 +199,13 @@ def test_heaviest_load_solves_within_the_film_error(numerics):
     assert 1e4 < edge < 1.4e5  # 17 to 230 × the reference load
     case = case_of(operation={"load": edge * (1 - 1e-6)}, numerics=numerics)
     assert steady(case).h_o == pytest.approx(plane_slider(case), rel=0.03)
-    message = refused("operation.load", operation={"load": edge * (1 + 1e-6)}, numerics=numerics)
+    message = film_refused("operation.load", operation={"load": edge * (1 + 1e-6)}, numerics=numerics)
     assert "the film mesh does not resolve the load" in message
 
 
 def test_a_coarse_film_at_the_default_load_names_the_mesh():
     # strongly graded, coarse: 3.1 % film error at the reference load, so the mesh is named
-    message = refused("numerics.first_dx", numerics={"nx": 6, "first_dx": growth_edge(L / 2, 3, 2.5) * IN})
+    message = film_refused("numerics.first_dx", numerics={"nx": 6, "first_dx": growth_edge(L / 2, 3, 2.5) * IN})
     assert "errs by 3.1 %" in message
 
 

@@ -150,6 +150,9 @@ def run_command(
         analyses.append("load_curve")
     analyses = resolve_analyses(analyses)
     case, case_inputs = _load_case(case_file, settings or [])
+    from porolube.coupled.film_check import check_film_mesh
+
+    check_film_mesh(case)  # before the output folder is made
     target = check_output_folder(out if out is not None else case.output.directory,
                                  "--out" if out is not None else "output.directory")
     _STATE["out"] = target
@@ -356,7 +359,7 @@ def reproduce_command(
 ) -> None:
     """Run every reference configuration of the study; tables, figures and a report beside the published values."""
     from porolube.io.folder import check_output_folder
-    from porolube.report.reproduce_job import reproduce
+    from porolube.analysis.reproduce_job import reproduce
 
     target = check_output_folder(out)
     _STATE["out"] = target
@@ -380,7 +383,7 @@ def demo_command(
     target = check_output_folder(out)
     _STATE["out"] = target
     if case is None:
-        from porolube.report.reproduce_job import reproduce
+        from porolube.analysis.reproduce_job import reproduce
 
         status = reproduce(target, quick=True, say=_say)
         _say(f"demo: the quick reference study is in {target}; open {target / 'report.html'}")
@@ -422,6 +425,9 @@ def sweep_command(
     spec = load_sweep(sweep_file)
     for note in spec.warnings:
         _say(f"warning: {note}", err=True)
+    from porolube.analysis.sweep import check_film_meshes
+
+    check_film_meshes(spec)
     target = check_output_folder(out if out is not None else f"{Path(sweep_file).stem}-out", "--out")
     _STATE["out"] = target
     _say(f"sweep {spec.name}: {len(spec.unique_cases())} distinct cases ({len(spec.points)} points), method "

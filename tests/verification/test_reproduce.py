@@ -265,7 +265,7 @@ def test_an_output_path_that_is_a_file_is_refused_before_computing(tmp_path):
 
 
 def test_demo_runs_the_quick_study_and_says_where_the_report_is(tmp_path, monkeypatch, capsys):
-    import porolube.report.reproduce_job as job
+    import porolube.analysis.reproduce_job as job
     from porolube.cli import main
 
     calls = []

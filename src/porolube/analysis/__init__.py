@@ -10,6 +10,7 @@ module             its one job
 ``runner``         many cases as tasks: Dask LocalCluster, a scheduler, or here
 ``sweep``          ``run_sweep(spec, out)``: ``porolube sweep``, resumable
 ``reproduce``      the reference study: every configuration, read back, compared
+``reproduce_job``  ``porolube reproduce``: run the study, write its report, progress, summary
 =================  =======================================================
 
 Solvers live in :mod:`porolube.coupled` and write no files; files are written by

@@ -27,6 +27,7 @@ from collections.abc import Callable, Sequence
 
 from porolube.analysis.harmonic import harmonic_analysis
 from porolube.analysis.results import ANALYSES, ROUTE_DIRECT, ROUTE_FIT, RunResult, StepFailure, Timings
+from porolube.coupled.film_check import check_film_mesh
 from porolube.coupled.models import model_for
 from porolube.errors import ConvergenceError, RunInterrupted, UserInputError
 
@@ -123,7 +124,8 @@ def run(
 
     Raises
     ------
-    UserInputError — a bad case or analysis
+    UserInputError — a bad case or analysis, or a film mesh that does not resolve the load
+        (:mod:`porolube.coupled.film_check`)
     RunInterrupted — SIGINT during the run; ``.partial`` holds what was computed
 
     References
@@ -132,6 +134,7 @@ def run(
     """
     case = _as_case(case)
     analyses = resolve_analyses(analyses)
+    check_film_mesh(case)  # the one case check that needs a (film) solve: not run on reading a case
     r = _Run(case, analyses, inputs)
     try:
         _compute(r, case, analyses, progress, model_options or {})

@@ -423,6 +423,28 @@ def _row_extract(result, frequencies_hz, key, folder):
             "computed_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="microseconds")}
 
 
+def check_film_meshes(spec) -> None:
+    """Refuse a sweep one of whose cases has a film mesh that does not resolve its load (one line
+    naming the case, as the sweep file's other case errors do), before anything is computed.
+
+    Raises
+    ------
+    UserInputError — ``<file>: case <i> (<key> = <value>, …): the case rejects it: <key>: <reason>``
+    """
+    from porolube.coupled.film_check import film_mesh_problem
+
+    seen: set[str] = set()
+    for p in spec.points:
+        if p.key in seen:
+            continue
+        seen.add(p.key)
+        problem = film_mesh_problem(p.case)
+        if problem is not None:
+            shown = ", ".join(f"{k} = {json.dumps(v) if isinstance(v, str) else v}" for k, v in p.settings.items())
+            raise UserInputError(f"{spec.source}: case {p.index} ({shown}): the case rejects it: "
+                                 f"{problem.key}: {problem.reason}")
+
+
 def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, scheduler: str | None = None,
               progress: Callable[[int, int, int], Any] | None = None, figures: bool = True) -> SweepSummary:
     """Run (or resume) a sweep into the folder ``out``; write its table and summary figures.

@@ -45,6 +45,7 @@ from porolube.errors import UserInputError
 from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.cache import SETUP_CACHE
 from porolube.pad.mesh import PadMesh, pad_mesh
+from porolube.pad.mesh_defaults import default_first_dx, default_first_dy
 from porolube.pad.poroviscoelastic import InterfaceOperator, PadMaterial, PoroviscoelasticPad
 
 #: multiple of the squeeze term's round-off that floors a creep step's Newton tolerance
@@ -78,25 +79,6 @@ class FlexibleBearing(SliderBearing):
     @property
     def pad_mesh(self) -> PadMesh:
         return self.pad.pad_mesh
-
-
-def default_first_dx(length: float, nx: int) -> float:
-    """Smallest x cell at the walls when the case leaves it unset (m).
-
-    The load is carried by a pressure spike at the glued outlet corner and the pore
-    pressure has boundary layers at both drained walls: a porous pad's h_o and its early
-    creep depend on the wall cell far more than on nx (docs/validation.md, "Flexible
-    pads").  The wall cell is 1e-4 L (80/nx)² (2.5 µm for L = 25 mm at nx = 80), so refining
-    nx refines the corners with it, never more than L/(8 nx) and never less than 1e-5 L.
-    (An earlier floor of 2e-4 L came from scikit-fem's inverse isoparametric map failing on
-    µm facets next to x = L; the top operators are now assembled with that wall at x = 0.)
-    """
-    return max(1e-5 * length, min(1e-4 * length * (80.0 / nx) ** 2, length / (8.0 * nx)))
-
-
-def default_first_dy(height: float, ny: int) -> float:
-    """Smallest y cell at the surface when the case leaves it unset: H/(6 ny) (m)."""
-    return height / (6.0 * ny)
 
 
 def flexible_bearing(

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from porolube.analysis.harmonic import harmonic_analysis
+from porolube.coupled.film_check import check_film_mesh
 from porolube.coupled.models import MODELS
 from porolube.errors import ConvergenceError, NoSteadyStateError, UserInputError
 from porolube.explore.state import Band, Design
@@ -267,7 +268,7 @@ class Explorer:
 
     def _mesh_operators(self, case):
         """Assembled pad operators for ``case``'s mesh (they do not depend on the material)."""
-        from porolube.coupled.flexible import default_first_dx, default_first_dy
+        from porolube.pad.mesh_defaults import default_first_dx, default_first_dy
         from porolube.pad.mesh import pad_mesh
         from porolube.pad.poroviscoelastic import assemble_operators
 
@@ -322,6 +323,7 @@ class Explorer:
 
         try:
             case = design.case(base)
+            check_film_mesh(case)
         except UserInputError as exc:
             times["case"] = time.perf_counter() - clock
             return done("invalid", str(exc))

@@ -10,6 +10,7 @@ module             its one job
 ``overrides``      ``--set KEY=VALUE``: parsing, applying, the name tag
 ``units``          pint at the boundary: "number unit" strings → SI floats
 ``provenance``     provenance records and atomic file writes
+``published``      the reference study's data: published values, quick settings, bounds
 ``creep_csv``      creep-test CSV → a frozen ``CreepData`` (line-numbered errors)
 ``fit_files``      a creep fit's files as bytes: fit.json, CSVs, figures
 ``sweep_file``     TOML sweep files → a validated ``SweepSpec`` (every case)

@@ -328,7 +328,7 @@ class Numerics(_Section):
         a porous rigid pad has (nx + 1)(ny + 1) ≤ 110 000 and nx ≤ 2000, a flexible pad ≤ 8000
     first_dx : float or None — smallest cell along x, at the side walls (m); uniform if None;
         at most L/nx, at least where the cells would grow by 2.5× (and 1e-8 L); the film mesh
-        must also resolve the load (:mod:`porolube.io.ranges`)
+        must also resolve the load (checked when a run starts: :mod:`porolube.coupled.film_check`)
     first_dy : float or None — smallest cell through y, at the surface (m); uniform if None;
         at most H/ny, at least where the cells would grow by 3× (and 1e-8 H)
     t_start : float — first time after the load step (s), in [1e-12, 1e-3 × B/K of the plane slider]

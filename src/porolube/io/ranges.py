@@ -28,7 +28,7 @@ __all__ = [
     "inapplicable_settings",
     "film_nodes",
     "plane_slider_time",
-    "plane_slider_error",
+    "plane_slider_film",
     "creep_end",
     "FLEXIBLE_T_END",
 ]
@@ -42,7 +42,8 @@ MIN_PAD_HEIGHT_PER_LENGTH, MAX_PAD_HEIGHT_PER_LENGTH = 1e-4, 1.0
 #: The tilt m = h_i (1 − 1/a) at least this fraction of L (the plane-slider start brackets h_o/m in e^±12).
 MIN_TILT_PER_LENGTH = 1e-6
 #: Largest relative h_o error of the impermeable plane slider on the case's film mesh, at W and
-#: W + ΔW, against its closed form (the heavier the load, the sharper the outlet pressure peak).
+#: W + ΔW, against its closed form (the heavier the load, the sharper the outlet pressure peak);
+#: checked before a run by :mod:`porolube.coupled.film_check`.
 MAX_FILM_ERROR = 0.03
 #: Smallest plane-slider h_o/m the closed-form start of the steady solver brackets (e^−12 = 6.1e-6, margin).
 MIN_OUTLET_PER_TILT = 1e-5
@@ -107,7 +108,7 @@ def film_nodes(case: Any) -> Any:
     L, num = case.geometry.length, case.numerics
     first = num.first_dx
     if first is None and case.pad.kind == "flexible":
-        from porolube.coupled.flexible import default_first_dx
+        from porolube.pad.mesh_defaults import default_first_dx
 
         first = default_first_dx(L, num.nx)
     if first is None:
@@ -115,7 +116,8 @@ def film_nodes(case: Any) -> Any:
     return graded_nodes(0.0, L, num.nx, first, "both")
 
 
-def _plane_slider_film(case: Any, load: float) -> float:
+def plane_slider_film(case: Any, load: float) -> float:
+    """h_o (m) of the rigid impermeable plane slider at ``load`` (N/m), in closed form."""
     from porolube.film.closed_form import wedge_outlet_film
 
     g = case.geometry
@@ -131,7 +133,7 @@ def plane_slider_time(case: Any) -> float:
     from porolube.film.closed_form import wedge_stiffness
 
     g, W = case.geometry, case.operation.load
-    h = _plane_slider_film(case, W)
+    h = plane_slider_film(case, W)
     damping = 2.0 * g.length * W / (g.tilt * case.operation.speed)
     return damping / wedge_stiffness(h, g.tilt, g.length, case.lubricant.viscosity, case.operation.speed)
 
@@ -243,50 +245,15 @@ def _load_window(case: Any) -> Problem | None:
         return Problem("operation.load", f"must be ≥ {lightest:.4g} N/m for this geometry, speed and viscosity "
                                          f"(a lighter load lifts the film above {THIN_FILM:g} × geometry.length: "
                                          f"not a thin film), got {W:g} N/m")
-    # heavy load: h_o/m must stay where the solver's closed-form start brackets it, and the
-    # film mesh must resolve the outlet pressure peak at W and W + ΔW (the plane slider on the
-    # case's own film nodes against its closed form; a few tridiagonal Newton solves)
-    heavy = W * (1.0 + case.perturbation.load_fraction)
+    # heavy load: h_o/m must stay where the solver's closed-form start brackets it (that the
+    # case's film mesh resolves the outlet pressure peak is checked before a run solves, by
+    # porolube.coupled.film_check: it takes a film solve, which reading a case never runs)
     heaviest = wedge_load(MIN_OUTLET_PER_TILT * m, m, L, mu, U) / (1.0 + case.perturbation.load_fraction)
     if not W <= heaviest:
         return Problem("operation.load", f"must be ≤ {heaviest:.4g} N/m for this geometry, speed and viscosity "
                                          f"(the plane slider's outlet film would fall below {MIN_OUTLET_PER_TILT:g} × "
                                          f"the tilt), got {W:g} N/m")
-    x = film_nodes(case)
-    for load, which in ((heavy, "W + ΔW"), (W, "W")):
-        error = plane_slider_error(case, x, load)
-        if not abs(error) <= MAX_FILM_ERROR:
-            shown = "does not converge" if math.isinf(error) else f"errs by {100 * abs(error):.2g} % in h_o"
-            num = case.numerics
-            mesh_changed = num.first_dx is not None or num.nx != type(num).model_fields["nx"].default
-            load_default = W == type(case.operation).model_fields["load"].default
-            key = ("numerics.first_dx" if num.first_dx is not None else "numerics.nx") if (
-                mesh_changed and load_default) else "operation.load"
-            got = f"{num.first_dx:g} m" if key == "numerics.first_dx" else (
-                f"{num.nx}" if key == "numerics.nx" else f"{W:g} N/m")
-            return Problem(key, f"the film mesh does not resolve the load: the impermeable plane slider on it "
-                                f"{shown} at {which} = {load:.4g} N/m (at most {100 * MAX_FILM_ERROR:g} %; refine "
-                                f"numerics.nx or numerics.first_dx, or lower the load), got {got}")
     return None
-
-
-def plane_slider_error(case: Any, x: Any, load: float) -> float:
-    """Relative h_o error of the impermeable plane slider on film nodes ``x`` (m) at ``load`` (N/m),
-    against its closed form (SPEC §10); ``inf`` if Newton does not converge."""
-    from porolube.coupled.rigid import RigidBearing
-    from porolube.coupled.steady import solve_steady
-    from porolube.errors import NoSteadyStateError
-    from porolube.film.reynolds import FilmProperties, film_grid
-
-    g = case.geometry
-    mu, U = case.lubricant.viscosity, case.operation.speed
-    film = FilmProperties(viscosity=mu, speed=U, slip_length=0.0)
-    bearing = RigidBearing(grid=film_grid(x), film=film, tilt=g.tilt, length=g.length)
-    try:
-        h_o = solve_steady(bearing, load, tol=1e-10, max_iter=50).h_o
-    except NoSteadyStateError:
-        return math.inf
-    return h_o / _plane_slider_film(case, load) - 1.0
 
 
 def _strain(case: Any) -> Problem | None:

@@ -4,6 +4,7 @@
 module             its one job
 =================  ==================================================
 ``mesh``           graded structured quadrilateral pad meshes
+``mesh_defaults``  the default wall and surface cells (pure arithmetic)
 ``darcy``          rigid porous pad: Q1 Laplace, Dirichlet-to-Neumann
 ``prony``          Prony series: moduli, G*(ω), K*(ω), creep J(t), recursion
 ``records``        pad material, boundary conditions, DOF map, state, results

@@ -12,7 +12,6 @@ module                   its one job
 ``reproduce_tables``     the study's tables beside ours (CSV, Markdown)
 ``reproduce_figures``    the study's figures, the published chains dashed
 ``report``               report.md and report.html of a reproduce study
-``reproduce_job``        ``porolube reproduce``: run, write, progress, summary
 ``sweep_plots``          a sweep's summary figures: lines, heat maps, scatter
 ``titles``               figure titles wrapped to the figure's width
 ``ticks``                log-axis tick labels as plain text ("10⁻³"), not mathtext

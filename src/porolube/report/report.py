@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from porolube.analysis.reproduce import (
+from porolube.io.published import (
     COMPARE_OMEGAS_RAD_S,
     COMPARE_TIMES_S,
     QUICK,
@@ -381,7 +381,7 @@ def _flexible_differences(study) -> list[str]:
 
 
 def _convergence_section(study) -> list[str]:
-    from porolube.coupled.flexible import default_first_dx
+    from porolube.pad.mesh_defaults import default_first_dx
 
     body = []
     for c in study.cases:
@@ -501,20 +501,25 @@ def render_figure(stem: str, study, note: str, provenance: dict) -> dict[str, by
     return figure_files({stem: build_figure(stem, study, note)}, provenance)
 
 
-def render_figures(study, note: str, provenance: dict, scheduler: str | None = None) -> dict[str, bytes]:
-    """PNG and PDF bytes of every study figure, drawn on the study's cluster if given, else here."""
-    from porolube.analysis.reproduce import map_on
+def render_figures(study, note: str, provenance: dict, map_fn=None) -> dict[str, bytes]:
+    """PNG and PDF bytes of every study figure.
+
+    ``map_fn(fn, stems, **shared)`` maps :func:`render_figure` over the figure stems (the
+    study's job passes one that draws them on its cluster); None draws them here, in turn.
+    """
     from porolube.report.reproduce_figures import FIGURES
 
-    parts = map_on(scheduler, render_figure, FIGURES, study=study, note=note, provenance=provenance)
+    kwargs = {"study": study, "note": note, "provenance": provenance}
+    parts = (map_fn(render_figure, FIGURES, **kwargs) if map_fn is not None
+             else [render_figure(stem, **kwargs) for stem in FIGURES])
     return {name: data for part in parts for name, data in part.items()}
 
 
-def study_files(study, scheduler: str | None = None) -> dict[str, bytes]:
+def study_files(study, map_fn=None) -> dict[str, bytes]:
     """Every file of the study's folder (tables, figures, report), name → bytes.
 
-    ``scheduler``: the study's cluster (:func:`porolube.analysis.reproduce.study_cluster`), which
-    draws the figures in parallel; None draws them here.
+    ``map_fn``: how the figures are drawn (see :func:`render_figures`; the study's job draws
+    them in parallel on its cluster); None draws them here.
     """
     from porolube.io.provenance import provenance
     from porolube.report.reproduce_figures import FIGURES
@@ -525,7 +530,7 @@ def study_files(study, scheduler: str | None = None) -> dict[str, bytes]:
     head = f"<!-- {study.settings} -->\n" + (f"**{note}.**\n\n" if note else "")
     files["table_rigid.md"] = (head + rigid_markdown(rigid_rows(study)) + "\n").encode("utf-8")
     files["table_flexible.md"] = (head + flexible_markdown(flexible_rows(study)) + "\n").encode("utf-8")
-    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), scheduler)
+    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), map_fn)
     figures = list(FIGURES)
     md = report_markdown(study, figures)
     files["report.md"] = md.encode("utf-8")
@@ -537,11 +542,11 @@ def study_files(study, scheduler: str | None = None) -> dict[str, bytes]:
     return files
 
 
-def write_report(study, out_dir: str | Path, scheduler: str | None = None) -> list[Path]:
+def write_report(study, out_dir: str | Path, map_fn=None) -> list[Path]:
     """Write the study's tables, figures and report into ``out_dir`` as one set (its ``cases/`` stay).
 
-    ``scheduler``: the study's cluster, to draw the figures on (see :func:`study_files`).
+    ``map_fn``: how the figures are drawn (see :func:`render_figures`).
     """
     from porolube.io.folder import commit_files
 
-    return commit_files(out_dir, study_files(study, scheduler), kind="reproduce")
+    return commit_files(out_dir, study_files(study, map_fn), kind="reproduce")

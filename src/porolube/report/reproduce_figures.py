@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from porolube.analysis.reproduce import published_chain
+from porolube.io.published import published_chain
 from porolube.io.names import label, name
 
 __all__ = ["study_figures", "build_figure", "FIGURES", "case_colour", "prefixed_label"]

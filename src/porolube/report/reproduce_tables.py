@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from porolube.analysis.reproduce import published_elements, published_entry, published_micrometres_in_m
+from porolube.io.published import published_elements, published_entry, published_micrometres_in_m
 from porolube.io.names import columns
 
 __all__ = ["RIGID_COLUMNS", "FLEXIBLE_COLUMNS", "rigid_rows", "flexible_rows", "csv_bytes", "markdown_table",

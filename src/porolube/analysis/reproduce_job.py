@@ -14,13 +14,15 @@ Issue 13.
 """
 from __future__ import annotations
 
+import functools
 import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
-from porolube.analysis.reproduce import CONFIGURATIONS, published_entry, run_study, study_cluster
+from porolube.analysis.reproduce import CONFIGURATIONS, map_on, run_study, study_cluster
 from porolube.analysis.runner import default_workers
+from porolube.io.published import published_entry
 from porolube.report.report import write_report
 
 __all__ = ["reproduce", "StudyProgress", "summary_lines"]
@@ -134,7 +136,7 @@ def reproduce(out: str | Path, quick: bool = False, workers: int | None = None,
             study = run_study(target, quick=quick, workers=n, on_outcome=bar, names=names, plots=case_figures,
                               scheduler=scheduler)
         t0 = time.perf_counter()
-        write_report(study, target, scheduler=scheduler)
+        write_report(study, target, map_fn=functools.partial(map_on, scheduler))
         report_s = time.perf_counter() - t0
     for line in summary_lines(study, target, report_s):
         say(line)
