@@ -142,8 +142,9 @@ def test_a_rerun_into_the_same_folder_leaves_no_stale_file(tmp_path):
     out = tmp_path / "o"
     out.mkdir()
     (out / "my-notes.txt").write_text("mine")
+    # a folder porolube did not make takes --force (its files are named in a warning and left alone)
     assert porolube("run", CASES / "flexible_porous_k1e-15.toml", "--out", out, "--set", "numerics.nx=12",
-                    "--set", "numerics.ny=4", "--method", "harmonic", *FAST, cwd=tmp_path).returncode == 0
+                    "--set", "numerics.ny=4", "--method", "harmonic", *FAST, "--force", cwd=tmp_path).returncode == 0
     assert (out / "profiles_vs_rigid.csv").exists()
     assert porolube("run", CASES / "rigid_nonporous.toml", "--out", out, "--method", "harmonic", *FAST,
                     cwd=tmp_path).returncode == 0

@@ -3,7 +3,9 @@
 After an interrupt the output folder holds exactly one consistent set of porolube's files:
 either the earlier complete run untouched, or this run's files (complete, or partial and
 marked so when the signal came after the steady state), listed by the folder's manifest,
-with no staging folder or temporary file left.  The user's own files are never touched.
+with no staging folder or temporary file left.  An interrupted run never replaces a complete
+earlier set: its partial set goes to ``<out>-interrupted`` beside it.  The user's own files
+are never touched.
 """
 from __future__ import annotations
 
@@ -88,6 +90,15 @@ def test_an_interrupted_run_leaves_one_consistent_set(trial, tmp_path, earlier):
     if into_earlier:
         assert (out / "user-notes.txt").read_text() == "the user's own file"
         now = {p.name: p.read_bytes() for p in out.iterdir()}
+        if proc.returncode == 130:
+            # a run that did not complete never replaces a complete set: its partial set goes beside
+            assert now == earlier[1], sorted(now)
+            beside = out.with_name(out.name + "-interrupted")
+            if beside.exists():
+                _consistent(beside)
+                assert json.loads((beside / "result.json").read_text())["status"] == "partial"
+                assert f"this run's partial results are in {beside}" in stderr
+            return
         if now == earlier[1]:
             return  # the earlier set, untouched
         assert now["result.json"] != earlier[1]["result.json"]  # else: this run's set, whole

@@ -10,6 +10,9 @@ code  meaning
 2     bad input or usage: one line naming the key, line, option or range
 3     a solver found no solution: diagnostics printed, what was computed kept
 4     internal error: one line; the traceback in ``error.log`` (``--debug`` shows it)
+5     the results could not be written (disk or quota full, a file-size limit):
+      one line naming the folder and the bytes needed; what was computed is kept
+      in a folder the line names
 130   interrupted (SIGINT or SIGTERM): what was computed is kept, marked partial
 ====  =====================================================================
 
@@ -25,7 +28,7 @@ from pathlib import Path
 
 import typer
 
-from porolube.errors import ConvergenceError, RunInterrupted, UserInputError
+from porolube.errors import ConvergenceError, OutputSpaceError, RunInterrupted, UserInputError
 
 app = typer.Typer(
     add_completion=False,
@@ -39,6 +42,15 @@ app = typer.Typer(
 _STATE: dict = {"out": None, "debug": False}
 
 EXIT_OK, EXIT_CHECK, EXIT_USAGE, EXIT_SOLVER, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
+EXIT_NO_SPACE = 5
+
+#: --force: what it allows, for every command that writes a folder.
+FORCE_HELP = ("write into a folder that holds another command's files (replacing them) or files porolube did "
+              "not write (left beside)")
+
+
+def _warn(text: str) -> None:
+    _say(text, err=True)
 
 
 def _say(text: str, err: bool = False) -> None:
@@ -46,6 +58,8 @@ def _say(text: str, err: bool = False) -> None:
     stream = sys.stderr if err else sys.stdout
     stream.write(text.rstrip("\n") + "\n")
     stream.flush()
+    if err and text.startswith("interrupted"):
+        _STATE["interrupt_said"] = True
 
 
 def _version(value: bool) -> None:
@@ -138,10 +152,11 @@ def run_command(
              "is given too)",
     ),
     no_plots: bool = typer.Option(False, "--no-plots", help="write no figures (batch use)"),
+    force: bool = typer.Option(False, "--force", help=FORCE_HELP),
 ) -> None:
     """Run a case: steady state, creep test, fits and spectra; write results and plots."""
     from porolube.analysis.run import METHODS, resolve_analyses
-    from porolube.io.folder import check_output_folder
+    from porolube.io.folder import check_output_folder, folder_lock
 
     if method is not None and method not in METHODS:
         raise UserInputError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
@@ -153,11 +168,13 @@ def run_command(
     from porolube.coupled.film_check import check_film_mesh
 
     check_film_mesh(case)  # before the output folder is made
-    target = check_output_folder(out if out is not None else case.output.directory,
-                                 "--out" if out is not None else "output.directory")
+    option = "--out" if out is not None else "output.directory"
+    target = check_output_folder(out if out is not None else case.output.directory, option, kind="run", force=force,
+                                 warn=_warn)
     _STATE["out"] = target
     inputs = {**case_inputs.to_dict(), "analyses": list(analyses)}
-    _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
+    with folder_lock(target, option):
+        _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None)
 
 
 def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> None:
@@ -171,8 +188,11 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> No
     except RunInterrupted as exc:
         result, interrupted = exc.partial, True
     if interrupted and result.steady is None and result.load_curve is None:
-        _say("interrupted before anything was computed; nothing written", err=True)
+        _say(NOTHING_WRITTEN, err=True)
         raise typer.Exit(EXIT_INTERRUPTED)
+    earlier = target
+    if interrupted:
+        target = _beside_a_complete_run(target)
     try:
         files = write_outputs(result, target, plots=plots)
     except KeyboardInterrupt:
@@ -182,12 +202,35 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None) -> No
         result = result.with_failure("interrupted", "stopped by SIGINT or SIGTERM while the figures were drawn: "
                                      "the data files are written, the figures are not", kind="interrupted")
         with held_signals():
+            target = _beside_a_complete_run(target)
             files = write_outputs(result, target, plots=False)
         interrupted = True
     _say(f"{result.summary(failure=False)}; {len(files)} files in {target}")
     if result.failure is not None:
         _print_failure(result)
+    if target != earlier:
+        _say(f"interrupted: the complete earlier results in {earlier} are kept; this run's partial results are in "
+             f"{target}", err=True)
     raise typer.Exit(EXIT_INTERRUPTED if interrupted else result.exit_status)
+
+
+def _beside_a_complete_run(target: Path) -> Path:
+    """Where an interrupted run's partial set goes: ``target``, unless that holds a complete run,
+    which a run that did not complete must not replace; then ``<target>-interrupted`` beside it."""
+    import json
+
+    from porolube.io.folder import check_output_folder, read_manifest
+
+    manifest = read_manifest(target)
+    if manifest.get("state") != "complete" or manifest.get("kind") != "run":
+        return target
+    try:
+        status = json.loads((target / "result.json").read_text(encoding="utf-8")).get("status")
+    except (OSError, ValueError, AttributeError):
+        return target
+    if status != "complete":
+        return target
+    return check_output_folder(target.with_name(target.name + "-interrupted"), kind="run", warn=_warn)
 
 
 # --- fit: creep models fitted to a creep CSV (issue 11) -------------------------------
@@ -317,10 +360,11 @@ def fit_command(
         False, "--example", help="fit the bundled example creep curve (a stated two-element chain plus noise)"
     ),
     no_plots: bool = typer.Option(False, "--no-plots", help="write no figures (batch use)"),
+    force: bool = typer.Option(False, "--force", help=FORCE_HELP),
 ) -> None:
     """Fit a creep model to a creep curve; write fit.json, fit_curve.csv, spectra and plots."""
     from porolube.io.creep_csv import parse_load_step, read_creep_csv
-    from porolube.io.folder import check_output_folder
+    from porolube.io.folder import check_output_folder, folder_lock
 
     options = _fit_options(model, elements, objective, fix, bounds, max_elements, time_window)
     if objective == "sigma" and sigma_column is None:
@@ -337,9 +381,10 @@ def fit_command(
         if load_step is not None:
             parse_load_step(load_step)  # a bad value is named before the file is read
         data = read_creep_csv(data_file, load_step=load_step, sigma_column=sigma_column)
-    target = check_output_folder(out)
+    target = check_output_folder(out, kind="fit", force=force, warn=_warn)
     _STATE["out"] = target
-    _fit_and_write(data, options, target, plots=not no_plots)
+    with folder_lock(target):
+        _fit_and_write(data, options, target, plots=not no_plots)
 
 
 # --- reproduce: the whole reference study (issue 13) ----------------------------------
@@ -356,14 +401,17 @@ def reproduce_command(
     case_figures: bool = typer.Option(
         False, "--case-figures", help="also draw each case's own porolube-run figures in its folder (slower)",
     ),
+    force: bool = typer.Option(False, "--force", help=FORCE_HELP),
 ) -> None:
     """Run every reference configuration of the study; tables, figures and a report beside the published values."""
-    from porolube.io.folder import check_output_folder
     from porolube.analysis.reproduce_job import reproduce
+    from porolube.io.folder import check_output_folder, folder_lock
 
-    target = check_output_folder(out)
+    target = check_output_folder(out, kind="reproduce", force=force, warn=_warn)
     _STATE["out"] = target
-    raise typer.Exit(reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures))
+    with folder_lock(target):
+        status = reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures)
+    raise typer.Exit(status)
 
 
 # --- demo: the main job on built-in defaults ----------------------------------------------
@@ -373,22 +421,27 @@ def demo_command(
         None, "--case", metavar="NAME",
         help="run one reference case instead (rigid_nonporous, rigid_porous_k1e-14, flexible_porous_k1e-15, ...)",
     ),
-    out: str = typer.Option("porolube-out", "--out", metavar="DIR", help="output folder"),
+    out: str = typer.Option(None, "--out", metavar="DIR",
+                            help="output folder (default: porolube-out; with --case, porolube-out-<NAME>)"),
+    force: bool = typer.Option(False, "--force", help=FORCE_HELP),
 ) -> None:
     """The main job on built-in defaults: the whole reference study, quick (porolube reproduce --quick)."""
     from porolube.io.case import reference_case
-    from porolube.io.folder import check_output_folder
+    from porolube.io.folder import check_output_folder, folder_lock
 
     case = None if case_name is None else reference_case(case_name)
-    target = check_output_folder(out)
+    if out is None:  # each demo its own folder: a case's run never replaces the study's report
+        out = "porolube-out" if case is None else f"porolube-out-{case_name}"
+    target = check_output_folder(out, kind="run" if case is not None else "reproduce", force=force, warn=_warn)
     _STATE["out"] = target
-    if case is None:
-        from porolube.analysis.reproduce_job import reproduce
+    with folder_lock(target):
+        if case is None:
+            from porolube.analysis.reproduce_job import reproduce
 
-        status = reproduce(target, quick=True, say=_say)
-        _say(f"demo: the quick reference study is in {target}; open {target / 'report.html'}")
-        raise typer.Exit(status)
-    _run_and_write(case, ("creep",), target, {"reference_case": case_name})
+            status = reproduce(target, quick=True, say=_say)
+            _say(f"demo: the quick reference study is in {target}; open {target / 'report.html'}")
+            raise typer.Exit(status)
+        _run_and_write(case, ("creep",), target, {"reference_case": case_name})
 
 
 # --- sweep: many cases of one design on Dask, resumable (issue 15) -----------------------
@@ -401,12 +454,16 @@ def sweep_command(
                                 help="local Dask workers (default: one per core; 0: in this process, no Dask)"),
     scheduler: str = typer.Option(None, "--scheduler", metavar="ADDRESS",
                                   help="an existing Dask scheduler, e.g. tcp://10.0.0.5:8786 (instead of local workers)"),
+    scheduler_timeout: str = typer.Option(None, "--scheduler-timeout", metavar="SECONDS",
+                                          help="how long to wait for --scheduler to answer (default 10)"),
+    force: bool = typer.Option(False, "--force", help=FORCE_HELP),
     report: str = typer.Option(None, "--report", metavar="DIR",
                                help="redraw the summary figures of the sweep folder DIR from its table; compute nothing"),
 ) -> None:
     """Run a design sweep (a case per point, keyed by its hash, resumable); write sweep.csv/.parquet and maps."""
+    from porolube.analysis.runner import SCHEDULER_TIMEOUT_S, check_scheduler
     from porolube.analysis.sweep import SweepProgress, redraw_report, run_sweep
-    from porolube.io.folder import check_output_folder
+    from porolube.io.folder import check_output_folder, folder_lock
     from porolube.io.sweep_file import load_sweep
 
     if report is not None:
@@ -422,17 +479,25 @@ def sweep_command(
         raise UserInputError(f"--workers must be 0 (in this process) or a number of workers, got {workers}")
     if workers is not None and scheduler is not None:
         raise UserInputError("--workers and --scheduler exclude each other (the scheduler's cluster has its workers)")
+    if scheduler_timeout is not None and scheduler is None:
+        raise UserInputError("--scheduler-timeout goes with --scheduler ADDRESS")
+    wait = SCHEDULER_TIMEOUT_S if scheduler_timeout is None else _number(scheduler_timeout, "--scheduler-timeout",
+                                                                           "a number of seconds")
     spec = load_sweep(sweep_file)
     for note in spec.warnings:
         _say(f"warning: {note}", err=True)
     from porolube.analysis.sweep import check_film_meshes
 
     check_film_meshes(spec)
-    target = check_output_folder(out if out is not None else f"{Path(sweep_file).stem}-out", "--out")
+    if scheduler is not None:
+        check_scheduler(scheduler, wait)  # before the folder is made: a wrong address is a usage error
+    target = check_output_folder(out if out is not None else f"{Path(sweep_file).stem}-out", "--out", kind="sweep",
+                                 force=force, warn=_warn)
     _STATE["out"] = target
     _say(f"sweep {spec.name}: {len(spec.unique_cases())} distinct cases ({len(spec.points)} points), method "
          f"{spec.method}, into {target}")
-    summary = run_sweep(spec, target, workers=workers, scheduler=scheduler, progress=SweepProgress)
+    with folder_lock(target):
+        summary = run_sweep(spec, target, workers=workers, scheduler=scheduler, progress=SweepProgress)
     _say(summary.line())
     if summary.interrupted:
         _say(f"interrupted: {summary.complete + summary.failed} finished cases are kept; run the same command to "
@@ -501,6 +566,24 @@ def _internal_error(exc: BaseException) -> int:
     return EXIT_INTERNAL
 
 
+def _no_space(folder, reason: str, files: dict[str, bytes] | None) -> int:
+    """One line for results that could not be written for want of room; what was computed is kept
+    in a folder under the temporary folder (each file that fits there)."""
+    from porolube.io.folder import save_elsewhere
+
+    if files is None:
+        _say(f"error: cannot write into {folder}: {reason}; free space (or raise the limit) and run the command "
+             "again (a sweep resumes where it stopped)", err=True)
+        return EXIT_NO_SPACE
+    needed = sum(len(d) for d in files.values())
+    kept, written = save_elsewhere(files)
+    where = (f"the computed results are kept in {kept} ({len(written)} of {len(files)} files)" if kept is not None
+             else "there was no room to keep them elsewhere either")
+    _say(f"error: cannot write the results into {folder}: {reason}; they need {needed} bytes in {len(files)} files; "
+         f"the folder is unchanged; {where}", err=True)
+    return EXIT_NO_SPACE
+
+
 def _usage_error(exc: Exception) -> int | None:
     """A click usage error (typer may vendor click, so duck-typed): one line, its exit code."""
     if not (hasattr(exc, "exit_code") and hasattr(exc, "format_message")):
@@ -516,7 +599,12 @@ def _usage_error(exc: Exception) -> int | None:
 
 
 def _sigterm(signum, frame):
+    _STATE["signalled"] = True
     raise KeyboardInterrupt
+
+
+#: The line for an interrupt that came before anything was computed.
+NOTHING_WRITTEN = "interrupted before anything was computed; nothing written"
 
 
 #: The BLAS/OpenMP thread counts a user may set; where none is set, the command uses one thread.
@@ -540,12 +628,14 @@ def _one_blas_thread_unless_asked() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``porolube`` script; returns the exit status."""
-    _STATE.update(out=None, debug=False)
+    _STATE.update(out=None, debug=False, signalled=False, interrupt_said=False)
     if "numpy" not in sys.modules:
         _one_blas_thread_unless_asked()
-    previous = None
+    previous = previous_int = None
     try:
         previous = signal.signal(signal.SIGTERM, _sigterm)
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            previous_int = signal.signal(signal.SIGINT, _sigterm)  # the same: note it, raise KeyboardInterrupt
     except ValueError:  # not the main thread (an embedding application)
         pass
     try:
@@ -563,19 +653,38 @@ def main(argv: list[str] | None = None) -> int:
                 _say(f"  {key}: {value}", err=True)
         return EXIT_SOLVER
     except typer.Exit as exc:
-        return int(exc.exit_code or 0)
+        status = int(exc.exit_code or 0)
     except (KeyboardInterrupt, typer.Abort):
-        _say("interrupted", err=True)
-        return EXIT_INTERRUPTED
+        status = EXIT_INTERRUPTED
+    except OutputSpaceError as exc:
+        return _no_space(exc.folder, exc.reason, exc.files)
+    except OSError as exc:
+        from porolube.io.folder import NO_SPACE
+
+        if exc.errno not in NO_SPACE:
+            return _internal_error(exc)
+        return _no_space(_STATE.get("out") or exc.filename, NO_SPACE[exc.errno], None)
     except Exception as exc:
-        code = _usage_error(exc)
-        if code is not None:
-            return code
-        return _internal_error(exc)
+        if _STATE.get("signalled"):  # an interrupt inside an import surfaces as ImportError, say
+            status = EXIT_INTERRUPTED
+        else:
+            code = _usage_error(exc)
+            if code is not None:
+                return code
+            return _internal_error(exc)
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
-    return status if isinstance(status, int) else 0
+        if previous_int is not None:
+            signal.signal(signal.SIGINT, previous_int)
+        folder = sys.modules.get("porolube.io.folder")
+        if folder is not None:
+            folder.remove_unused()  # a folder this command made and left empty (refused, interrupted early)
+    status = status if isinstance(status, int) else 0
+    if status == EXIT_INTERRUPTED and not _STATE.get("interrupt_said"):
+        # typer returns an interrupt during parsing or start-up as a bare 130: always one line
+        _say(NOTHING_WRITTEN, err=True)
+    return status
 
 
 if __name__ == "__main__":

@@ -13,8 +13,12 @@ import signal
 import sys
 
 
+#: The one line of an interrupt that came before anything was computed (as porolube.cli says it).
+NOTHING_WRITTEN = "interrupted before anything was computed; nothing written\n"
+
+
 def _stop_while_starting(signum, frame) -> None:
-    sys.stderr.write("interrupted\n")
+    sys.stderr.write(NOTHING_WRITTEN)
     sys.stderr.flush()
     os._exit(130)  # nothing has been computed or written yet
 
@@ -33,7 +37,7 @@ def main() -> int:
     try:
         status = cli_main()
     except KeyboardInterrupt:  # in the instant before (or after) cli.main's own handling
-        sys.stderr.write("interrupted\n")
+        sys.stderr.write(NOTHING_WRITTEN)
         status = 130
     # Everything is written.  The interpreter's shutdown resets handled signals to the
     # default action, so a signal arriving now would kill it (status -2, -15) and the status

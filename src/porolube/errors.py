@@ -55,3 +55,25 @@ class RunInterrupted(KeyboardInterrupt):
     def __init__(self, partial):
         super().__init__("interrupted")
         self.partial = partial
+
+
+class OutputSpaceError(PorolubeError, OSError):
+    """The results could not be written: the disk (or the quota) is full, or a file-size limit.
+
+    Parameters
+    ----------
+    folder : path — the output folder, left as it was (its earlier files untouched)
+    files : dict — name → bytes of what was to be written (so that the caller can keep them)
+    reason : str — "no space left on the device", "disk quota exceeded" or "file-size limit of N bytes"
+    """
+
+    def __init__(self, folder, files: dict[str, bytes], reason: str):
+        super().__init__(f"{folder}: {reason}")
+        self.folder = folder
+        self.files = dict(files)
+        self.reason = reason
+
+    @property
+    def needed_bytes(self) -> int:
+        """Bytes of all the files together."""
+        return sum(len(data) for data in self.files.values())

@@ -298,3 +298,47 @@ class _signals_ignored:
         for sig, handler in self.previous.items():
             signal.signal(sig, handler)
         return False
+
+
+#: How long ``porolube sweep --scheduler`` waits to reach the scheduler, unless --scheduler-timeout says (s).
+SCHEDULER_TIMEOUT_S = 10.0
+
+
+def check_scheduler(address: str, timeout: float = SCHEDULER_TIMEOUT_S, option: str = "--scheduler") -> None:
+    """Make sure the Dask scheduler at ``address`` answers within ``timeout`` seconds, before a job starts.
+
+    Raises
+    ------
+    UserInputError — one line naming ``option``: the address is not ``PROTOCOL://HOST:PORT``, its
+        host is not an address, or nothing answered there in time
+    """
+    import ipaddress
+    import re
+    from urllib.parse import urlsplit
+
+    from porolube.errors import UserInputError
+
+    shown = address if len(address) <= 80 else address[:80] + "..."
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    try:
+        host, port = parts.hostname, parts.port
+    except ValueError:
+        host, port = None, None
+    if parts.scheme not in ("tcp", "tls") or not host or port is None or not 0 < port < 65536:
+        raise UserInputError(f"{option} {shown}: expected tcp://HOST:PORT (e.g. tcp://10.0.0.5:8786)")
+    if re.fullmatch(r"[0-9.]+", host):
+        try:
+            ipaddress.IPv4Address(host)
+        except ValueError:
+            raise UserInputError(f"{option} {shown}: {host} is not an IPv4 address") from None
+    if not timeout > 0:
+        raise UserInputError(f"--scheduler-timeout must be > 0 s, got {timeout:g}")
+    from dask.distributed import Client
+
+    try:
+        client = Client(address, timeout=timeout, set_as_default=False)
+    except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, a refused or unresolvable host
+        first = (str(exc).splitlines() or [type(exc).__name__])[0][:160]
+        raise UserInputError(f"{option} {shown}: no Dask scheduler answered within {timeout:g} s ({first}); "
+                             "check the address, or give --scheduler-timeout SECONDS") from None
+    client.close()

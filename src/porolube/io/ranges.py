@@ -200,9 +200,16 @@ def _mesh(case: Any) -> Problem | None:
         ("x", num.first_dx, case.geometry.length, num.nx, 2),
         ("y", num.first_dy, case.geometry.pad_height, num.ny, 1),
     ):
-        if first is None or (axis == "y" and rigid_nonporous):  # a rigid impermeable pad has no y mesh
+        if first is None:
             continue
         key = f"numerics.first_d{axis}"
+        if axis == "y" and rigid_nonporous:
+            # ignored (a warning says so), but the pad mesh is still built from it: only the floor
+            if not first >= MIN_FIRST_CELL * span:
+                return Problem(key, f"must be ≥ {MIN_FIRST_CELL:g} × geometry.pad_height = {MIN_FIRST_CELL * span:.3g} m "
+                                    f"(it is ignored for a rigid nonporous pad, but must still be a cell size), got "
+                                    f"{first:g} m")
+            continue
         if not first <= span / n:
             return Problem(key, f"must be ≤ the uniform cell size {span / n:g} m, got {first:g} m")
         growth = MAX_GROWTH[axis]
