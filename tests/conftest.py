@@ -40,6 +40,7 @@ FULL_ONLY = {
     "tests/verification/test_reproduce_quick.py": "the quick study against its stated bounds",
     "tests/verification/test_sweep_example.py": "the worked design sweep end to end",
     "tests/verification/test_sweep_resume.py": "a sweep stopped by SIGTERM and resumed",
+    "tests/verification/test_explore_load.py": "the explorer under load (bursts of page loads, a browser)",
 }
 #: Kept in the fast tier whatever they cost, so that it exercises every module: a fit with its
 #: files and figures, the explorer's page, a sweep with its figures, a run with its figures.

@@ -247,3 +247,21 @@ def test_a_scheduler_that_does_not_answer_is_exit_2_within_the_timeout(tmp_path,
     assert line.startswith(f"error: --scheduler {address}: ") and words in line, line
     assert time.monotonic() - t0 < within  # the start-up (imports) and the 1 s timeout, not Dask's 30 s
     assert not (tmp_path / "o").exists()
+
+
+def test_a_sweep_under_a_file_size_limit_is_exit_5_and_resumes_later(tmp_path):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(SWEEP)
+    out = tmp_path / "o"
+    done = porolube("sweep", sweep, "--out", out, "--workers", "0", preexec_fn=_file_size_limit(4096))
+    assert done.returncode == EXIT_NO_SPACE, done.stderr
+    line = one_line(done.stderr)
+    assert line.startswith(f"error: cannot write the results into {out}: a file-size limit of 4096 bytes"), line
+    for kept in line.split("the computed results are kept in ")[1:]:
+        folder = Path(kept.split(" (")[0])
+        for p in folder.iterdir():
+            p.unlink()
+        folder.rmdir()
+    again = porolube("sweep", sweep, "--out", out, "--workers", "0")  # room again: the case is computed
+    assert again.returncode == 0, again.stderr
+    assert (out / "sweep.csv").is_file()

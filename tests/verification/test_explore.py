@@ -314,7 +314,7 @@ def test_solver_skips_stale_requests():
             self.seen = []
             self.gate = threading.Event()
 
-        def update(self, design, band, base=None):
+        def update(self, design, band, base=None, cancelled=None):
             self.seen.append(design.load_N_per_m)
             self.gate.wait(10)
             from porolube.explore.update import DesignUpdate

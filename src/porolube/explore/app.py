@@ -142,7 +142,10 @@ class Solver:
     def _run(self, job: tuple) -> None:
         kind, tag, design, band, base = job
         try:
-            update = self.explorer.update(design, band, base=base)
+            # a tab closed while its request waited for the explorer: its work is dropped
+            update = self.explorer.update(design, band, base=base, cancelled=lambda: self._stopped)
+            if update is None:
+                return
         except Exception as exc:  # a defect: one line on the page and the terminal, never a traceback
             first = str(exc).splitlines()[0] if str(exc) else ""
             sys.stderr.write(f"porolube explore: internal error (please report): {type(exc).__name__}: {first}\n")
@@ -389,14 +392,23 @@ class ExplorerPage:
         fig.toolbar.autohide = True
         return fig
 
-    def attach(self, doc) -> None:
-        """Put the page into a Bokeh document and start its first solve."""
+    def attach(self, doc, when_ready: bool = False) -> None:
+        """Put the page into a Bokeh document and start its first solve.
+
+        ``when_ready``: start it only when the browser says the page is there (Bokeh's
+        ``document_ready`` event), so a page load that its client abandoned costs no solve.
+        """
         self.doc = doc
         doc.title = "porolube explore"
         doc.add_root(self.root)
         if self._threaded:
             doc.on_session_destroyed(lambda context: self.solver.stop())
-        self._submit()
+        if when_ready:
+            from bokeh.events import DocumentReady
+
+            doc.on_event(DocumentReady, lambda event: self.seq == 0 and self._submit())
+        else:
+            self._submit()
 
     # ------------------------------------------------------------------ requests and results
     def _submit(self) -> None:

@@ -228,7 +228,7 @@ class Explorer:
         self._operators: OrderedDict[tuple, object] = OrderedDict()
         self._lock = threading.Lock()
         #: counters: pads built, bearings reused, operator sets assembled, updates
-        self.counts = {"pads_built": 0, "pads_reused": 0, "operators_assembled": 0, "updates": 0}
+        self.counts = {"pads_built": 0, "pads_reused": 0, "operators_assembled": 0, "updates": 0, "dropped": 0}
 
     @property
     def base_design(self) -> Design:
@@ -289,7 +289,7 @@ class Explorer:
         return ops
 
     # ------------------------------------------------------------------ the update
-    def update(self, design: Design, band: Band | None = None, base=None) -> DesignUpdate:
+    def update(self, design: Design, band: Band | None = None, base=None, cancelled=None) -> DesignUpdate | None:
         """Steady state and direct K*(ω) of ``design`` over ``band`` (no creep test).
 
         Parameters
@@ -298,11 +298,13 @@ class Explorer:
         band : Band, optional — default :class:`Band` ()
         base : Case, optional — the case that supplies what the design does not set; default
             the explorer's base case (a reference overlay passes its own)
+        cancelled : callable, optional — asked once the update's turn has come (one update runs
+            at a time); True drops it (the tab that asked was closed)
 
         Returns
         -------
         DesignUpdate — status "ok", or "invalid" / "no_steady_state" / "failed" with a one-line
-        message (never raises for a design)
+        message (never raises for a design); None if ``cancelled()`` said so
 
         References
         ----------
@@ -310,6 +312,9 @@ class Explorer:
         """
         band = Band() if band is None else band
         with self._lock:
+            if cancelled is not None and cancelled():
+                self.counts["dropped"] += 1
+                return None
             self.counts["updates"] += 1
             return self._update(design, band, self.base if base is None else base)
 
