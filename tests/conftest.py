@@ -43,12 +43,14 @@ FULL_ONLY = {
     "tests/verification/test_explore_load.py": "the explorer under load (bursts of page loads, a browser)",
 }
 #: Kept in the fast tier whatever they cost, so that it exercises every module: a fit with its
-#: files and figures, the explorer's page, a sweep with its figures, a run with its figures.
+#: files and figures, the explorer's page, sweeps (one with its figures), a run with its figures.
 ALWAYS_FAST = {
     "tests/regression/test_fit_cli.py::test_a_fit_that_fails_its_checks_writes_everything_and_exits_1",
     "tests/verification/test_explore.py::test_page_shows_the_base_case_and_follows_a_slider",
     "tests/verification/test_sweep.py::test_method_both_reports_fitted_beside_direct",
     "tests/regression/test_rigid_cases.py::test_cli_run_writes_complete_outputs",
+    "tests/test_cli.py::test_run_and_fit_have_their_own_default_folders",  # the fit's figures
+    "tests/test_output_folders.py::test_a_sweep_under_a_file_size_limit_is_exit_5_and_resumes_later",  # a sweep's
 }
 #: Module-scoped fixtures that run a whole study or sweep: the tests that use them are ``full``.
 FULL_ONLY_FIXTURES = {

@@ -114,3 +114,25 @@ def test_case_quantities_interpolate_in_log_time_and_frequency():
     assert q["C(1e-05 s)"] == pytest.approx(5.0) and q["C(100 s)"] == pytest.approx(12.0)
     assert q["K′(0.01 rad/s)"] == pytest.approx(-2.0) and q["K″(10000 rad/s)"] == pytest.approx(8.0)
     assert q["h_o"] == 6e-6 and q["capacity"] == 513.2
+
+
+def test_the_report_and_summary_of_a_study_without_a_steady_state():
+    """The report and the one-screen summary from records alone (no run, no figures): every
+    configuration is named with its load capacity where it has no steady state."""
+    from porolube.analysis.reproduce_job import summary_lines
+    from porolube.io.case import reference_case
+    from porolube.report.report import report_html, report_markdown
+
+    cases = []
+    for name in ("rigid_nonporous", "flexible_porous_k1e-13"):
+        record = _record(kind=name.split("_")[0])
+        record["inputs"]["resolved_case"] = reference_case(name).to_dict()
+        cases.append(_case(name, record))
+    study = Study(tuple(cases), True, 0, 1.0, "", tuple(_outcome(c.name) for c in cases))
+    md = report_markdown(study, [])
+    assert all(name in md for name in ("rigid_nonporous", "flexible_porous_k1e-13")) and "513.2" in md
+    page = report_html(md)
+    assert page.lstrip().lower().startswith("<!doctype html") and "http://" not in page  # self-contained
+    lines = summary_lines(study, "out")
+    assert len([line for line in lines if "load capacity 513.2 N/m < W = 600 N/m" in line]) == 2
+    assert lines[-2] == "report: out/report.html (self-contained: open it in a browser) and out/report.md"
