@@ -11,6 +11,7 @@ module             its one job
 ``sweep``          ``run_sweep(spec, out)``: ``porolube sweep``, resumable
 ``reproduce``      the reference study: every configuration, read back, compared
 ``history``        a case's load and speed history, its cycles and harmonics
+``reproduce_job``  ``porolube reproduce``: run the study, write its report, progress, summary
 =================  =======================================================
 
 Solvers live in :mod:`porolube.coupled` and write no files; files are written by

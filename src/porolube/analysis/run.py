@@ -27,6 +27,7 @@ from collections.abc import Callable, Sequence
 
 from porolube.analysis.harmonic import harmonic_analysis
 from porolube.analysis.results import ANALYSES, ROUTE_DIRECT, ROUTE_FIT, RunResult, StepFailure, Timings
+from porolube.coupled.film_check import check_film_mesh
 from porolube.coupled.models import model_for
 from porolube.errors import ConvergenceError, RunInterrupted, UserInputError
 
@@ -135,7 +136,8 @@ def run(
 
     Raises
     ------
-    UserInputError — a bad case or analysis
+    UserInputError — a bad case or analysis, or a film mesh that does not resolve the load
+        (:mod:`porolube.coupled.film_check`)
     RunInterrupted — SIGINT during the run; ``.partial`` holds what was computed
 
     References
@@ -154,6 +156,7 @@ def run(
         from porolube.analysis.history import load_history
 
         load_history(case, _case_dir(inputs))  # a bad table file is named before anything is computed
+    check_film_mesh(case)  # the one case check that needs a (film) solve: not run on reading a case
     target = case.numerics.accuracy if accuracy is None else check_accuracy(accuracy)
     if target is not None:
         from porolube.analysis.refine import run_to_accuracy
