@@ -86,15 +86,23 @@ def level_case(case, level: int):
 
     if level == 0:
         return case
+    import warnings
+
+    from porolube.errors import InputWarning
+
     f = 2.0 ** level
     n = case.numerics
-    sets = [f"numerics.nx={max(1, int(round(n.nx * f)))}", f"numerics.ny={max(1, int(round(n.ny * f)))}"]
+    sets = [f"numerics.nx={max(1, int(round(n.nx * f)))}"]
+    if not (case.pad.kind == "rigid" and not case.pad.porous):
+        sets.append(f"numerics.ny={max(1, int(round(n.ny * f)))}")
     for key in ("first_dx", "first_dy", "corner_cell"):
         value = getattr(n, key)
         if value is not None:
             sets.append(f"numerics.{key}={value / f!r}")
     sets.append(f"name={case.name}")
-    return apply_overrides(case, sets)
+    with warnings.catch_warnings():  # the run's own case has warned already
+        warnings.simplefilter("ignore", InputWarning)
+        return apply_overrides(case, sets)
 
 
 # --------------------------------------------------------------------------- the companion
@@ -167,10 +175,8 @@ def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = N
 
 def _loosened(case):
     """``case`` with TIME_TOL_FACTOR × its time tolerance (capped at the allowed 0.1)."""
-    from porolube.io.case import apply_overrides
-
     tol = min(0.1, TIME_TOL_FACTOR * case.numerics.time_tolerance(case.pad.kind))
-    return apply_overrides(case, [f"numerics.time_tol={tol!r}", f"name={case.name}"])
+    return apply_settings(case, [f"numerics.time_tol={tol!r}"])
 
 
 # --------------------------------------------------------------------------- headline values
@@ -244,6 +250,10 @@ class AccuracyReport:
     note : str — a limitation of these estimates ("" when there is none)
     negligible : dict — key → boolean array over ω: where the spectrum's part is below
         NEGLIGIBLE_PART |K*|, which a target does not hold
+    headline : tuple of str — the keys a warning and a target apply to: the steady state, K and
+        B, the creep's final compliance, the run's fitted elements and the direct K*(ω) (and the
+        reported spectra when they are the direct ones); the others (the one-element fit, a
+        fitted chain's spectra) are reported only
     """
 
     estimates: dict
@@ -256,6 +266,10 @@ class AccuracyReport:
     levels: tuple = ()
     note: str = ""
     negligible: dict = field(default_factory=dict)
+    headline: tuple = ()
+
+    def is_headline(self, key: str) -> bool:
+        return key in self.headline if self.headline else not key.startswith(("fitted.", "fit_one_element."))
 
     def held(self, key: str):
         """``key``'s estimate without the entries a target does not hold (NaN there)."""
@@ -290,6 +304,8 @@ class AccuracyReport:
         own K*(ω) by more than ``limit``."""
         numerics, departs = [], []
         for key in self.estimates:
+            if not self.is_headline(key):
+                continue
             parts = self.components.get(key, {})
             fit = largest(parts.get("fit", 0.0))
             rest = [np.asarray(p, dtype=float) for n, p in parts.items() if n != "fit"]
@@ -331,6 +347,7 @@ class AccuracyReport:
             "mesh": self.mesh,
             "companion": self.companion,
             "levels": list(self.levels),
+            "headline": list(self.headline),
             "note": self.note,
         })
 
@@ -425,7 +442,20 @@ def estimate(result, companion: Companion) -> AccuracyReport:
               f"{TIME_TOL_FACTOR:g} x the time tolerance; fitted parameters: the creep's errors through the "
               f"fit's linearisation")
     return AccuracyReport(estimates=est, components=parts, method=method, mesh=mesh, companion=comp, note=note,
-                          negligible=negligible)
+                          negligible=negligible, headline=_headline_keys(result, est))
+
+
+def _headline_keys(result, est: dict) -> tuple[str, ...]:
+    """The keys warnings and targets apply to (:attr:`AccuracyReport.headline`)."""
+    from porolube.analysis.results import ROUTE_DIRECT
+
+    out = []
+    for key in est:
+        if key.startswith(("steady.", "linear.", "creep.", "fit.elements", "harmonic.direct.")):
+            out.append(key)
+        elif key.startswith("spectra.") and result.spectra_route == ROUTE_DIRECT:
+            out.append(key)
+    return tuple(out)
 
 
 def _negligible(result, est: dict) -> dict:
@@ -684,9 +714,14 @@ def vertices_of(case) -> int:
 
 def apply_settings(case, settings: list[str]):
     """``case`` with ``--set`` style settings, keeping its name."""
+    import warnings
+
+    from porolube.errors import InputWarning
     from porolube.io.case import apply_overrides
 
-    return apply_overrides(case, [*settings, f"name={case.name}"])
+    with warnings.catch_warnings():  # the run's own case has warned already
+        warnings.simplefilter("ignore", InputWarning)
+        return apply_overrides(case, [*settings, f"name={case.name}"])
 
 
 def _totals(parts: dict) -> dict:

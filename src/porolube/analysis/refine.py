@@ -68,7 +68,7 @@ def _targeted(report) -> tuple[str | None, float]:
     the direct ones are the headline (the chain's departure is a modelling limit, not numerics)."""
     best_key, best = None, -1.0
     for key in report.estimates:
-        if key.startswith("fitted."):
+        if not report.is_headline(key):
             continue
         v = acc.largest(report.held(key))
         if v > best:

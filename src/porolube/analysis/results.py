@@ -211,6 +211,16 @@ class RunResult:
         return replace(self, failures=self.failures + (StepFailure(step, message, kind, dict(diagnostics or {})),))
 
     @property
+    def fitted_spectra_band(self) -> tuple[float, float] | None:
+        """(1/t_end, 1/t_start) of the creep record (rad/s) when the reported spectra are the
+        fitted chain's: the band those spectra are pinned down in; None otherwise."""
+        c = self.creep
+        if self.spectra_route != ROUTE_FIT or c is None:
+            return None
+        t = c.t[c.t > 0]
+        return (float(1.0 / t[-1]), float(1.0 / t[0])) if t.size else None
+
+    @property
     def warnings(self) -> tuple[str, ...]:
         """What a user should know that is not a failure: error estimates above 2 %, negative
         storage, loss or damping (one line each)."""

@@ -32,10 +32,8 @@ def _table(table: dict) -> bytes:
 
 def history_files(analysis, prov: dict, vtu: bool = False) -> dict[str, bytes]:
     """name → bytes of a history analysis (module docstring)."""
-    from porolube.analysis.history import series_columns
-
     r = analysis.result
-    files = {"history.csv": _table(series_columns(r))}
+    files = {"history.csv": _table(analysis.arrays())}
     snaps = [i for i in analysis.snapshots if i < r.t.size]
     rows = {k: [] for k in ("t_s", "x_m", "P_Pa", "h_m", "u_y_m")}
     for i in snaps:

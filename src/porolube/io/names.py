@@ -322,6 +322,7 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("worst_estimate", "the largest estimate"),
         ("accuracy_target", "the requested relative accuracy"),
         ("target_reached", "whether the target was met"),
+        ("headline", "the keys warnings and a target apply to"),
         ("supported_by_creep", "whether ω lies in 1/t_end … 1/t_start of the creep record (1) or outside (0)"),
         # transient operation (docs/transient.md)
         ("parameters", "the history's parameters"),

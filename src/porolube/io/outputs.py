@@ -115,13 +115,8 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dic
                 "load_imbalance": c.load_imbalance, "newton_iterations": c.newton_per_step})
     h = result.harmonic
     if result.spectra is not None:
-        from porolube.analysis.results import ROUTE_FIT
-
-        band = None
-        if result.spectra_route == ROUTE_FIT and c is not None:
-            t = c.t[c.t > 0]
-            band = (1.0 / t[-1], 1.0 / t[0]) if t.size else None
-        files["spectra.csv"] = table_bytes(_spectra_table(result.spectra, _errors(result, "spectra"), band))
+        files["spectra.csv"] = table_bytes(_spectra_table(result.spectra, _errors(result, "spectra"),
+                                                          result.fitted_spectra_band))
     if h is not None:
         d = h.direct.spectra()
         files["spectra_direct.csv"] = table_bytes(_spectra_table(d, _errors(result, "harmonic.direct")))
