@@ -134,9 +134,9 @@ def test_window_keeps_the_samples_inside():
 
 
 def test_size_caps_refuse_in_one_line(monkeypatch, tmp_path):
-    from porolube.io import creep_csv
+    from porolube.io import creep_csv, table_csv
 
-    monkeypatch.setattr(creep_csv, "MAX_ROWS", 5)
+    monkeypatch.setattr(table_csv, "MAX_ROWS", 5)  # the table reader parses every data file
     with pytest.raises(UserInputError, match="more than 5 data rows"):
         parse_creep_csv(text().encode())
     monkeypatch.setattr(creep_csv, "MAX_BYTES", 100)

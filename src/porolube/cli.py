@@ -242,7 +242,8 @@ def _span(text: str, option: str, what: str) -> tuple[float | None, float | None
     return values[0], values[1]
 
 
-def _fit_options(model, elements, objective, fix, bounds, max_elements, time_window) -> dict:
+def _fit_options(model, elements, objective, fix, bounds, max_elements, time_window, robust=False, loss=None,
+                 f_scale=None) -> dict:
     """The options of ``porolube fit``, checked: one line naming the option for each bad value."""
     from porolube.rheology.fitting import MODELS
     from porolube.rheology.objectives import OBJECTIVES
@@ -258,8 +259,18 @@ def _fit_options(model, elements, objective, fix, bounds, max_elements, time_win
     window = None if time_window is None else _span(time_window, "--time-window", "T0:T1 in seconds")
     if window is not None and window[0] is not None and window[0] < 0:
         raise UserInputError(f"--time-window: times are >= 0 s, got {time_window[:60]!r}")
+    from porolube.rheology.fitting import LOSSES
+
+    if loss is not None and loss not in LOSSES:
+        raise UserInputError(f"--loss must be one of {', '.join(LOSSES)}, got {loss[:40]!r}")
+    if robust and loss is not None and loss != "cauchy":
+        raise UserInputError(f"--robust is --loss cauchy; it cannot go with --loss {loss[:40]}")
+    scale = None if f_scale is None else _number(f_scale, "--f-scale")
+    if scale is not None and not scale > 0:
+        raise UserInputError(f"--f-scale must be > 0, got {f_scale[:40]!r}")
     return {"model": model, "elements": n, "max_elements": n_max, "objective": objective, "fix": held,
-            "bounds": spans, "time_window": window}
+            "bounds": spans, "time_window": window, "loss": "cauchy" if robust else (loss or "linear"),
+            "f_scale": scale}
 
 
 def _write_fit_files(target: Path, files: dict[str, bytes]) -> None:
@@ -314,12 +325,17 @@ def fit_command(
         False, "--example", help="fit the bundled example creep curve (a stated two-element chain plus noise)"
     ),
     no_plots: bool = typer.Option(False, "--no-plots", help="write no figures (batch use)"),
+    robust: bool = typer.Option(False, "--robust", help="down-weight outliers: --loss cauchy"),
+    loss: str = typer.Option(None, "--loss", metavar="NAME",
+                             help="linear (default), soft_l1, huber, cauchy or arctan (SciPy's robust losses)"),
+    f_scale: str = typer.Option(None, "--f-scale", metavar="F",
+                                help="residual scale of a robust loss (default: from the residuals' median)"),
 ) -> None:
     """Fit a creep model to a creep curve; write fit.json, fit_curve.csv, spectra and plots."""
     from porolube.io.creep_csv import parse_load_step, read_creep_csv
     from porolube.io.folder import check_output_folder
 
-    options = _fit_options(model, elements, objective, fix, bounds, max_elements, time_window)
+    options = _fit_options(model, elements, objective, fix, bounds, max_elements, time_window, robust, loss, f_scale)
     if objective == "sigma" and sigma_column is None:
         raise UserInputError("--objective sigma needs --sigma-column NAME (a column of per-point sigma)")
     if example:

@@ -131,6 +131,9 @@ class CreepFitResult:
                    if mf.n_cells < mf.n_samples else "")
         window = "" if self.time_window_s is None else (
             f"time window {self.time_window_s[0]}:{self.time_window_s[1]} s: {len(self.data)} of {self.n_rows} rows\n")
+        if self.data.displacement_column is not None:
+            window = (f"data: {self.data.displacement_column} is {self.data.column} times one load step "
+                      f"{self.data.load_step:.6g} throughout; fitted from {self.data.column}\n") + window
         return (window + self.fit.report(units=self.units) + "\n"
                 f"model-free spectrum ({mf.n_active} of {len(mf)} retardation times{thinned}): over "
                 f"{lo:.3g}-{hi:.3g} rad/s (a decade inside the data band) it differs from the fit by at most {100 * diff['storage']:.3g} % in "
@@ -146,6 +149,7 @@ def fit_creep(
     fix: Mapping[str, float] | None = None, bounds: Mapping[str, tuple[float | None, float | None]] | None = None,
     max_elements: int = MAX_ELEMENTS, time_window: tuple[float | None, float | None] | None = None,
     sigma: np.ndarray | None = None, progress: Callable[[int, int, str], None] | None = None,
+    loss: str = "linear", f_scale: float | None = None,
 ) -> CreepFitResult:
     """Fit a creep model to a creep curve and tabulate its spectra; no files.
 
@@ -161,6 +165,8 @@ def fit_creep(
     time_window : (t0, t1), optional — keep t0 ≤ t ≤ t1 (s); ``None`` for an open end
     sigma : ndarray, optional — per-sample standard deviations (default: ``data.sigma``)
     progress : callable, optional — ``progress(done, total, label)``
+    loss : str — ``linear``, or a robust loss (``soft_l1``, ``huber``, ``cauchy``, ``arctan``)
+    f_scale : float, optional — the robust loss's residual scale (the objective's unit)
 
     Returns
     -------
@@ -173,7 +179,7 @@ def fit_creep(
     n_rows = len(data)
     if sigma is not None:
         data = CreepData(data.time_s, data.compliance, data.column, data.source_sha256, data.source, data.load_step,
-                         sigma, data.sigma_column or "sigma")
+                         sigma, data.sigma_column or "sigma", data.displacement_column)
     if time_window is not None:
         t0, t1 = time_window
         if t0 is not None and t1 is not None and not t0 < t1:
@@ -183,7 +189,7 @@ def fit_creep(
         if left < 10:
             raise UserInputError(f"time window {t0}:{t1} s leaves {left} samples with t > 0; at least 10 are needed")
     fit = fit_model(data.time_s, data.compliance, model, elements, objective=objective, sigma=data.sigma, fix=fix,
-                    bounds=bounds, max_elements=max_elements, progress=progress)
+                    bounds=bounds, max_elements=max_elements, progress=progress, loss=loss, f_scale=f_scale)
     positive = data.time_s > 0
     t, C = data.time_s[positive], data.compliance[positive]
     q = fit.residual_factors[positive]

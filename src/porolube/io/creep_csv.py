@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 import os
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,6 +36,7 @@ import numpy as np
 
 from porolube.errors import UserInputError
 from porolube.io.provenance import sha256_bytes
+from porolube.io.table_csv import MAX_BYTES, MAX_ROWS, check_magnitudes, check_times, parse_table
 
 TIME = "time_s"
 COMPLIANCE = "compliance_m_per_N"
@@ -46,12 +46,18 @@ COMPLIANCE_COLUMNS = ("compliance_m2_per_N", "compliance_m_per_N", "compliance_1
 #: Old ``porolube run`` creep.csv columns and what they are.
 ALIASES = {"t_s": TIME, "D_m": DISPLACEMENT, "C_m_per_N": "compliance_m2_per_N"}
 MIN_SAMPLES = 10
-#: Largest file read (bytes) and most data rows parsed.
-MAX_BYTES = 64 * 2**20
-MAX_ROWS = 1_000_000
-_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
-_NUMBERS = re.compile(rf"(?:{_NUMBER}\n)*{_NUMBER}", re.ASCII)  # ASCII digits only: no '٣'
-_ONE_NUMBER = re.compile(_NUMBER, re.ASCII)
+#: Magnitudes the fitter handles: the largest |value| of the fitted column within
+#: ``VALUE_RANGE`` of its unit, positive times within ``TIME_RANGE`` s spanning at most
+#: ``MAX_TIME_DECADES`` decades (wider ranges overflow the fit's scales; no test spans more
+#: than a dozen decades).  :mod:`porolube.rheology.fitting` checks the same limits.
+VALUE_RANGE = (1e-60, 1e60)
+TIME_RANGE = (1e-60, 1e60)
+MAX_TIME_DECADES = 40.0
+#: A compliance and a displacement column in one file must agree, D = C ΔW with one ΔW, to this
+#: relative tolerance (porolube run's creep.csv holds both); otherwise the file is ambiguous.
+CONSISTENT_REL = 1e-6
+_UNIT_TEXT = {"compliance_m2_per_N": "m²/N", "compliance_m_per_N": "m/N", "compliance_1_per_Pa": "1/Pa"}
+__all__ = ["CreepData", "parse_creep_csv", "read_creep_csv", "parse_load_step", "MAX_BYTES", "MAX_ROWS"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,6 +76,8 @@ class CreepData:
         ``None`` when the file gave compliance
     sigma : ndarray or None — per-sample standard deviation of C (unit of ``column``)
     sigma_column : str or None — the column it came from
+    displacement_column : str or None — a displacement column beside the compliance, which
+        agreed with it (D = C ΔW): ``load_step`` is then the ΔW it implies
 
     References
     ----------
@@ -84,6 +92,7 @@ class CreepData:
     load_step: float | None = None
     sigma: np.ndarray | None = None
     sigma_column: str | None = None
+    displacement_column: str | None = None
 
     def __post_init__(self) -> None:
         for name in ("time_s", "compliance", "sigma"):
@@ -121,7 +130,8 @@ class CreepData:
         if t1 is not None:
             keep &= self.time_s <= t1
         return CreepData(self.time_s[keep], self.compliance[keep], self.column, self.source_sha256, self.source,
-                         self.load_step, None if self.sigma is None else self.sigma[keep], self.sigma_column)
+                         self.load_step, None if self.sigma is None else self.sigma[keep], self.sigma_column,
+                         self.displacement_column)
 
 
 def parse_load_step(text: str | float) -> tuple[float, str]:
@@ -159,23 +169,6 @@ def parse_load_step(text: str | float) -> tuple[float, str]:
     return value, column
 
 
-def _column_values(tokens: list[str], lines: list[int], column: str, where: str) -> np.ndarray:
-    """Floats of one column's tokens; a token that is not a plain ASCII number names its line."""
-    joined = "\n".join(tokens)
-    if not _NUMBERS.fullmatch(joined):
-        for token, number in zip(tokens, lines):
-            if not _ONE_NUMBER.fullmatch(token):
-                if token.lower() in ("nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "-infinity"):
-                    raise UserInputError(f"{where}line {number}: {column} is {token}, not a finite number")
-                shown = token if len(token) <= 40 else token[:40] + "..."
-                raise UserInputError(f"{where}line {number}: cannot read {shown!r} in column '{column}' as a number")
-    values = np.array(tokens, dtype=float)
-    bad = np.flatnonzero(~np.isfinite(values))
-    if bad.size:
-        raise UserInputError(f"{where}line {lines[bad[0]]}: {column} = {tokens[bad[0]]} is not a finite number")
-    return values
-
-
 def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None = None,
                     sigma_column: str | None = None) -> CreepData:
     """Parse creep-test CSV bytes (see the module docstring for the format).
@@ -199,136 +192,77 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
     compliance or displacement, non-positive sigma, displacement without a load step,
     fewer than 10 samples.
     """
-    where = f"{source}: " if source else ""
-    if len(data) > MAX_BYTES:
-        raise UserInputError(f"{where}file of {len(data)} bytes exceeds the {MAX_BYTES // 2**20} MiB limit")
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise UserInputError(f"{where}not a UTF-8 text file (byte {exc.start})") from None
     step, step_column = (None, None) if load_step is None else (
         parse_load_step(load_step) if isinstance(load_step, str) else _numeric_step(load_step))
-
-    text = text.replace("\r\n", "\n")
-    header, header_line, number, body = None, 0, 0, ""
-    position = 0
-    while position < len(text):  # the header is the first line that is neither blank nor '#'
-        end = text.find("\n", position)
-        end = len(text) if end < 0 else end
-        number += 1
-        line = text[position:end].strip()
-        position = end + 1
-        if line and not line.startswith("#"):
-            header, header_line, body = [f.strip() for f in line.split(",")], number, text[position:]
-            break
-    if header is None:
-        raise UserInputError(f"{where}line {number + 1}: empty file, expected a header line '{TIME},{COMPLIANCE}'")
+    table = parse_table(data, source, f"{TIME},{COMPLIANCE}")
+    where, header, header_line, shown = table.where, table.header, table.header_line, table.shown
     names = [ALIASES.get(h, h) for h in header]
-    shown = ", ".join(h[:40] for h in header[:12])
     if TIME not in names:
-        raise UserInputError(f"{where}line {header_line}: header has no column '{TIME}' (found: {shown})")
+        raise table.fail(header_line, f"header has no column '{TIME}' (found: {shown})")
+    found = [c for c in COMPLIANCE_COLUMNS if c in names]
     if step is None:
-        found = [c for c in COMPLIANCE_COLUMNS if c in names]
         if not found:
             if DISPLACEMENT in names:
-                raise UserInputError(f"{where}line {header_line}: column '{DISPLACEMENT}' needs --load-step "
-                                     "to give compliance")
-            raise UserInputError(f"{where}line {header_line}: header has no column '{COMPLIANCE}', "
-                                 f"{', '.join(repr(c) for c in COMPLIANCE_COLUMNS if c != COMPLIANCE)} or "
-                                 f"'{DISPLACEMENT}' (found: {shown})")
+                raise table.fail(header_line, f"column '{DISPLACEMENT}' needs --load-step to give compliance")
+            raise table.fail(header_line, f"header has no column '{COMPLIANCE}', "
+                                          f"{', '.join(repr(c) for c in COMPLIANCE_COLUMNS if c != COMPLIANCE)} or "
+                                          f"'{DISPLACEMENT}' (found: {shown})")
         if len(found) > 1:
-            raise UserInputError(f"{where}line {header_line}: header has more than one compliance column "
-                                 f"({', '.join(found)})")
+            raise table.fail(header_line, f"header has more than one compliance column ({', '.join(found)})")
         value_name, column = found[0], found[0]
     else:
         if DISPLACEMENT not in names:
-            raise UserInputError(f"{where}line {header_line}: --load-step needs a column '{DISPLACEMENT}' "
-                                 f"(found: {shown})")
+            raise table.fail(header_line, f"--load-step needs a column '{DISPLACEMENT}' (found: {shown})")
         value_name, column = DISPLACEMENT, step_column
     if len(set(names)) != len(names):
-        raise UserInputError(f"{where}line {header_line}: header names a column twice ({shown})")
+        raise table.fail(header_line, f"header names a column twice ({shown})")
     if sigma_column is not None and sigma_column not in header:
         raise UserInputError(f"--sigma-column: the header (line {header_line}) has no column "
                              f"{sigma_column[:40]!r} (found: {shown})")
-    i_t, i_v = names.index(TIME), names.index(value_name)
-    i_s = None if sigma_column is None else header.index(sigma_column)
-
-    width = len(header)
-    table = _plain_table(body, width)
-    if table is not None:  # plain numbers only: parsed in one pass
-        if table.shape[0] > MAX_ROWS:
-            raise UserInputError(f"{where}line {header_line + MAX_ROWS + 1}: more than {MAX_ROWS} data rows; "
-                                 "thin the data first")
-        if table.shape[0] < MIN_SAMPLES:
-            last = f" (last on line {header_line + table.shape[0]})" if table.shape[0] else ""
-            raise UserInputError(f"{where}line {header_line}: {table.shape[0]} data rows{last}, at least "
-                                 f"{MIN_SAMPLES} are needed")
-        lines = np.arange(header_line + 1, header_line + 1 + table.shape[0])
-        columns = {name: table[:, index] for name, index in
-                   [(TIME, i_t), (header[i_v], i_v)] + ([(sigma_column, i_s)] if i_s is not None else [])}
-        bad = [(name, np.flatnonzero(~np.isfinite(v))) for name, v in columns.items()]
-        for name, idx in bad:
-            if idx.size:
-                raise UserInputError(f"{where}line {lines[idx[0]]}: {name} = {columns[name][idx[0]]} is not a "
-                                     "finite number")
-        return _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where)
-    rows, lines = [], []
-    for number, raw in enumerate(body.split("\n"), start=header_line + 1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        rows.append(line)
-        lines.append(number)
-        if len(rows) > MAX_ROWS:
-            raise UserInputError(f"{where}line {number}: more than {MAX_ROWS} data rows; thin the data first")
-    fields = [r.split(",") for r in rows]
-    for f, n in zip(fields, lines):
-        if len(f) != width:
-            raise UserInputError(f"{where}line {n}: {len(f)} fields, the header has {width}")
-    if len(rows) < MIN_SAMPLES:
-        last = f" (last on line {lines[-1]})" if rows else ""
-        raise UserInputError(f"{where}line {header_line}: {len(rows)} data rows{last}, at least {MIN_SAMPLES} are needed")
-    wanted = [(TIME, i_t), (header[i_v], i_v)] + ([(sigma_column, i_s)] if i_s is not None else [])
-    columns = {}
-    for name, index in wanted:
-        columns[name] = _column_values([f[index].strip() for f in fields], lines, name, where)
-    return _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where)
+    as_written = {n: h for n, h in zip(names, header)}
+    wanted = [as_written[TIME], as_written[value_name]] + ([sigma_column] if sigma_column is not None else [])
+    # a compliance and a displacement column: the other one must agree with the one fitted
+    also = (as_written.get(DISPLACEMENT) if DISPLACEMENT in names else None) if step is None else (
+        as_written[found[0]] if found else None)
+    values, lines = table.values(wanted + ([also] if also else []), MIN_SAMPLES)
+    columns = {TIME: values[wanted[0]], header[names.index(value_name)]: values[wanted[1]]}
+    if sigma_column is not None:
+        columns[sigma_column] = values[sigma_column]
+    i_v = names.index(value_name)
+    record = _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where)
+    if also is not None and step is None:
+        record = _with_consistent_displacement(record, values[also], lines, header[i_v], where)
+    elif also is not None:
+        _consistent(values[also], record.compliance, 1.0, lines, also, f"{DISPLACEMENT} / --load-step", where)
+    return record
 
 
-_NOT_PLAIN = re.compile(r"[^0-9eE+\-.,\n]")
+def _with_consistent_displacement(record: "CreepData", D: np.ndarray, lines, column: str, where: str) -> "CreepData":
+    """A compliance with a displacement column beside it: D = C ΔW with one ΔW (porolube run's
+    creep.csv), or the file is refused as ambiguous."""
+    C = record.compliance
+    both = (C > 0) & (D > 0)
+    if not np.any(both):
+        raise UserInputError(f"{where}line {int(lines[0])}: {column} and {DISPLACEMENT} cannot be compared (no "
+                             "positive pair): which to fit is ambiguous; drop one column")
+    step = float(np.median(D[both] / C[both]))
+    _consistent(D, C, step, lines, column, DISPLACEMENT, where)
+    return CreepData(record.time_s, C, record.column, record.source_sha256, record.source, step, record.sigma,
+                     record.sigma_column, displacement_column=DISPLACEMENT)
 
 
-def _plain_table(body: str, width: int) -> np.ndarray | None:
-    """The rows of ``body`` as an array when every line is ``width`` plain numbers, else None.
-
-    One scan for characters a plain decimal number cannot hold (or an empty field), then
-    numpy's C parser; a token it cannot read ends its parse early, so the count tells.
-    Anything else goes the line-by-line way, which names the line at fault.
-    """
-    import warnings
-
-    body = body.rstrip("\n")
-    if not body:
-        return np.zeros((0, width))
-    if _NOT_PLAIN.search(body) or any(s in body for s in (",,", ",\n", "\n,", "\n\n")) or body[0] == "," \
-            or body[-1] == ",":
-        return None
-    rows = body.count("\n") + 1
-    if body.count(",") != rows * (width - 1):
-        return None
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        try:
-            values = np.fromstring(body.replace("\n", ","), dtype=float, sep=",")
-        except (DeprecationWarning, ValueError):
-            return None
-    if values.size != rows * width:
-        return None
-    return values.reshape(rows, width)
+def _consistent(D: np.ndarray, C: np.ndarray, step: float, lines, column: str, other: str, where: str) -> None:
+    """Refuse D ≠ step·C (beyond ``CONSISTENT_REL``), naming the first line where they differ."""
+    misfit = np.abs(D - step * C) > CONSISTENT_REL * np.maximum(np.abs(D), np.abs(step * C)) + 1e-300
+    if np.any(misfit):
+        i = int(np.flatnonzero(misfit)[0])
+        ratio = D[i] / C[i] if C[i] else float("inf")
+        raise UserInputError(f"{where}line {int(lines[i])}: {column} and {other} disagree ({other}/{column} is "
+                             f"{ratio:.6g} there, {step:.6g} elsewhere): which to fit is ambiguous; drop one column")
 
 
 def _checked(columns: dict, lines, header, i_v, sigma_column, step, column, data, source, where) -> CreepData:
-    """Signs, order and σ of the parsed columns; the compliance from a load step."""
+    """Signs, order, magnitudes and σ of the parsed columns; the compliance from a load step."""
     t, v = columns[TIME], columns[header[i_v]]
     for name, values in ((TIME, t), (header[i_v], v)):
         bad = np.flatnonzero(values < 0)
@@ -340,15 +274,21 @@ def _checked(columns: dict, lines, header, i_v, sigma_column, step, column, data
         kind = "duplicates" if t[i] == t[i - 1] else "is before"
         raise UserInputError(f"{where}line {lines[i]}: time {float(t[i])!r} s {kind} the time on line {lines[i - 1]}; "
                              "times must increase")
+    check_times(t, lines, where, TIME_RANGE, MAX_TIME_DECADES)
     sigma = None
     if sigma_column is not None:
         sigma = columns[sigma_column]
         bad = np.flatnonzero(sigma <= 0)
         if bad.size:
             raise UserInputError(f"{where}line {lines[bad[0]]}: {sigma_column} = {float(sigma[bad[0]])!r} must be > 0")
+    unit = _UNIT_TEXT[column]
     if step is not None:
+        check_magnitudes(v / step, lines, f"{header[i_v]} / --load-step", where, VALUE_RANGE, unit,
+                         f" (check --load-step {step:g})")
         v = v / step
         sigma = None if sigma is None else sigma / step
+    else:
+        check_magnitudes(v, lines, header[i_v], where, VALUE_RANGE, unit)
     return CreepData(t, v, column, sha256_bytes(data), source, step, sigma, sigma_column)
 
 

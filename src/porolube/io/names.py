@@ -272,6 +272,15 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("thinned", "whether samples were merged into log-time cells"),
         ("storage_max_rel_diff_in_band", "largest |K′_free/K′_fit − 1| inside the data band"),
         ("loss_max_rel_diff_in_band", "largest |K″_free/K″_fit − 1| inside the data band"),
+        # robust fits and outliers (porolube fit)
+        ("loss", "the least-squares loss: linear or a robust one"),
+        ("f_scale", "residual scale of a robust loss (the objective's unit)"),
+        ("outliers", "isolated samples far from what their neighbours give"),
+        ("value", "the sample's value, in the data's unit"),
+        ("expected", "what its neighbours give there, in the data's unit"),
+        ("sigmas", "its deviation in units of the data's noise"),
+        ("down_weighted", "whether a robust loss down-weighted it"),
+        ("weight", "its final weight in the robust fit"),
     )),
     *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
         "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),

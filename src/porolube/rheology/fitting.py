@@ -28,6 +28,7 @@ from porolube.rheology.mittag_leffler import creep_shape
 from porolube.rheology.models import Chain
 from porolube.rheology.monotone import Monotonicity, monotonicity
 from porolube.rheology.objectives import Objective, choose_objective, residual_factors
+from porolube.rheology.outliers import find_outliers
 from porolube.rheology.parameters import Parameter, Parameters, chain_params, model_params  # noqa: F401
 from porolube.rheology.problem import FORM_NAMES, FORMS, Form
 from porolube.rheology.sampling import log_time_weights, thin  # noqa: F401 (log_time_weights: public here too)
@@ -44,6 +45,27 @@ DELTA_BIC = 10.0
 #: spectrum (the best any sum of creep lines does), does not represent the data.
 RMS_TOLERANCE = 0.02
 MODEL_FREE_FACTOR = 1.5
+#: A fit whose RMS residual exceeds this (relative to the data: the relative or scaled
+#: objective's RMS; for ``sigma``, the unweighted relative RMS) never represents the data,
+#: whatever its residuals look like: noise of that size is not a curve to fit.
+RMS_LIMIT = 0.10
+#: The magnitudes fitted (the same limits as the CSV readers, porolube.io.creep_csv): the
+#: largest |C| within ``VALUE_RANGE`` of its unit, positive times within ``TIME_RANGE`` s
+#: spanning at most ``MAX_TIME_DECADES``.
+VALUE_RANGE = (1e-60, 1e60)
+TIME_RANGE = (1e-60, 1e60)
+MAX_TIME_DECADES = 40.0
+#: Robust losses, as SciPy's ``least_squares`` names them: ρ(z) of z = (r/f)², and the weight
+#: ρ′(z) iteratively reweighted least squares gives each residual.
+LOSSES = {
+    "linear": lambda z: np.ones_like(z),
+    "soft_l1": lambda z: 1.0 / np.sqrt(1.0 + z),
+    "huber": lambda z: np.where(z <= 1.0, 1.0, 1.0 / np.sqrt(np.maximum(z, 1.0))),
+    "cauchy": lambda z: 1.0 / (1.0 + z),
+    "arctan": lambda z: 1.0 / (1.0 + z * z),
+}
+#: Reweighting rounds of a robust fit (it stops earlier once no weight moves by 1e-3).
+ROBUST_ROUNDS = 4
 #: Longer curves are searched on this many log-time cells; criteria and the final
 #: polish use every sample, up to ``MAX_FIT_SAMPLES`` (then that many cells).
 MAX_SEARCH_SAMPLES = 300
@@ -168,6 +190,10 @@ class ModelFit:
     rms_model_free : float — RMS residual of the model-free spectrum with the same series
         terms (the objective's unit): the floor any sum of creep lines reaches
     warnings, notes : tuple of str
+    outliers : tuple of Outlier — isolated outliers of the data (:mod:`porolube.rheology.outliers`)
+    loss : str — ``linear`` or a robust loss (:data:`LOSSES`)
+    f_scale : float or None — the loss's residual scale (the objective's unit); None if linear
+    robust_weights : ndarray or None — the final weights ρ′ of the samples with t > 0
     """
 
     success: bool
@@ -191,6 +217,10 @@ class ModelFit:
     rms_model_free: float = float("nan")
     warnings: tuple[str, ...] = ()
     notes: tuple[str, ...] = field(default_factory=tuple)
+    outliers: tuple = ()
+    loss: str = "linear"
+    f_scale: float | None = None
+    robust_weights: np.ndarray | None = None
 
     @property
     def n_elements(self) -> int:
@@ -267,10 +297,17 @@ class ModelFit:
             "selection": self.selection, "monotone": self.monotone.to_dict(),
             "nfev": int(self.nfev), "starts": int(self.starts), "n_samples": int(self.time_s.size),
             "warnings": list(self.warnings), "notes": list(self.notes),
+            "loss": {"name": self.loss, "f_scale": _finite(self.f_scale)},
+            "outliers": [self._outlier_record(o) for o in self.outliers],
         }
         if not self.chain.has_flow:  # K*(0) is zero with flow: no static stiffness to report
             record[f"static_stiffness_{s}"] = float(self.chain.static_stiffness)
         return record
+
+    def _outlier_record(self, o) -> dict:
+        weight = None if self.robust_weights is None else float(self.robust_weights[o.index])
+        return {"time_s": o.x, "value": o.value, "expected": o.expected, "sigmas": _finite(o.sigmas),
+                "down_weighted": bool(weight is not None and weight < 0.5), "weight": weight}
 
     def report(self, min_correlation: float = 0.1, units: FitUnits = FitUnits()) -> str:
         """An lmfit-style text report; correlations below ``min_correlation`` are left out;
@@ -282,7 +319,8 @@ class ModelFit:
             f"    message          = {self.message}",
             f"    model            = {self.form}, {self.n_elements} element{'s' if self.n_elements > 1 else ''}",
             f"    selection        = {self.selection}",
-            f"    objective        = {self.objective.name}: {self.objective.description} ({self.objective.reason})",
+            f"    objective        = {self.objective.name}: {self.objective.description} ({self.objective.reason})"
+            + ("" if self.loss == "linear" else f"; robust loss {self.loss}, f_scale {self.f_scale:.3g}"),
             f"    data points      = {int(np.count_nonzero(self.time_s > 0))} with t > 0",
             f"    function evals   = {self.nfev}  (starts = {self.starts})",
             f"    rms residual     = {self.rms_residual:.4g} (objective; the model-free spectrum "
@@ -321,6 +359,13 @@ class ModelFit:
         if pairs:
             lines.append(f"[[Correlations]] (unreported correlations are < {min_correlation:.3f})")
             lines.extend(text for _, text in sorted(pairs, reverse=True))
+        if self.outliers:
+            lines.append("[[Outliers]] (isolated samples far from what their neighbours give)")
+            for o in self.outliers:
+                record = self._outlier_record(o)
+                how = (f"down-weighted by the {self.loss} loss (weight {record['weight']:.2g})"
+                       if record["down_weighted"] else "not down-weighted")
+                lines.append(f"    {o.describe(unit=units.text()['C0'])}, {o.sigmas:.3g} sigma: {how}")
         if self.notes:
             lines.append("[[Notes]]")
             lines.extend(f"    {n}" for n in self.notes)
@@ -354,6 +399,14 @@ def _check_data(t: ArrayLike, C: ArrayLike, sigma: ArrayLike | None):
         raise UserInputError(f"at least 10 samples with t > 0 are needed, got {np.count_nonzero(t > 0)}")
     if np.max(C) <= 0:
         raise UserInputError("C is zero everywhere: nothing to fit")
+    top = float(np.max(np.abs(C)))
+    if not VALUE_RANGE[0] <= top <= VALUE_RANGE[1]:
+        raise UserInputError(f"C: largest |C| = {top:.3g} is outside the {VALUE_RANGE[0]:g} ... {VALUE_RANGE[1]:g} "
+                             "the fitter handles (give the data in another unit)")
+    tp = t[t > 0]
+    if not (TIME_RANGE[0] <= tp[0] and tp[-1] <= TIME_RANGE[1]) or np.log10(tp[-1] / tp[0]) > MAX_TIME_DECADES:
+        raise UserInputError(f"t: positive times {tp[0]:.3g} ... {tp[-1]:.3g} s must lie within {TIME_RANGE[0]:g} ... "
+                             f"{TIME_RANGE[1]:g} s and span at most {MAX_TIME_DECADES:g} decades")
     if sigma is not None:
         sigma = np.asarray(sigma, dtype=float)
         if sigma.shape != t.shape or not np.all(np.isfinite(sigma)) or np.any(sigma[t > 0] <= 0):
@@ -388,7 +441,7 @@ def fit_model(
     objective: str | None = None, sigma: ArrayLike | None = None, params: Parameters | None = None,
     fix: Mapping[str, float] | None = None, bounds: Mapping[str, tuple[float | None, float | None]] | None = None,
     max_elements: int = MAX_ELEMENTS, delta_bic: float = DELTA_BIC, rms_tolerance: float = RMS_TOLERANCE,
-    progress: ProgressCallback | None = None,
+    progress: ProgressCallback | None = None, loss: str = "linear", f_scale: float | None = None,
 ) -> ModelFit:
     """Fit a creep model (a chain, optionally with a series spring and dashpot) to C(t).
 
@@ -411,12 +464,20 @@ def fit_model(
     rms_tolerance : float — largest RMS residual (objective's unit) of a fit that
         represents the data unless its residuals are white
     progress : callable, optional — ``progress(done, total, label)`` per candidate
+    loss : str — ``linear`` (least squares), or a robust loss of :data:`LOSSES` (SciPy's
+        names): the fit is repeated with weights ρ′((r_i/f)²) until they settle
+        (iteratively reweighted least squares), the isolated outliers found in the data
+        starting with theirs
+    f_scale : float, optional — the loss's residual scale f (the objective's unit);
+        default 1.4826 × the median |r_i| of the previous round
 
     Returns
     -------
     ModelFit — ``success`` False, with the reason in ``message``, when the optimiser
-    did not converge, the model cannot represent the data, or the data are not
-    monotone (then the fit is refused: no creep model can fall).
+    did not converge, the model cannot represent the data (RMS residual above
+    :data:`RMS_LIMIT`, or above ``rms_tolerance`` with systematic residuals), an
+    isolated outlier pulls a least-squares fit, or the data are not monotone (then the
+    fit is refused: no creep model can fall).
 
     Raises
     ------
@@ -430,11 +491,48 @@ def fit_model(
     params = (params if params is not None else Parameters()).fix(fix).bound(bounds)
     forms = _forms(model, params)
     counts = _element_counts(elements, params, max_elements)
+    loss, f_scale = _check_loss(loss, f_scale)
     positive = t > 0
     tp, Cp = t[positive], C[positive]
     sp = None if sigma is None else sigma[positive]
     obj = choose_objective(objective, Cp, sp)
     q = residual_factors(obj, tp, Cp, sp)
+    outliers = find_outliers(tp, Cp)
+    if loss == "linear":
+        chosen, candidates, selection, rms_free = _select(tp, Cp, q, params, forms, counts, delta_bic, progress)
+        return _result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance, rms_free, outliers)
+    # iteratively reweighted least squares: weights ρ′((r/f)²); the outliers found start at 0, since
+    # with 1/C in the objective a low glitch also has a large Jacobian row (soft_l1 alone does not tame it)
+    rho1 = LOSSES[loss]
+    weights = np.ones(tp.size)
+    for o in outliers:
+        weights[o.index] = 0.0
+    for rounds in range(ROBUST_ROUNDS):
+        chosen, candidates, selection, rms_free = _select(tp, Cp, q * np.sqrt(weights), params, forms, counts,
+                                                          delta_bic, progress)
+        r = q * (chosen.chain.compliance(tp) - Cp)
+        scale = f_scale if f_scale is not None else max(1.4826 * float(np.median(np.abs(r))), 1e-12)
+        new = rho1((r / scale) ** 2)
+        if np.max(np.abs(new - weights)) < 1e-3 or rounds == ROBUST_ROUNDS - 1:
+            break
+        weights = new
+    selection += f"; robust loss {loss} (f_scale {scale:.3g}), {rounds + 1} reweighting round(s)"
+    return _result(t, C, positive, q * np.sqrt(weights), chosen, candidates, selection, obj, rms_tolerance, rms_free,
+                   outliers, loss, scale, weights)
+
+
+def _check_loss(loss: str, f_scale: float | None) -> tuple[str, float | None]:
+    if loss not in LOSSES:
+        raise UserInputError(f"loss must be one of {', '.join(LOSSES)}, got {loss!r}")
+    if f_scale is not None and not (np.isfinite(f_scale) and f_scale > 0):
+        raise UserInputError(f"f_scale must be positive and finite, got {f_scale!r}")
+    return loss, None if f_scale is None else float(f_scale)
+
+
+def _select(tp: np.ndarray, Cp: np.ndarray, q: np.ndarray, params: Parameters, forms: list[Form], counts: list[int],
+            delta_bic: float, progress: ProgressCallback | None) -> tuple[Candidate, list[Candidate], str, float]:
+    """Search the candidates on samples (t > 0, C, residual factors q) and choose by BIC:
+    the chosen candidate (polished), all candidates, the selection line and the model-free RMS."""
     cells = thin(tp, Cp, q, MAX_SEARCH_SAMPLES)
     ts, Cs, qs = cells.t, cells.C, cells.q
     fit_cells = thin(tp, Cp, q, MAX_FIT_SAMPLES)  # bounded work (issue 10): 1e6 rows take seconds
@@ -499,7 +597,9 @@ def fit_model(
     free = retardation_spectrum(tf, Cf, weights=qf * float(np.max(Cf)), instantaneous=chosen.form.spring,
                                 flow=chosen.form.dashpot)
     rms_free = float(free.residual_norm / float(np.max(Cf)) / np.sqrt(tf.size))
-    return _result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance, rms_free)
+    return chosen, candidates, selection, rms_free
+
+
 
 
 def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Parameters | None = None,
@@ -521,7 +621,8 @@ def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Para
 
 
 def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], selection: str, obj: Objective,
-            rms_tolerance: float, rms_free: float) -> ModelFit:
+            rms_tolerance: float, rms_free: float, outliers: tuple = (), loss: str = "linear",
+            f_scale: float | None = None, weights: np.ndarray | None = None) -> ModelFit:
     """Assemble the :class:`ModelFit`: names, standard errors, correlations, checks."""
     problem, local, ass = chosen.problem, chosen.local, chosen.assessment
     n, theta, warnings = problem.n, local.theta, []
@@ -589,6 +690,20 @@ def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], s
         message = (f"the model does not represent the data: RMS residual {rms:.3g} ({obj.name} objective) exceeds "
                    f"{rms_tolerance:.3g}, the residuals are systematic, and the model-free spectrum reaches "
                    f"{rms_free:.3g}")
+    misfit = _misfit(obj, rms, C[positive], residuals[positive])
+    if misfit > RMS_LIMIT:
+        success = False
+        message = (f"the model does not represent the data: RMS residual {misfit:.3g} ({obj.name} objective"
+                   f"{'' if obj.name != 'sigma' else ', relative to the data'}) exceeds the limit {RMS_LIMIT:g} "
+                   "(docs/fitting.md): the data are not a curve this model follows")
+    pulled = [o for o in outliers if weights is None or weights[o.index] >= 0.5]
+    if pulled:
+        shown = "; ".join(o.describe(unit="") for o in pulled[:3]) + ("; ..." if len(pulled) > 3 else "")
+        said = (f"{len(pulled)} isolated outlier{'s' if len(pulled) > 1 else ''} pull the least-squares fit "
+                f"({shown}, {max(o.sigmas for o in pulled):.3g} sigma): check the data, drop "
+                f"{'them' if len(pulled) > 1 else 'it'}, or fit with a robust loss (--robust)")
+        message = f"{message}; {said}" if not success else said
+        success = False
     if not mono.monotone:
         success = False
         message = (f"fit refused: the data are not monotone (C falls {100 * mono.drop:.2g} % of max C below its "
@@ -604,4 +719,16 @@ def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], s
         rms_residual=float(rms), criteria=tuple(Criterion.of(c) for c in candidates), selection=selection,
         objective=obj, monotone=mono, rms_model_free=rms_free, nfev=int(sum(c.local.nfev for c in candidates)),
         starts=int(sum(c.local.starts for c in candidates)), warnings=tuple(warnings), notes=chosen.notes,
+        outliers=tuple(outliers), loss=loss, f_scale=f_scale,
+        robust_weights=None if weights is None else _frozen(weights),
     )
+
+
+def _misfit(obj: Objective, rms: float, C: np.ndarray, residuals: np.ndarray) -> float:
+    """The RMS residual relative to the data, for :data:`RMS_LIMIT`: the objective's own for
+    ``relative`` and ``scaled``; for ``sigma`` (σ units) the relative RMS, or over max C."""
+    if obj.name != "sigma":
+        return float(rms)
+    if np.all(C > 0):
+        return float(np.sqrt(np.mean((residuals / C) ** 2)))
+    return float(np.sqrt(np.mean(residuals**2)) / np.max(C))

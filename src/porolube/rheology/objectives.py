@@ -29,6 +29,10 @@ import numpy as np
 from porolube.errors import UserInputError
 from porolube.rheology.sampling import log_time_weights
 
+#: The relative objective weighs a sample by 1/C: samples below this fraction of max C would
+#: swamp the rest (and 1/C can overflow), so they rule it out.
+RELATIVE_RANGE = 1e-12
+
 OBJECTIVES = {
     "scaled": "residual relative to max C, log-time weights",
     "relative": "relative residual (model - data)/data, a log misfit, every sample alike",
@@ -73,8 +77,11 @@ def choose_objective(name: str | None, C: np.ndarray, sigma: np.ndarray | None) 
     if name is None:
         if sigma is not None:
             return Objective("sigma", "default: per-point sigma given")
-        if np.all(C > 0):
+        if np.all(C > 0) and np.min(C) >= RELATIVE_RANGE * np.max(C):
             return Objective("relative", "default: every sample has C > 0")
+        if np.all(C > 0):
+            return Objective("scaled", f"default: samples more than {1 / RELATIVE_RANGE:.0e} below max C rule out "
+                                       "the relative objective")
         bad = int(np.count_nonzero(C <= 0))
         return Objective("scaled", f"default: {bad} sample(s) with C <= 0 rule out the relative objective")
     if name not in OBJECTIVES:
@@ -83,6 +90,9 @@ def choose_objective(name: str | None, C: np.ndarray, sigma: np.ndarray | None) 
         bad = int(np.count_nonzero(C <= 0))
         raise UserInputError(f"objective 'relative' needs C > 0 at every sample; {bad} sample(s) have C <= 0 "
                              f"(use 'scaled')")
+    if name == "relative" and np.min(C) < RELATIVE_RANGE * np.max(C):
+        raise UserInputError(f"objective 'relative' needs every C within a factor {1 / RELATIVE_RANGE:.0e} of max C "
+                             f"(the smallest is {np.min(C):.3g}, max {np.max(C):.3g}; use 'scaled')")
     if name == "sigma" and sigma is None:
         raise UserInputError("objective 'sigma' needs per-point sigma (a sigma column)")
     return Objective(name)
