@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike
 
 from porolube.errors import UserInputError
 from porolube.rheology.mittag_leffler import creep_shape
+from porolube.rheology.views import MLTerm, TimeViews
 
 
 class Views(ABC):
@@ -117,7 +118,7 @@ def KelvinVoigt(stiffness: float, tau: float) -> FractionalKelvinVoigt:
 
 
 @dataclass(frozen=True)
-class Chain(Views):
+class Chain(Views, TimeViews):
     """Fractional Kelvin–Voigt elements in series, optionally with a series spring and dashpot.
 
     Attributes
@@ -198,3 +199,56 @@ class Chain(Views):
         """K*(ω) with 1/K* = C₀ + Σ 1/(K_n (1 + (iων_n)^α_n)) + 1/(iωη) (N/m)."""
         omega = np.asarray(omega, dtype=float)
         return 1.0 / self.s_compliance(1j * omega)
+
+    def frequency_response(self, omega: ArrayLike, derivatives: bool = False):
+        """K*(iω) and, with ``derivatives``, its derivatives in (ln K_n, ln ν_n, α_n) of every
+        element, then ln C₀ and ln η (where the chain has them).  With Z = 1/K* =
+        C₀ + Σ z_n + 1/(iωη), z_n = 1/(K_n(1 + u_n)), u_n = (iων_n)^α_n: ∂K*/∂p = −K*² ∂Z/∂p,
+        ∂z/∂ln K = −z, ∂z/∂ln ν = −z α u/(1 + u), ∂z/∂α = −z u (ln ων + iπ/2)/(1 + u).
+
+        Returns
+        -------
+        (K*, [∂K*/∂p, …]) — the list empty without ``derivatives``.
+        """
+        omega = np.asarray(omega, dtype=float)
+        with np.errstate(divide="ignore"):
+            return self.response_s(np.log(omega) + 0.5j * math.pi, derivatives, log_given=True)
+
+    def response_s(self, s: ArrayLike, derivatives: bool = False, log_given: bool = False):
+        """K*(s) at complex ``s`` (1/s) and, with ``derivatives``, its derivatives as in
+        :meth:`frequency_response` (ln(iω) replaced by ln s); ``log_given``: ``s`` holds ln s."""
+        log_s = np.asarray(s, dtype=complex) if log_given else np.log(np.asarray(s, dtype=complex))
+        Z = np.full(log_s.shape, self.C0, dtype=complex)
+        dZ = []
+        for e in self.elements:
+            log_iwnu = log_s + math.log(e.nu)
+            u = np.exp(e.alpha * log_iwnu)
+            z = 1.0 / (e.K_f * (1.0 + u))
+            Z = Z + z
+            if derivatives:
+                share = u / (1.0 + u)
+                dZ += [-z, -z * e.alpha * share, -z * share * log_iwnu]
+        if self.C0 > 0 and derivatives:
+            dZ.append(np.full(log_s.shape, self.C0, dtype=complex))
+        if self.has_flow:
+            flow = 1.0 / (np.exp(log_s) * self.eta)
+            Z = Z + flow
+            if derivatives:
+                dZ.append(-flow)
+        K = 1.0 / Z
+        return K, [-K * K * d for d in dZ]
+
+    # the time views of porolube.rheology.views: J(t) and its integrals in closed form
+    # (1 − E_α(−(t/ν)^α) = (t/ν)^α E_{α,1+α}(−(t/ν)^α), no cancellation), G(t) by the Talbot rule
+    def modulus_s(self, s: ArrayLike) -> np.ndarray:
+        """K*(s) = 1/(s C(s)) (N/m) at complex ``s`` (1/s)."""
+        return 1.0 / self.s_compliance(s)
+
+    def creep_terms(self) -> tuple[MLTerm, ...]:
+        terms = [MLTerm(self.C0, 0.0, 1.0, 1.0)] if self.C0 > 0 else []
+        for e in self.elements:
+            lam = e.nu ** (-e.alpha)
+            terms.append(MLTerm(lam / e.K_f, lam, e.alpha, 1.0 + e.alpha))
+        if self.has_flow:
+            terms.append(MLTerm(1.0 / self.eta, 0.0, 1.0, 2.0))
+        return tuple(terms)
