@@ -213,7 +213,9 @@ def _count(text: str, option: str, lo: int, hi: int) -> int:
 
 def _assignments(items: list[str], option: str, sep: str = "=") -> list[tuple[str, str]]:
     from porolube.rheology.parameters import parse_name
+    from porolube.rheology.springpots import FAMILIES
 
+    family_names = {p for f in FAMILIES.values() for p in f.parameters}
     out = []
     for item in items or []:
         name, eq, value = item.partition(sep)
@@ -223,7 +225,8 @@ def _assignments(items: list[str], option: str, sep: str = "=") -> list[tuple[st
         try:
             parse_name(name)
         except UserInputError as exc:
-            raise UserInputError(f"{option}: {exc}") from None
+            if name not in family_names:  # a spring-pot family's parameter (G, V, alpha, eta, …) is one too
+                raise UserInputError(f"{option}: {exc}; or a model's: {', '.join(sorted(family_names))}") from None
         if name in dict(out):
             raise UserInputError(f"{option}: {name} given twice")
         out.append((name, value.strip()))
@@ -247,9 +250,11 @@ def _fit_options(model, elements, objective, fix, bounds, max_elements, time_win
     """The options of ``porolube fit``, checked: one line naming the option for each bad value."""
     from porolube.rheology.fitting import MODELS
     from porolube.rheology.objectives import OBJECTIVES
+    from porolube.rheology.springpots import FAMILIES
 
-    if model not in MODELS:
-        raise UserInputError(f"--model must be one of {', '.join(MODELS)}, got {model[:40]!r}")
+    if model not in MODELS and model not in FAMILIES:
+        raise UserInputError(f"--model must be one of {', '.join(MODELS)} or a family: {', '.join(FAMILIES)}; "
+                             f"got {model[:40]!r}")
     n_max = _count(max_elements, "--max-elements", 1, 8)
     n = "auto" if elements == "auto" else _count(elements, "--elements", 1, n_max)
     if objective is not None and objective not in OBJECTIVES:
@@ -297,15 +302,87 @@ def _fit_and_write(data, options: dict, target: Path, plots: bool = True) -> Non
         raise typer.Exit(EXIT_CHECK)
 
 
+def _material_options(kind, ramp, control, weights, n_files: int) -> dict:
+    """The options of ``porolube fit`` for data other than one creep curve, checked."""
+    from porolube.io.rheo_data import KINDS
+    from porolube.io.units import DIMENSIONS, QuantityError, to_si
+
+    if kind is not None and kind not in KINDS:
+        raise UserInputError(f"--kind must be one of {', '.join(KINDS)}, got {kind[:40]!r}")
+    ramp_s = None
+    if ramp is not None:
+        try:
+            ramp_s = to_si(ramp, DIMENSIONS["time"]) if not ramp.strip().replace(".", "", 1).isdigit() else float(ramp)
+        except QuantityError as exc:
+            raise UserInputError(f"--ramp: {exc}") from None
+        if not ramp_s > 0:
+            raise UserInputError(f"--ramp must be a positive duration, got {ramp[:40]!r}")
+    if control is not None and control not in ("stress", "strain"):
+        raise UserInputError(f"--control must be stress or strain, got {control[:40]!r}")
+    values = [_number(w, "--weight", "a positive number") for w in (weights or [])]
+    if any(not w > 0 for w in values):
+        raise UserInputError("--weight: every weight must be > 0")
+    if values and len(values) != n_files:
+        raise UserInputError(f"--weight: {len(values)} weight(s) for {n_files} file(s); give one per file, in order")
+    return {"kind": kind, "ramp_s": ramp_s, "control": control, "weights": values or None}
+
+
+def _fit_material_and_write(files, options: dict, material: dict, load_step, sigma_column, target_of,
+                            plots: bool) -> None:
+    """Read every file, fit one model to them, write the files, print the report; exit 1 when the
+    fit fails its checks (everything written, marked ``success: false``)."""
+    from porolube.analysis.fit_data import fit_data
+    from porolube.io.data_fit_files import data_fit_files
+    from porolube.io.rheo_data import read_data_csv
+
+    data = [read_data_csv(f, kind=material["kind"], ramp_s=material["ramp_s"], control=material["control"],
+                          load_step=load_step, sigma_column=sigma_column) for f in files]
+    n = options["elements"] if options["elements"] != "auto" else None
+    model = "auto" if options["model"] == "auto" else options["model"]
+    target = target_of()
+    result = fit_data(data, material["weights"], model=model, elements=n, fix=options["fix"],
+                      bounds=options["bounds"], loss=options["loss"], f_scale=options["f_scale"])
+    written = data_fit_files(result, plots=plots)
+    _write_fit_files(target, written)
+    _say(result.report())
+    _say(f"wrote {', '.join(n for n in written if not n.endswith(('.png', '.pdf')))}"
+         f"{' and figures' if plots else ''} in {target}")
+    if not result.success:
+        _say(f"check failed: fit: {result.fit.message}", err=True)
+        raise typer.Exit(EXIT_CHECK)
+
+
+def _is_plain_creep(files, material: dict, options: dict) -> bool:
+    """One creep curve with increasing times, no ramp, a chain model: today's creep fitter."""
+    from porolube.io.rheo_data import detect_kind
+    from porolube.io.table_csv import parse_table
+    from porolube.rheology.fitting import MODELS
+
+    if len(files) != 1 or material["ramp_s"] is not None or options["model"] not in MODELS:
+        return False
+    if material["kind"] not in (None, "creep"):
+        return False
+    try:
+        with open(files[0], "rb") as fh:
+            head = fh.read(1 << 16)
+        table = parse_table(head, files[0])
+        return detect_kind(table.header, table.where, table.header_line, material["kind"]) == "creep"
+    except (OSError, UserInputError):
+        return True  # the creep reader says what is wrong, as it always has
+
+
 @app.command("fit")
 def fit_command(
-    data_file: str = typer.Argument(
-        None, metavar="DATA.csv",
-        help="columns time_s and compliance_m2_per_N, compliance_m_per_N or compliance_1_per_Pa (or displacement_m "
-             "with --load-step)",
+    data_files: list[str] = typer.Argument(
+        None, metavar="DATA.csv...",
+        help="a creep curve (time_s and compliance_..., or displacement_m with --load-step), a stress relaxation "
+             "(time_s, modulus_Pa), an oscillation (omega_rad_s or frequency_Hz, storage_Pa, loss_Pa) or a load "
+             "history (time_s, stress_Pa, strain); several files are fitted jointly",
     ),
-    model: str = typer.Option("auto", "--model", metavar="FORM|auto",
-                              help="chain, chain+spring, chain+dashpot, chain+spring+dashpot, or auto (by BIC)"),
+    model: str = typer.Option("auto", "--model", metavar="MODEL|auto",
+                              help="chain, chain+spring, chain+dashpot, chain+spring+dashpot, a family "
+                                   "(fractional_maxwell, fractional_zener_solid, ...; docs/fitting.md), or auto "
+                                   "(by BIC: the chains for one creep curve, every family and chain otherwise)"),
     elements: str = typer.Option("auto", "--elements", metavar="N|auto", help="number of elements, or choose by BIC"),
     objective: str = typer.Option(None, "--objective", metavar="NAME",
                                   help="scaled, relative or sigma (default: sigma with --sigma-column, else relative "
@@ -330,26 +407,47 @@ def fit_command(
                              help="linear (default), soft_l1, huber, cauchy or arctan (SciPy's robust losses)"),
     f_scale: str = typer.Option(None, "--f-scale", metavar="F",
                                 help="residual scale of a robust loss (default: from the residuals' median)"),
+    kind: str = typer.Option(None, "--kind", metavar="KIND",
+                             help="creep, relaxation, oscillation or history (default: from the header)"),
+    ramp: str = typer.Option(None, "--ramp", metavar="DURATION",
+                             help="the load reached its held value over this ramp ('0.5 s'; creep, relaxation)"),
+    control: str = typer.Option(None, "--control", metavar="stress|strain",
+                                help="a history's controlled signal (default: the piecewise-linear one)"),
+    weight: list[str] = typer.Option(None, "--weight", metavar="W",
+                                     help="a file's weight in a joint fit (repeatable, one per file, in order)"),
 ) -> None:
-    """Fit a creep model to a creep curve; write fit.json, fit_curve.csv, spectra and plots."""
+    """Fit a model to creep, relaxation, oscillation or history data; write fit.json, fit_curve.csv, spectra, plots."""
     from porolube.io.creep_csv import parse_load_step, read_creep_csv
     from porolube.io.folder import check_output_folder
 
     options = _fit_options(model, elements, objective, fix, bounds, max_elements, time_window, robust, loss, f_scale)
     if objective == "sigma" and sigma_column is None:
         raise UserInputError("--objective sigma needs --sigma-column NAME (a column of per-point sigma)")
+    files = list(data_files or [])
+    material = _material_options(kind, ramp, control, weight, max(len(files), 1))
+    if load_step is not None:
+        parse_load_step(load_step)  # a bad value is named before the file is read
+    if files and not example and not _is_plain_creep(files, material, options):
+        if objective is not None or time_window is not None:
+            raise UserInputError("--objective and --time-window apply to one creep curve fitted with a chain")
+
+        def target_of():
+            folder = check_output_folder(out)
+            _STATE["out"] = folder
+            return folder
+
+        _fit_material_and_write(files, options, material, load_step, sigma_column, target_of, not no_plots)
+        return
     if example:
-        if data_file is not None or load_step is not None or sigma_column is not None:
+        if files or load_step is not None or sigma_column is not None:
             raise UserInputError("--example takes no DATA.csv, --load-step or --sigma-column")
         from porolube.rheology.examples import example_creep
 
         data = example_creep()
-    elif data_file is None:
+    elif not files:
         raise UserInputError("give a DATA.csv to fit, or --example for the bundled example curve")
     else:
-        if load_step is not None:
-            parse_load_step(load_step)  # a bad value is named before the file is read
-        data = read_creep_csv(data_file, load_step=load_step, sigma_column=sigma_column)
+        data = read_creep_csv(files[0], load_step=load_step, sigma_column=sigma_column)
     target = check_output_folder(out)
     _STATE["out"] = target
     _fit_and_write(data, options, target, plots=not no_plots)

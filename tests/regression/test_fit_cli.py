@@ -252,7 +252,7 @@ def test_bad_csv_through_the_installed_script(tmp_path):
 BAD_OPTIONS = [
     (["--elements", "²"], "--elements"), (["--elements", "٣"], "--elements"), (["--elements", "7"], "--elements"),
     (["--max-elements", "0"], "--max-elements"), (["--max-elements", "x"], "--max-elements"),
-    (["--model", "maxwell"], "--model"), (["--objective", "log"], "--objective"),
+    (["--model", "burgers"], "--model"), (["--objective", "log"], "--objective"),
     (["--fix", "alpha_1"], "--fix"), (["--fix", "beta_1=1"], "--fix"), (["--fix", "alpha_1=one"], "--fix"),
     (["--fix", "alpha_1=1,5"], "--fix"), (["--fix", "nu_1=inf"], "--fix"),
     (["--bounds", "nu_1=1"], "--bounds"), (["--bounds", "nu_1=2:1"], "--bounds"), (["--bounds", "nu_1=:"], "--bounds"),

@@ -170,7 +170,7 @@ def parse_load_step(text: str | float) -> tuple[float, str]:
 
 
 def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None = None,
-                    sigma_column: str | None = None) -> CreepData:
+                    sigma_column: str | None = None, repeats: bool = False) -> CreepData:
     """Parse creep-test CSV bytes (see the module docstring for the format).
 
     Parameters
@@ -180,6 +180,7 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
     load_step : float or str, optional — ΔW (see :func:`parse_load_step`); required for
         ``displacement_m`` data
     sigma_column : str, optional — the column of per-sample standard deviations
+    repeats : bool — accept a time equal to the one before (a master curve), not one before it
 
     Returns
     -------
@@ -229,7 +230,7 @@ def parse_creep_csv(data: bytes, source: str = "", load_step: float | str | None
     if sigma_column is not None:
         columns[sigma_column] = values[sigma_column]
     i_v = names.index(value_name)
-    record = _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where)
+    record = _checked(columns, lines, header, i_v, sigma_column, step, column, data, source, where, repeats)
     if also is not None and step is None:
         record = _with_consistent_displacement(record, values[also], lines, header[i_v], where)
     elif also is not None:
@@ -261,14 +262,15 @@ def _consistent(D: np.ndarray, C: np.ndarray, step: float, lines, column: str, o
                              f"{ratio:.6g} there, {step:.6g} elsewhere): which to fit is ambiguous; drop one column")
 
 
-def _checked(columns: dict, lines, header, i_v, sigma_column, step, column, data, source, where) -> CreepData:
+def _checked(columns: dict, lines, header, i_v, sigma_column, step, column, data, source, where,
+             repeats: bool = False) -> CreepData:
     """Signs, order, magnitudes and σ of the parsed columns; the compliance from a load step."""
     t, v = columns[TIME], columns[header[i_v]]
     for name, values in ((TIME, t), (header[i_v], v)):
         bad = np.flatnonzero(values < 0)
         if bad.size:
             raise UserInputError(f"{where}line {lines[bad[0]]}: {name} = {float(values[bad[0]])!r} is negative")
-    steps = np.flatnonzero(np.diff(t) <= 0)
+    steps = np.flatnonzero(np.diff(t) < 0 if repeats else np.diff(t) <= 0)
     if steps.size:
         i = int(steps[0]) + 1
         kind = "duplicates" if t[i] == t[i - 1] else "is before"

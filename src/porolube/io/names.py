@@ -182,6 +182,12 @@ NAMES: dict[str, Name] = _table(
     Name("alpha_difference", "α − published α"),
     # the design explorer's exported curves: one text column naming each curve
     Name("curve", "curve shown"),
+    # fits of what instruments measure (porolube fit): relaxation, oscillation, load histories
+    Name("modulus_Pa", "relaxation modulus G", "Pa"),
+    Name("stiffness_N_per_m", "relaxation stiffness K", "N/m"),
+    Name("stress_Pa", "stress σ", "Pa"),
+    Name("strain", "strain ε"),
+    Name("frequency_Hz", "frequency f", "Hz"),
 )
 
 #: The keys of result records that are not physical quantities (words, flags, counters,
@@ -280,7 +286,18 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("expected", "what its neighbours give there, in the data's unit"),
         ("sigmas", "its deviation in units of the data's noise"),
         ("down_weighted", "whether a robust loss down-weighted it"),
-        ("weight", "its final weight in the robust fit"),
+        ("weight", "its final weight in the robust fit, or a data set's weight in a joint fit"),
+        # material fits (porolube fit on relaxation, oscillation, histories, joint data)
+        ("model", "the model fitted: a spring-pot family or a chain form"),
+        ("title", "the model in words"),
+        ("unit", "the parameter's unit"),
+        ("stderr", "the parameter's standard error, in its unit"),
+        ("dataset", "which data set (0-based, in the order given)"),
+        ("x", "where: time (s) or angular frequency (rad/s)"),
+        ("ramp_s", "duration of the load ramp (s)"),
+        ("control", "the controlled signal of a load history: stress or strain"),
+        ("stiffness_unit", "the data's stiffness unit"),
+        ("sha256", "SHA-256 of the input file"),
     )),
     *(Name(f"{part}_s", f"time spent: {part.replace('_', ' ')}", "s") for part in (
         "build", "steady", "companions", "linear", "creep", "fit", "spectra", "harmonic", "load_curve", "total")),

@@ -142,7 +142,8 @@ class Observation:
         if self.kind == "history":
             grid, A, jump_lags = self._operator
             kind = "relaxation" if self.control == "strain" else "creep"
-            cols = [A @ c for c in self._kernel_derivatives(model, kind, 1, "grid", grid)]
+            kernels = self._kernel_derivatives(model, kind, 1, "grid", grid)
+            cols = list((A @ np.column_stack(kernels)).T) if kernels else []
             u0 = float(self.input[0])
             if u0 != 0.0:
                 jump = self._kernel_derivatives(model, kind, 0, "jump", jump_lags)
@@ -196,19 +197,26 @@ class Observation:
         grid = np.exp(np.linspace(np.log(lags_min) - 0.05, np.log(lags_max) + 0.05, points + 2))
         ln_grid = np.log(grid)
         h = ln_grid[1] - ln_grid[0]
-        A = np.zeros((n, grid.size))
-        for j in range(1, n):
-            rows = np.arange(j, n)
-            for lag, sign in ((t[rows] - t[j - 1], 1.0), (t[rows] - t[j], -1.0)):
-                positive = lag > 0
-                if not np.any(positive):
-                    continue
-                r, lg = rows[positive], np.log(lag[positive])
-                base = np.clip(np.floor((lg - ln_grid[0]) / h).astype(int) - 1, 0, grid.size - 4)
-                xi = (lg - ln_grid[base]) / h  # position within the four nodes base … base+3
-                weights = _lagrange4(xi)
-                for m in range(4):  # rows r are distinct: a plain += adds each once
-                    A[r, base + m] += sign * slopes[j - 1] * weights[:, m]
+        g = grid.size
+        flat = np.zeros(n * g)
+        active = np.flatnonzero(slopes != 0.0) + 1  # segments j = 1 … n-1 where the input moves
+        for chunk in np.array_split(active, max(1, active.size // 64)):
+            rows, lags, coef = [], [], []
+            for j in chunk:
+                r = np.arange(j, n)
+                for lag, sign in ((t[r] - t[j - 1], 1.0), (t[r] - t[j], -1.0)):
+                    positive = lag > 0
+                    rows.append(r[positive])
+                    lags.append(lag[positive])
+                    coef.append(np.full(int(positive.sum()), sign * slopes[j - 1]))
+            if not rows:
+                continue
+            r, lg, c = np.concatenate(rows), np.log(np.concatenate(lags)), np.concatenate(coef)
+            base = np.clip(np.floor((lg - ln_grid[0]) / h).astype(int) - 1, 0, g - 4)
+            weights = _lagrange4((lg - ln_grid[base]) / h)  # position within the four nodes base … base+3
+            for m in range(4):
+                flat += np.bincount(r * g + base + m, c * weights[:, m], minlength=n * g)
+        A = flat.reshape(n, g)
         return grid, A, t - t0
 
     def _history(self, model) -> np.ndarray:
