@@ -745,9 +745,12 @@ def _result(c: CandidateFit, fits, selection, datasets, loss, f_scale, outliers,
         predictions.append(pred)
         y, p = obs.y[obs.fitted], pred[obs.fitted]
         rel.append(float(np.sqrt(np.mean(((p - y) / (y if ds.relative else np.max(np.abs(y)))) ** 2))))
-    # the objective's RMS without the weights (relative to the data)
+    # the objective's RMS without the data sets' weights (relative to the data); with a robust loss
+    # each residual counts with its weight ρ′((r/f)²), as the fit counted it
     unweighted = np.concatenate([ds.factors * (pred[ds.observation.fitted] - ds.observation.y[ds.observation.fitted])
                                  for ds, pred in zip(datasets, predictions)])
+    if loss != "linear" and f_scale:
+        unweighted = unweighted * np.sqrt(LOSSES[loss]((c.residual / f_scale) ** 2))
     rms = float(np.sqrt(np.mean(unweighted**2)))
     warnings = []
     if c.active.size and np.any(c.active != 0):
