@@ -331,7 +331,7 @@ def _fit_material_and_write(files, options: dict, material: dict, load_step, sig
                             plots: bool) -> None:
     """Read every file, fit one model to them, write the files, print the report; exit 1 when the
     fit fails its checks (everything written, marked ``success: false``)."""
-    from porolube.analysis.fit_data import fit_data
+    from porolube.analysis.fit_data import check_joint, fit_data
     from porolube.io.data_fit_files import data_fit_files
     from porolube.io.rheo_data import read_data_csv
 
@@ -339,6 +339,7 @@ def _fit_material_and_write(files, options: dict, material: dict, load_step, sig
                           load_step=load_step, sigma_column=sigma_column) for f in files]
     n = options["elements"] if options["elements"] != "auto" else None
     model = "auto" if options["model"] == "auto" else options["model"]
+    check_joint(data, material["weights"])
     target = target_of()
     result = fit_data(data, material["weights"], model=model, elements=n, fix=options["fix"],
                       bounds=options["bounds"], loss=options["loss"], f_scale=options["f_scale"])
@@ -366,9 +367,12 @@ def _is_plain_creep(files, material: dict, options: dict) -> bool:
         with open(files[0], "rb") as fh:
             head = fh.read(1 << 16)
         table = parse_table(head, files[0])
-        return detect_kind(table.header, table.where, table.header_line, material["kind"]) == "creep"
     except (OSError, UserInputError):
         return True  # the creep reader says what is wrong, as it always has
+    try:
+        return detect_kind(table.header, table.where, table.header_line, material["kind"]) == "creep"
+    except UserInputError:
+        return False  # the data reader names the kinds the header fits
 
 
 @app.command("fit")

@@ -135,6 +135,20 @@ class DataFitResult:
         return "\n".join(lines)
 
 
+def check_joint(data: list[MeasuredData], weights: list[float] | None) -> tuple[list[float], str]:
+    """(the weights, the one stiffness unit) of files fitted together, or the refusal."""
+    if not data:
+        raise UserInputError("give at least one data file to fit")
+    weights = [1.0] * len(data) if weights is None else [float(w) for w in weights]
+    if len(weights) != len(data):
+        raise UserInputError(f"--weight: {len(weights)} weight(s) for {len(data)} file(s); give one per file")
+    units = {d.unit for d in data}
+    if len(units) > 1:
+        listed = "; ".join(f"{d.source or 'data'}: {UNIT_TEXT[d.unit]}" for d in data)
+        raise UserInputError(f"a joint fit needs one stiffness unit, the files have {len(units)} ({listed})")
+    return weights, units.pop()
+
+
 def fit_data(
     data: list[MeasuredData], weights: list[float] | None = None, *, model: str = "auto", elements: int | None = None,
     fix: Mapping[str, float] | None = None, bounds: Mapping[str, tuple[float | None, float | None]] | None = None,
@@ -156,16 +170,7 @@ def fit_data(
     ------
     UserInputError — files in different units, a bad weight, model, loss or parameter
     """
-    if not data:
-        raise UserInputError("give at least one data file to fit")
-    weights = [1.0] * len(data) if weights is None else [float(w) for w in weights]
-    if len(weights) != len(data):
-        raise UserInputError(f"--weight: {len(weights)} weight(s) for {len(data)} file(s); give one per file")
-    units = {d.unit for d in data}
-    if len(units) > 1:
-        listed = "; ".join(f"{d.source or 'data'}: {UNIT_TEXT[d.unit]}" for d in data)
-        raise UserInputError(f"a joint fit needs one stiffness unit, the files have {len(units)} ({listed})")
-    unit = units.pop()
+    weights, unit = check_joint(data, weights)
     datasets = [Dataset(observation_of(d), w, d.source) for d, w in zip(data, weights)]
     fit = fit_material(datasets, model, elements, fix=fix, bounds=bounds, loss=loss, f_scale=f_scale,
                        stiffness_unit=UNIT_TEXT[unit], progress=progress)

@@ -292,6 +292,7 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("title", "the model in words"),
         ("unit", "the parameter's unit"),
         ("stderr", "the parameter's standard error, in its unit"),
+        ("fixed", "whether the parameter was held (--fix)"),
         ("dataset", "which data set (0-based, in the order given)"),
         ("x", "where: time (s) or angular frequency (rad/s)"),
         ("ramp_s", "duration of the load ramp (s)"),

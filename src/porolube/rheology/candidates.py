@@ -244,7 +244,8 @@ def check_names(spec: Spec, names) -> None:
 
 def kind_unit(kind: str, stiffness: str, order: float | None = None) -> str:
     """A parameter's unit as a report writes it (stiffness unit ``stiffness``)."""
-    return {"modulus": stiffness, "viscosity": f"{stiffness}·s", "time": "s", "order": "",
+    viscosity = {"Pa": "Pa·s", "N/m": "N·s/m", "N/m²": "N·s/m²"}.get(stiffness, f"{stiffness}·s")
+    return {"modulus": stiffness, "viscosity": viscosity, "time": "s", "order": "",
             "compliance": f"1/({stiffness})" if "/" in stiffness else f"1/{stiffness}",
             "quasi": f"{stiffness}·s^{order:.3g}" if order is not None else f"{stiffness}·s^a"}[kind]
 

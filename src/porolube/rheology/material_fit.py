@@ -60,6 +60,9 @@ FINISH_POINTS = 150
 #: The finish is run from the best scouts (two, or one when they agree).
 FINISHES = 2
 
+#: Relative residuals below this RMS are round-off (data written to 11 digits): the floor of S.
+RMS_FLOOR = 1e-9
+
 ProgressCallback = Callable[[int, int, str], None]
 
 
@@ -144,7 +147,9 @@ class CandidateFit:
 
     @property
     def rss(self) -> float:
-        return max(float(self.residual @ self.residual), np.finfo(float).tiny)
+        """Σ r², floored at m·RMS_FLOOR²: below that the residuals are the data's round-off, and
+        criteria comparing two exact fits would compare their round-off."""
+        return max(float(self.residual @ self.residual), self.m * RMS_FLOOR**2)
 
     @property
     def rms(self) -> float:
