@@ -13,6 +13,15 @@ Cases (targets of issues 11 and 14, on the project's 2-core machine):
                1 % noise, linear in time over 0.1 … 3 600 s; target 3 s, 18 s before
 ``wide``       ``fit_model(t, C)`` on 2 000 points over ten decades with a jump and flow;
                the whole model family: target 5 s
+``oscillation`` ``fit_material`` ``auto`` (every family and chain) on 200 frequencies of G′ and G″
+               (a fractional Zener solid, 2 % noise): target 2 s
+``history``    ``fit_material`` of the fractional Zener solid to a 2 000-point strain history
+               (ramp, hold, release, hold; log-spaced times, 1 % noise): target 10 s
+``history-auto`` the same history, ``auto`` over every family and chain
+``relaxation`` ``fit_material`` ``auto`` on pyRheo's fish-muscle relaxation (566 points)
+
+Run with one BLAS thread, as ``porolube`` itself does (``OPENBLAS_NUM_THREADS=1``): on a
+shared two-core machine threaded BLAS makes the history's matrix products ten times slower.
 
 After one warm-up fit (imports, caches) it prints the median, min and max wall time of
 ``--repeats`` fits, the residual evaluations and starts, and the Mittag-Leffler calls
@@ -42,6 +51,32 @@ def _instrument_curve(n: int, span: tuple[float, float], log: bool, seed: int):
     return t, C * (1.0 + 0.01 * np.random.default_rng(seed).standard_normal(n))
 
 
+def _material(name: str):
+    """(data sets, model) of a material-fit case."""
+    from porolube.rheology.material_fit import Dataset
+    from porolube.rheology.observations import Observation, history_fitted
+    from porolube.rheology.springpots import build
+
+    truth = build("fractional_zener_solid", dict(G_e=1e3, G=5e3, V=2e3, alpha=0.45))
+    rng = np.random.default_rng(1)
+    if name == "oscillation":
+        w = np.logspace(-2, 3, 200)
+        g = truth.impedance(w)
+        y = np.concatenate([g.real, g.imag]) * (1 + 0.02 * rng.standard_normal(400))
+        return [Dataset(Observation("oscillation", w, y))], "auto"
+    if name == "relaxation":
+        rows = [r.split(",") for r in (HERE.parent / "tests" / "validation" / "data" / "pyrheo" /
+                                       "fish_muscle_relaxation.csv").read_text().splitlines()[4:]]
+        t, G = np.array(rows, dtype=float).T
+        return [Dataset(Observation("relaxation", t, G))], "auto"
+    t = np.unique(np.concatenate([[0.0], np.logspace(-3, np.log10(60.0), 1999)]))
+    strain = np.interp(t, [0, 1, 20, 21, 60], [0, 0.01, 0.01, 0.0, 0.0])
+    stress = Observation("history", t, np.zeros(t.size), control="strain", input=strain).predict(truth)
+    stress = stress + 0.01 * np.max(np.abs(stress)) * rng.standard_normal(t.size)
+    obs = Observation("history", t, stress, control="strain", input=strain, fitted=history_fitted(t, strain))
+    return [Dataset(obs)], ("auto" if name == "history-auto" else "fractional_zener_solid")
+
+
 def cases() -> dict:
     from porolube.rheology.examples import example_creep
 
@@ -52,12 +87,14 @@ def cases() -> dict:
         "flexible": ("chain", flex[:, 0], flex[:, 1]),
         "instrument": ("model", *_instrument_curve(3600, (0.1, 3600.0), False, 1)),
         "wide": ("model", *_instrument_curve(2000, (1e-5, 1e5), True, 2)),
+        **{name: ("material", name, None) for name in ("oscillation", "relaxation", "history", "history-auto")},
     }
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--case", choices=["example", "flexible", "instrument", "wide", "all"], default="all")
+    parser.add_argument("--case", choices=["example", "flexible", "instrument", "wide", "oscillation", "relaxation",
+                                           "history", "history-auto", "all"], default="all")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true", help="print the top of a cProfile of one fit")
     args = parser.parse_args()
@@ -79,6 +116,28 @@ def main() -> None:
     names = list(todo) if args.case == "all" else [args.case]
     for name in names:
         kind, t, C = todo[name]
+        if kind == "material":
+            from porolube.rheology.material_fit import fit_material
+
+            datasets, model = _material(name)
+
+            def fit():
+                return fit_material(datasets, model)
+
+            fit()  # warm-up (the history's operator is built once per data set)
+            times, cpu = [], []
+            for _ in range(args.repeats):
+                t0, c0 = time.perf_counter(), time.process_time()
+                result = fit()
+                times.append(time.perf_counter() - t0)
+                cpu.append(time.process_time() - c0)
+            n = sum(d.observation.n for d in datasets)
+            print(f"{name}: {n} values fitted, fit_material {model!r}, {args.repeats} repeats: median "
+                  f"{statistics.median(times):.3f} s  min {min(times):.3f}  max {max(times):.3f} "
+                  f"(CPU median {statistics.median(cpu):.3f} s); "
+                  f"{result.spec.label}, relative RMS {result.relative_rms[0]:.4g}, success = {result.success}, "
+                  f"residual evaluations = {result.nfev}, starts = {result.starts}", flush=True)
+            continue
 
         def fit():
             if kind == "model" and has_model:

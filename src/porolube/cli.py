@@ -327,16 +327,12 @@ def _material_options(kind, ramp, control, weights, n_files: int) -> dict:
     return {"kind": kind, "ramp_s": ramp_s, "control": control, "weights": values or None}
 
 
-def _fit_material_and_write(files, options: dict, material: dict, load_step, sigma_column, target_of,
-                            plots: bool) -> None:
-    """Read every file, fit one model to them, write the files, print the report; exit 1 when the
+def _fit_material_and_write(data: list, options: dict, material: dict, target_of, plots: bool) -> None:
+    """Fit one model to every data file read, write the files, print the report; exit 1 when the
     fit fails its checks (everything written, marked ``success: false``)."""
     from porolube.analysis.fit_data import check_joint, fit_data
     from porolube.io.data_fit_files import data_fit_files
-    from porolube.io.rheo_data import read_data_csv
 
-    data = [read_data_csv(f, kind=material["kind"], ramp_s=material["ramp_s"], control=material["control"],
-                          load_step=load_step, sigma_column=sigma_column) for f in files]
     n = options["elements"] if options["elements"] != "auto" else None
     model = "auto" if options["model"] == "auto" else options["model"]
     check_joint(data, material["weights"])
@@ -431,16 +427,26 @@ def fit_command(
     material = _material_options(kind, ramp, control, weight, max(len(files), 1))
     if load_step is not None:
         parse_load_step(load_step)  # a bad value is named before the file is read
-    if files and not example and not _is_plain_creep(files, material, options):
+    from porolube.rheology.fitting import MODELS
+
+    if (files and not example and not _is_plain_creep(files, material, options)) or (
+            example and options["model"] not in MODELS):
+        from porolube.io.rheo_data import example_data, read_data_csv
+
         if objective is not None or time_window is not None:
             raise UserInputError("--objective and --time-window apply to one creep curve fitted with a chain")
+        if example and (files or load_step is not None or sigma_column is not None):
+            raise UserInputError("--example takes no DATA.csv, --load-step or --sigma-column")
+        data = [example_data()] if example else [
+            read_data_csv(f, kind=material["kind"], ramp_s=material["ramp_s"], control=material["control"],
+                          load_step=load_step, sigma_column=sigma_column) for f in files]
 
         def target_of():
             folder = check_output_folder(out)
             _STATE["out"] = folder
             return folder
 
-        _fit_material_and_write(files, options, material, load_step, sigma_column, target_of, not no_plots)
+        _fit_material_and_write(data, options, material, target_of, not no_plots)
         return
     if example:
         if files or load_step is not None or sigma_column is not None:

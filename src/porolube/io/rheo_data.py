@@ -324,6 +324,15 @@ def _history(table, source, digest, control) -> MeasuredData:
                         digest, control=control, input=values[given], notes=tuple(notes))
 
 
+def example_data() -> MeasuredData:
+    """The bundled example creep curve (porolube.rheology.examples) as a data file read."""
+    from porolube.rheology.examples import example_creep
+
+    curve = example_creep()
+    return MeasuredData("creep", curve.time_s, {curve.column: curve.compliance}, ("time_s", curve.column),
+                        UNIT_OF[curve.column], curve.source, curve.source_sha256, creep=curve)
+
+
 def read_data_csv(path: str | os.PathLike, **options) -> MeasuredData:
     """Read a data file (at most ``MAX_BYTES``); ``options`` as for :func:`parse_data_csv`."""
     path = Path(path)

@@ -31,8 +31,9 @@ docs/theory.md, "Models beyond the chains"; docs/fitting.md.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Mapping
 
 import numpy as np
@@ -42,7 +43,7 @@ from scipy.special import expit
 from porolube.errors import UserInputError
 from porolube.rheology.candidates import Scales, Spec, all_specs, check_names, kind_unit, spec_named, starts
 from porolube.rheology.fitting import DELTA_BIC, LOSSES, RMS_LIMIT, RMS_TOLERANCE
-from porolube.rheology.objectives import RELATIVE_RANGE
+from porolube.rheology.material_result import CandidateFit, Dataset, FitParameter, MaterialFit, finite as _finite
 from porolube.rheology.observations import Observation
 from porolube.rheology.outliers import Outlier, find_outliers
 from porolube.rheology.selection import is_white
@@ -60,239 +61,7 @@ FINISH_POINTS = 150
 #: The finish is run from the best scouts (two, or one when they agree).
 FINISHES = 2
 
-#: Relative residuals below this RMS are round-off (data written to 11 digits): the floor of S.
-RMS_FLOOR = 1e-9
-
 ProgressCallback = Callable[[int, int, str], None]
-
-
-@dataclass(frozen=True, eq=False)
-class Dataset:
-    """One data set of a fit.
-
-    Attributes
-    ----------
-    observation : Observation — what was measured and how a model predicts it
-    weight : float — its weight w in the joint objective (> 0)
-    label : str — a name for reports (the file)
-    """
-
-    observation: Observation
-    weight: float = 1.0
-    label: str = ""
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.weight) and self.weight > 0):
-            raise UserInputError(f"a data set's weight must be positive and finite, got {self.weight!r}")
-
-    @property
-    def factors(self) -> np.ndarray:
-        """q of each fitted value: 1/|y| (relative) or 1/max |y| (scaled)."""
-        y = self.observation.y[self.observation.fitted]
-        if self.relative:
-            return 1.0 / np.abs(y)
-        return np.full(y.shape, 1.0 / float(np.max(np.abs(y))))
-
-    @property
-    def relative(self) -> bool:
-        obs = self.observation
-        y = obs.y[obs.fitted]
-        return obs.kind != "history" and bool(np.all(y > 0) and np.min(y) >= RELATIVE_RANGE * np.max(y))
-
-
-@dataclass(frozen=True)
-class FitParameter:
-    """One fitted parameter.
-
-    Attributes
-    ----------
-    name : str; value : float (its unit); unit : str
-    stderr : float or None — standard error (unit of value); None if held, at a bound, or not identifiable
-    at_bound : str or None — ``"lower"`` or ``"upper"``
-    vary : bool — False when held (``fix``)
-    """
-
-    name: str
-    value: float
-    unit: str
-    stderr: float | None = None
-    at_bound: str | None = None
-    vary: bool = True
-
-    def to_dict(self) -> dict:
-        return {"name": self.name, "value": self.value, "unit": self.unit, "stderr": self.stderr,
-                "at_bound": self.at_bound, "fixed": not self.vary}
-
-
-@dataclass(frozen=True, eq=False)
-class CandidateFit:
-    """One searched candidate: its optimum and criteria."""
-
-    spec: Spec
-    x: np.ndarray  # full x (held values in place)
-    varied: np.ndarray  # which x vary
-    residual: np.ndarray
-    jac: np.ndarray  # ∂r/∂x over the varied
-    active: np.ndarray  # −1/0/1 per varied
-    status: int
-    nfev: int
-    starts: int
-    m: int
-    rejected: str | None = None
-    f_scale: float | None = None
-
-    @property
-    def k(self) -> int:
-        return int(self.varied.sum())
-
-    @property
-    def rss(self) -> float:
-        """Σ r², floored at m·RMS_FLOOR²: below that the residuals are the data's round-off, and
-        criteria comparing two exact fits would compare their round-off."""
-        return max(float(self.residual @ self.residual), self.m * RMS_FLOOR**2)
-
-    @property
-    def rms(self) -> float:
-        return float(np.sqrt(self.rss / self.m))
-
-    @property
-    def bic(self) -> float:
-        return self.m * math.log(self.rss / self.m) + self.k * math.log(self.m)
-
-    @property
-    def aic(self) -> float:
-        return self.m * math.log(self.rss / self.m) + 2 * self.k
-
-    def to_dict(self, chosen: bool) -> dict:
-        return {"model": self.spec.name, "n_elements": self.spec.elements, "n_params": self.k, "rss": self.rss,
-                "aic": self.aic, "bic": self.bic, "rms_residual": self.rms, "rejected": self.rejected,
-                "chosen": chosen}
-
-
-@dataclass(frozen=True, eq=False)
-class MaterialFit:
-    """The result of :func:`fit_material`; ``print(fit)`` shows its report.
-
-    Attributes
-    ----------
-    success : bool; message : str
-    spec : Spec — the model chosen; model : Network or Chain — the fitted record
-    parameters : tuple of FitParameter
-    correlation : ndarray; correlation_names : tuple of str — over the free parameters
-    datasets : tuple of Dataset
-    predictions : tuple of ndarray — the model's values per data set (every entry of y)
-    rms_residual : float — √(Σr²/m) of the objective (relative to the data)
-    relative_rms : tuple of float — per data set, √mean((model − data)/data)² over the
-        values fitted (over max |data| where the objective is scaled)
-    criteria : tuple of CandidateFit; selection : str
-    loss : str; f_scale : float or None
-    outliers : tuple of (data-set index, Outlier)
-    nfev, starts : int; warnings : tuple of str
-    """
-
-    success: bool
-    message: str
-    spec: Spec
-    model: object
-    parameters: tuple[FitParameter, ...]
-    correlation: np.ndarray
-    correlation_names: tuple[str, ...]
-    datasets: tuple[Dataset, ...]
-    predictions: tuple[np.ndarray, ...]
-    rms_residual: float
-    relative_rms: tuple[float, ...]
-    criteria: tuple[CandidateFit, ...]
-    selection: str
-    loss: str = "linear"
-    f_scale: float | None = None
-    outliers: tuple[tuple[int, Outlier], ...] = ()
-    nfev: int = 0
-    starts: int = 0
-    warnings: tuple[str, ...] = field(default_factory=tuple)
-
-    @property
-    def values(self) -> dict[str, float]:
-        return {p.name: p.value for p in self.parameters}
-
-    def to_dict(self) -> dict:
-        """A JSON-ready record (the model, parameters with units, criteria, checks)."""
-        return {
-            "success": bool(self.success), "message": self.message, "model": self.spec.name,
-            "title": self.spec.title, "n_elements": self.spec.elements,
-            "parameters": [p.to_dict() for p in self.parameters],
-            "correlations": {"names": list(self.correlation_names),
-                             "matrix": [[_finite(v) for v in row] for row in np.asarray(self.correlation)]},
-            "rms_residual": float(self.rms_residual),
-            "relative_rms": [float(r) for r in self.relative_rms],
-            "criteria": [c.to_dict(c.spec.label == self.spec.label) for c in self.criteria],
-            "selection": self.selection, "loss": {"name": self.loss, "f_scale": _finite(self.f_scale)},
-            "outliers": [{"dataset": i, "x": o.x, "value": o.value, "expected": o.expected, "sigmas": _finite(o.sigmas)}
-                         for i, o in self.outliers],
-            "nfev": int(self.nfev), "starts": int(self.starts), "warnings": list(self.warnings),
-            "static_stiffness": _finite(getattr(self.model, "static_stiffness", float("nan"))),
-        }
-
-    def report(self, stiffness: str = "Pa", min_correlation: float = 0.1) -> str:
-        """An lmfit-style text report."""
-        n_values = sum(d.observation.n for d in self.datasets)
-        lines = [
-            "[[Fit of a material model]]",
-            f"    success          = {self.success}",
-            f"    message          = {self.message}",
-            f"    model            = {self.spec.label}: {self.spec.title}",
-            f"    selection        = {self.selection}",
-            f"    data             = " + "; ".join(
-                f"{d.label or 'data'} ({d.observation.kind}, {d.observation.n} values"
-                f"{'' if d.weight == 1 else f', weight {d.weight:g}'})" for d in self.datasets),
-            f"    values fitted    = {n_values}; function evals = {self.nfev} (starts = {self.starts})",
-            f"    rms residual     = {self.rms_residual:.4g} (relative to the data); per data set "
-            + ", ".join(f"{100 * r:.3g} %" for r in self.relative_rms)
-            + ("" if self.loss == "linear" else f"; robust loss {self.loss}, f_scale {self.f_scale:.3g}"),
-        ]
-        static = getattr(self.model, "static_stiffness", None)
-        if static is not None:
-            lines.append(f"    static stiffness = {static:.6g} {stiffness}" if static > 0 else
-                         "    static stiffness = none (the model flows)")
-        lines += ["[[Criteria]]", "    model                               k          rss          BIC  note"]
-        for c in self.criteria:
-            note = "chosen" if c.spec.label == self.spec.label else (c.rejected or "")
-            lines.append(f"    {c.spec.label:<35s} {c.k:<2d} {c.rss:12.4e} {c.bic:12.2f}  {note}")
-        lines.append("[[Variables]]")
-        for p in self.parameters:
-            head = f"    {p.name + ':':<10s} {p.value:14.6g} {p.unit:<12s}"
-            if not p.vary:
-                lines.append(f"{head} (fixed)")
-            elif p.at_bound:
-                lines.append(f"{head} at {p.at_bound} bound (held for the errors)")
-            elif p.stderr is None:
-                lines.append(f"{head} +/- (unavailable)")
-            else:
-                lines.append(f"{head} +/- {p.stderr:.3g} ({100 * p.stderr / abs(p.value):.3g} %)")
-        names, pairs = self.correlation_names, []
-        for a in range(len(names)):
-            for b in range(a + 1, len(names)):
-                r = self.correlation[a, b]
-                if np.isfinite(r) and abs(r) >= min_correlation:
-                    pairs.append((abs(r), f"    C({names[a]}, {names[b]}) = {r:+.4f}"))
-        if pairs:
-            lines.append(f"[[Correlations]] (unreported correlations are < {min_correlation:.3f})")
-            lines.extend(text for _, text in sorted(pairs, reverse=True))
-        if self.outliers:
-            lines.append("[[Outliers]] (isolated values far from what their neighbours give)")
-            for i, o in self.outliers:
-                x_name, x_unit = ("ω", "rad/s") if self.datasets[i].observation.kind == "oscillation" else ("t", "s")
-                lines.append(f"    {self.datasets[i].label or 'data'}: {o.describe(x_name, x_unit, 'value')}")
-        if self.warnings:
-            lines.append("[[Warnings]]")
-            lines.extend(f"    {w}" for w in self.warnings)
-        return "\n".join(lines)
-
-    def __str__(self) -> str:
-        return self.report()
-
-
-def _finite(x) -> float | None:
-    return float(x) if x is not None and np.isfinite(x) else None
 
 
 # --------------------------------------------------------------------------- the objective
@@ -467,7 +236,10 @@ def _search(spec: Spec, datasets: list[Dataset], scales: Scales, held: Mapping[s
     if finishing is not f:
         f.nfev += finishing.nfev
     best = min(finished or scouts[:1], key=lambda r: 0.5 * float(r.fun @ r.fun) if loss == "linear" else r.cost)
-    return _assessed(spec, f, best, x0s, varied, vlo, vhi, m, loss, f_scale)
+    out = _assessed(spec, f, best, x0s, varied, vlo, vhi, m, loss, f_scale)
+    if finishing is f:  # finished on every value: its residuals say whether they are noise
+        out = dataclasses.replace(out, white=bool(is_white(out.residual)))
+    return out
 
 
 def polish(c: CandidateFit, datasets: list[Dataset], scales: Scales, held: Mapping[str, float],
@@ -484,8 +256,7 @@ def polish(c: CandidateFit, datasets: list[Dataset], scales: Scales, held: Mappi
     if res is None:
         return c
     out = _assessed(c.spec, f, res, [None] * c.starts, c.varied, vlo, vhi, c.m, loss, c.f_scale or f_scale)
-    return CandidateFit(out.spec, out.x, out.varied, out.residual, out.jac, out.active, out.status,
-                        out.nfev + c.nfev, out.starts, out.m, _rejection(out), out.f_scale)
+    return dataclasses.replace(out, nfev=out.nfev + c.nfev, rejected=_rejection(out), white=is_white(out.residual))
 
 
 def _assessed(spec, f, best, x0s, varied, vlo, vhi, m, loss, f_scale) -> CandidateFit:
@@ -668,10 +439,12 @@ def fit_material(
             skipped += 1
             continue
         fit = _search(spec, datasets, scales, fix, bounds, loss, f_scale)
-        fit = CandidateFit(fit.spec, fit.x, fit.varied, fit.residual, fit.jac, fit.active, fit.status, fit.nfev,
-                           fit.starts, fit.m, _rejection(fit), fit.f_scale)
+        fit = dataclasses.replace(fit, rejected=_rejection(fit))
+        if fit.rejected is None and fit.rms <= min((c.rms for c in fits), default=math.inf):
+            # the best so far: finished on every value, so that its residuals say whether they are noise
+            fit = polish(fit, datasets, scales, fix, bounds, loss, f_scale)
         fits.append(fit)
-        if fit.rejected is None and is_white(fit.residual):
+        if fit.rejected is None and fit.white:
             # its residuals are noise: no model of as many parameters or more can lower BIC by delta_bic
             white_k = min(white_k, fit.k)
     if progress is not None:
