@@ -309,14 +309,22 @@ def _material_options(kind, ramp, control, weights, n_files: int) -> dict:
 
     if kind is not None and kind not in KINDS:
         raise UserInputError(f"--kind must be one of {', '.join(KINDS)}, got {kind[:40]!r}")
-    ramp_s = None
-    if ramp is not None:
+    ramps = []
+    for text in ramp or []:
+        if text.strip().lower() == "none":
+            ramps.append(None)
+            continue
         try:
-            ramp_s = to_si(ramp, DIMENSIONS["time"]) if not ramp.strip().replace(".", "", 1).isdigit() else float(ramp)
+            value = to_si(text, DIMENSIONS["time"]) if not text.strip().replace(".", "", 1).isdigit() else float(text)
         except QuantityError as exc:
             raise UserInputError(f"--ramp: {exc}") from None
-        if not ramp_s > 0:
-            raise UserInputError(f"--ramp must be a positive duration, got {ramp[:40]!r}")
+        if not value > 0:
+            raise UserInputError(f"--ramp must be a positive duration, got {text[:40]!r}")
+        ramps.append(value)
+    if len(ramps) > 1 and len(ramps) != n_files:
+        raise UserInputError(f"--ramp: {len(ramps)} durations for {n_files} file(s); give one for all, or one per "
+                             "file in order ('none' for a file without a ramp)")
+    ramp_s = (ramps * n_files if len(ramps) == 1 else ramps) if ramps else [None] * n_files
     if control is not None and control not in ("stress", "strain"):
         raise UserInputError(f"--control must be stress or strain, got {control[:40]!r}")
     values = [_number(w, "--weight", "a positive number") for w in (weights or [])]
@@ -355,7 +363,7 @@ def _is_plain_creep(files, material: dict, options: dict) -> bool:
     from porolube.io.table_csv import parse_table
     from porolube.rheology.fitting import MODELS
 
-    if len(files) != 1 or material["ramp_s"] is not None or options["model"] not in MODELS:
+    if len(files) != 1 or material["ramp_s"][0] is not None or options["model"] not in MODELS:
         return False
     if material["kind"] not in (None, "creep"):
         return False
@@ -409,8 +417,9 @@ def fit_command(
                                 help="residual scale of a robust loss (default: from the residuals' median)"),
     kind: str = typer.Option(None, "--kind", metavar="KIND",
                              help="creep, relaxation, oscillation or history (default: from the header)"),
-    ramp: str = typer.Option(None, "--ramp", metavar="DURATION",
-                             help="the load reached its held value over this ramp ('0.5 s'; creep, relaxation)"),
+    ramp: list[str] = typer.Option(None, "--ramp", metavar="DURATION",
+                                   help="the load reached its held value over this ramp ('0.5 s'; creep, "
+                                        "relaxation); one for every file, or one per file in order ('none')"),
     control: str = typer.Option(None, "--control", metavar="stress|strain",
                                 help="a history's controlled signal (default: the piecewise-linear one)"),
     weight: list[str] = typer.Option(None, "--weight", metavar="W",
@@ -438,8 +447,8 @@ def fit_command(
         if example and (files or load_step is not None or sigma_column is not None):
             raise UserInputError("--example takes no DATA.csv, --load-step or --sigma-column")
         data = [example_data()] if example else [
-            read_data_csv(f, kind=material["kind"], ramp_s=material["ramp_s"], control=material["control"],
-                          load_step=load_step, sigma_column=sigma_column) for f in files]
+            read_data_csv(f, kind=material["kind"], ramp_s=r, control=material["control"], load_step=load_step,
+                          sigma_column=sigma_column) for f, r in zip(files, material["ramp_s"])]
 
         def target_of():
             folder = check_output_folder(out)

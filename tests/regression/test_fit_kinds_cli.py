@@ -243,3 +243,33 @@ def test_a_joint_fit_refuses_two_units(tmp_path):
     write(other, "time_s,stiffness_N_per_m2", (t, model().relaxation(t)))
     status = main(["fit", str(relaxation_file(tmp_path)), str(other), "--no-plots", "--out", str(tmp_path / "o")])
     assert status == 2 and not (tmp_path / "o").exists()
+
+
+# --------------------------------------------------------------------------- the shipped examples
+def test_shipped_material_examples_are_what_the_package_makes():
+    from porolube.rheology.material_examples import MATERIAL_EXAMPLES, material_csv_path, material_csv_text
+
+    for name in MATERIAL_EXAMPLES:
+        assert material_csv_path(name).read_text() == material_csv_text(name), name
+
+
+@pytest.mark.parametrize("name, options, chosen", [
+    ("relaxation", (), "fractional_zener_solid"), ("oscillation", (), "fractional_maxwell"),
+    ("history", (), "fractional_zener_solid"), ("ramp", ("--ramp", "1 s", "--model", "fractional_zener_solid"),
+                                                "fractional_zener_solid")])
+def test_the_worked_examples_of_docs_fitting_recover_their_models(tmp_path, name, options, chosen):
+    """docs/fitting.md's worked examples: the model each was made from, every parameter within 4
+    standard errors (the report there shows the numbers)."""
+    from porolube.rheology.material_examples import MATERIAL_EXAMPLES, material_csv_path
+
+    out = tmp_path / "o"
+    proc = porolube("fit", str(material_csv_path(name)), *options, "--no-plots", "--out", str(out))
+    record = json.loads((out / "fit.json").read_text())
+    assert proc.returncode == 0 and record["success"] and record["model"] == chosen, proc.stdout[-2000:]
+    truth = MATERIAL_EXAMPLES[name].model[1]
+    for p in record["parameters"]:
+        assert abs(p["value"] - truth[p["name"]]) <= 4 * p["stderr"], p
+    if name == "ramp":  # the same curve treated as an ideal step does not represent the data
+        step = porolube("fit", str(material_csv_path(name)), "--model", "fractional_zener_solid", "--no-plots",
+                        "--out", str(tmp_path / "step"))
+        assert step.returncode == 1 and "exceeds the limit" in step.stderr

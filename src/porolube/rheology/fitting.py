@@ -699,7 +699,7 @@ def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], s
     pulled = [o for o in outliers if weights is None or weights[o.index] >= 0.5]
     if pulled:
         shown = "; ".join(o.describe(unit="") for o in pulled[:3]) + ("; ..." if len(pulled) > 3 else "")
-        said = (f"{len(pulled)} isolated outlier{'s' if len(pulled) > 1 else ''} pull the least-squares fit "
+        said = (f"{len(pulled)} isolated outlier{'s pull' if len(pulled) > 1 else ' pulls'} the least-squares fit "
                 f"({shown}, {max(o.sigmas for o in pulled):.3g} sigma): check the data, drop "
                 f"{'them' if len(pulled) > 1 else 'it'}, or fit with a robust loss (--robust)")
         message = f"{message}; {said}" if not success else said

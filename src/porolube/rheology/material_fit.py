@@ -48,7 +48,7 @@ from porolube.rheology.observations import Observation
 from porolube.rheology.outliers import Outlier, find_outliers
 from porolube.rheology.selection import is_white
 
-#: Starts per candidate: this many plus one per varied parameter.
+#: Starts per candidate: this many plus one per two varied parameters.
 BASE_STARTS = 3
 #: Steps of a scout and of a finish, times the varied parameters + 1 (SciPy counts the
 #: residual evaluations outside its finite-difference Jacobians).
@@ -199,7 +199,7 @@ def _search(spec: Spec, datasets: list[Dataset], scales: Scales, held: Mapping[s
     check_names(spec, list(held) + list(bounds))
     lo, hi = _bounds(spec, scales, bounds)
     varied = np.array([p not in held for p in spec.parameters])
-    x0s = starts(spec, scales, BASE_STARTS + int(varied.sum()), held)
+    x0s = starts(spec, scales, BASE_STARTS + (int(varied.sum()) + 1) // 2, held)
     x_held = x0s[0].copy()
     for name, value in held.items():
         i = spec.parameters.index(name)
@@ -549,7 +549,7 @@ def _result(c: CandidateFit, fits, selection, datasets, loss, f_scale, outliers,
                    f"the limit {RMS_LIMIT:g} (docs/fitting.md)")
     if outliers and loss == "linear":
         shown = "; ".join(o.describe("x", "", "value") for _, o in outliers[:3])
-        said = (f"{len(outliers)} isolated outlier{'s' if len(outliers) > 1 else ''} pull the least-squares fit "
+        said = (f"{len(outliers)} isolated outlier{'s pull' if len(outliers) > 1 else ' pulls'} the least-squares fit "
                 f"({shown}): check the data, drop {'them' if len(outliers) > 1 else 'it'}, or fit with --robust")
         message = f"{message}; {said}" if not success else said
         success = False

@@ -205,7 +205,10 @@ class MaterialFit:
                 f"{d.label or 'data'} ({d.observation.kind}, {d.observation.n} values"
                 f"{'' if d.weight == 1 else f', weight {d.weight:g}'})" for d in self.datasets),
             f"    values fitted    = {n_values}; function evals = {self.nfev} (starts = {self.starts})",
-            f"    rms residual     = {self.rms_residual:.4g} (relative to the data); per data set "
+            f"    rms residual     = {self.rms_residual:.4g} ("
+            + ("relative to the data" if all(d.relative for d in self.datasets) else
+               "relative to each value, or to the largest |value| where values change sign (a history)")
+            + "); per data set "
             + ", ".join(f"{100 * r:.3g} %" for r in self.relative_rms)
             + ("" if self.loss == "linear" else f"; robust loss {self.loss}, f_scale {self.f_scale:.3g}"),
         ]
