@@ -94,7 +94,7 @@ def test_closed_forms_agree_with_the_talbot_inverse(name):
         for view, talbot, exact in ((m.relaxation_integral, talbot_G, m.exact_relaxation),
                                     (m.creep_integral, talbot_J, m.exact_creep)):
             got = view(T, k)
-            # the Talbot rule's error is ~1e-11 of the function's scale near t
+            # the Talbot rule's error: measured at most 3.3e-9 of the function's largest value here
             np.testing.assert_allclose(got, talbot, rtol=3e-9, atol=1e-9 * np.max(np.abs(talbot)))
     assert m.exact_relaxation  # every family's G(t) is a sum of Mittag-Leffler terms
     if name in ("standard_linear_solid", "fractional_maxwell", "fractional_kelvin_voigt", "fractional_zener_solid",
@@ -179,7 +179,7 @@ SPECS = [family_spec(n) for n in FAMILIES] + [chain_spec(f, n) for n in (1, 2) f
 def test_jacobians_agree_with_central_differences(spec):
     vals = values_for(spec)
     m, x = spec.build(vals), spec.to_x(vals)
-    # to 10 s: the Talbot rule's absolute error (~1e-11 of the scale) is no relative error there,
+    # to 10 s: the Talbot rule's absolute error (~1e-9 of the scale) is no relative error there,
     # whereas a Maxwell relaxation at t = 25 tau has fallen to 1e-11 of its scale
     t = np.logspace(-2, 1, 30)
     tt = np.linspace(0, 20, 120)

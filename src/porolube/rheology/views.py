@@ -15,8 +15,8 @@ Where a closed form exists the model gives it as Mittag-Leffler terms
 
 whose Laplace transform is A s^(β−c)/(s^β + λ) and whose k-fold integral is the same term
 with c + k, so every view is exact.  Otherwise the inverse transform is numerical: the
-fixed Talbot rule of :mod:`porolube.rheology.laplace` (24 nodes, error ~1e-11 of the
-function's scale).  docs/theory.md ("Models beyond the chains") and
+fixed Talbot rule of :mod:`porolube.rheology.laplace` (24 nodes; measured within 3.3e-9
+of the function's largest value over 1e-3 … 1e3 s, every family and integral).  docs/theory.md ("Models beyond the chains") and
 tests/verification/test_rheology_views.py check each route against the other and against
 the interconversion identity ∫₀ᵗ G(t − u) J(u) du = t.
 
