@@ -53,6 +53,8 @@ _EXPORTS = {
     "Chain": "porolube.rheology.models",
     "FractionalKelvinVoigt": "porolube.rheology.models",
     "read_creep_csv": "porolube.io.creep_csv",
+    "read_data_csv": "porolube.io.rheo_data",
+    "fit_data": "porolube.analysis.fit_data",
     "CreepData": "porolube.io.creep_csv",
     "MODELS": "porolube.coupled.models",
     "BearingModel": "porolube.coupled.models",

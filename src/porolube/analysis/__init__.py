@@ -7,6 +7,7 @@ module             its one job
 ``results``        RunResult, StepFailure, Timings: the records of a run
 ``harmonic``       direct K*(ω), its poles and modes, fitted against direct
 ``fit_creep``      ``fit_creep(data)``: the pipeline behind ``porolube fit``
+``fit_data``       ``fit_data(files)``: relaxation, oscillation, histories, joint fits
 ``runner``         many cases as tasks: Dask LocalCluster, a scheduler, or here
 ``sweep``          ``run_sweep(spec, out)``: ``porolube sweep``, resumable
 ``reproduce``      the reference study: every configuration, read back, compared

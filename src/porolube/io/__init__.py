@@ -10,8 +10,11 @@ module             its one job
 ``overrides``      ``--set KEY=VALUE``: parsing, applying, the name tag
 ``units``          pint at the boundary: "number unit" strings → SI floats
 ``provenance``     provenance records and atomic file writes
+``table_csv``      numeric CSV tables: header, columns, the line of every defect
 ``creep_csv``      creep-test CSV → a frozen ``CreepData`` (line-numbered errors)
+``rheo_data``      relaxation, oscillation, history (and creep) files → ``MeasuredData``
 ``fit_files``      a creep fit's files as bytes: fit.json, CSVs, figures
+``data_fit_files`` a material fit's files as bytes: fit.json, fit_curve.csv, spectra
 ``sweep_file``     TOML sweep files → a validated ``SweepSpec`` (every case)
 ``sweep_table``    a sweep's record, attempt logs and table (CSV, Parquet)
 =================  ==================================================

@@ -9,6 +9,7 @@ module                   its one job
 ``harmonic_plots``       direct K*(ω): storage, loss, damping; fit vs direct
 ``rheology_plots``       chain fits: data, fit, residuals, K', K'', damping
 ``fit_plots``            ``porolube fit``'s figures: creep, log–log, residuals, spectra
+``material_plots``       a material fit's figures: G′ G″ on log axes, G(t), histories
 ``reproduce_tables``     the study's tables beside ours (CSV, Markdown)
 ``reproduce_figures``    the study's figures, the published chains dashed
 ``report``               report.md and report.html of a reproduce study

@@ -1,10 +1,12 @@
-"""Rheology: Mittag-Leffler, fractional Kelvin–Voigt chains, fitting and spectra (SPEC §8).
+"""Rheology: Mittag-Leffler, fractional models, fitting and spectra (SPEC §8).
 
 =====================  ====================================================
 module                 its one job
 =====================  ====================================================
 ``mittag_leffler``     E_{α,β}(z): series branches on the negative axis, Garrappa between
 ``models``             fractional Kelvin–Voigt element; chain with series spring, dashpot
+``views``              G(t), J(t) and their integrals from G*(s): closed forms or Talbot
+``springpots``         spring-pot networks: the Maxwell, Kelvin–Voigt, Zener families
 ``spectrum``           model-free NNLS retardation spectrum; K', K'', B tables
 ``laplace``            inverse Laplace transform (fixed Talbot contour)
 ``poles``              poles/zeros: AAA of sampled impedances; fitted chains
@@ -16,7 +18,13 @@ module                 its one job
 ``selection``          candidates (N × form), criteria and the choice by BIC
 ``monotone``           a noise-aware test that a creep curve does not fall
 ``fitting``            fit_model / fit_chain and the ModelFit record
+``outliers``           isolated outliers of a sampled curve, from the data alone
+``observations``       what a test measures: creep, relaxation, oscillation, histories
+``candidates``         the models a material fit tries, their bounds and starts
+``material_fit``       fit_material: families and chains to any data, by BIC
+``material_result``    the MaterialFit record and its report
 ``examples``           the bundled example creep curve, from a stated chain
+``material_examples``  bundled relaxation, oscillation, history and ramp examples
 =====================  ====================================================
 """
 from porolube.rheology.mittag_leffler import mittag_leffler
@@ -41,5 +49,8 @@ __all__ += [
     "retardation_spectrum",
     "spectra",
 ]
+from porolube.rheology.springpots import FAMILIES, Network, Springpot, build
+
+__all__ += ["FAMILIES", "Network", "Springpot", "build"]
 __all__ += ["fit_chain", "fit_model", "chain_params", "model_params", "ChainFit", "ModelFit", "Criterion",
             "Parameter", "Parameters"]
