@@ -122,10 +122,9 @@ class _Objective:
                 pred = obs.predict(model)[obs.fitted]
             parts.append(q * (pred - obs.y[obs.fitted]))
         r = np.concatenate(parts)
-        self._last = (np.array(xv, copy=True), model)
         if not np.all(np.isfinite(r)):
-            # a trial point where the model overflows: the step is refused (an infinite cost), never steered
-            r = np.where(np.isfinite(r), r, 1e150)
+            # no sentinel steers the optimiser: this local solve ends, the other starts go on
+            raise FloatingPointError(f"model {self.spec.label} overflows at these parameters")
         return r
 
 
