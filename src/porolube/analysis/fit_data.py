@@ -32,10 +32,6 @@ from porolube.rheology.spectrum import Spectra, spectra
 
 __all__ = ["fit_data", "DataFitResult", "observation_of"]
 
-#: Viscosity (stiffness × s) suffix of each stiffness unit.
-VISCOSITY_OF = {"Pa": "Pa_s", "N_per_m": "Ns_per_m", "N_per_m2": "Ns_per_m2"}
-
-
 def observation_of(d: MeasuredData) -> Observation:
     """The observation a fit compares with ``d``."""
     if d.kind == "oscillation":

@@ -24,6 +24,7 @@ import numpy as np
 
 from porolube.io.names import columns
 from porolube.io.provenance import provenance
+from porolube.io.rheo_data import VISCOSITY_OF
 
 __all__ = ["data_fit_files", "data_fit_provenance", "curve_name"]
 
@@ -51,8 +52,6 @@ def curve_name(i: int) -> str:
 
 def data_fit_files(result, plots: bool = True) -> dict[str, bytes]:
     """File name → content of every file of a material fit (module docstring); ``fit.json`` last."""
-    from porolube.analysis.fit_data import VISCOSITY_OF
-
     files: dict[str, bytes] = {}
     for i in range(len(result.data)):
         files[curve_name(i)] = _table(result.curve(i))

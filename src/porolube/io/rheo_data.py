@@ -45,6 +45,8 @@ UNIT_OF = {
     "stress_Pa": "Pa",
 }
 UNIT_TEXT = {"Pa": "Pa", "N_per_m": "N/m", "N_per_m2": "N/m²"}
+#: Viscosity (stiffness × s) suffix of each stiffness unit.
+VISCOSITY_OF = {"Pa": "Pa_s", "N_per_m": "Ns_per_m", "N_per_m2": "Ns_per_m2"}
 RELAXATION_COLUMNS = ("modulus_Pa", "stiffness_N_per_m", "stiffness_N_per_m2")
 STORAGE_LOSS = (("storage_Pa", "loss_Pa"), ("storage_N_per_m", "loss_N_per_m"), ("storage_N_per_m2", "loss_N_per_m2"))
 FREQUENCY_COLUMNS = ("omega_rad_s", "frequency_Hz", "frequency_hz")
