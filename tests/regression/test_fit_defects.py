@@ -57,7 +57,8 @@ def one_line_error(proc) -> str:
 GLITCHES = {"last 1e-10": (-1, 1e-10), "middle 1e-10": (150, 1e-10), "last 0": (-1, 0.0)}
 
 
-@pytest.mark.parametrize("name", list(GLITCHES))
+@pytest.mark.parametrize("name", [pytest.param(n, marks=() if n == "last 1e-10" else pytest.mark.slow)
+                                  for n in GLITCHES])
 def test_a_glitch_fails_the_check_and_is_named(tmp_path, name):
     index, value = GLITCHES[name]
     t, C = example()
@@ -82,7 +83,7 @@ def test_uniform_noise_fails_the_check(tmp_path):
     assert "does not represent the data" in record["message"]
 
 
-@pytest.mark.parametrize("option", [("--robust",), ("--loss", "arctan")])
+@pytest.mark.parametrize("option", [("--robust",), pytest.param(("--loss", "arctan"), marks=pytest.mark.slow)])
 def test_robust_loss_down_weights_the_outlier(tmp_path, option):
     t, C = example()
     C[-1] = 1e-10
@@ -130,6 +131,7 @@ def test_a_tiny_load_step_exits_2_naming_the_option(tmp_path):
     assert "--load-step" in err
 
 
+@pytest.mark.slow
 def test_moderate_scales_are_fitted_like_the_example(tmp_path):
     """1e±40 on compliance and 1e±20 on time (inside the limits): the same fit, rescaled."""
     t, C = example()
@@ -174,6 +176,7 @@ def test_compliance_and_a_consistent_displacement_are_fitted_and_said(tmp_path):
     assert "displacement_m" in proc.stdout
 
 
+@pytest.mark.slow
 def test_a_loss_that_only_bounds_influence_fails_honestly_on_a_high_leverage_glitch(tmp_path):
     """soft_l1 bounds a residual's pull in r, not its leverage: with the relative objective a low glitch
     has a 700x Jacobian row, so the fit is still pulled; the check says so (exit 1), it is never success."""

@@ -118,6 +118,7 @@ def test_oscillation_columns_in_hz_and_the_auto_fit(tmp_path):
     assert "criteria" in record and len(record["criteria"]) >= 10
 
 
+@pytest.mark.slow
 def test_a_bearing_runs_spectra_direct_csv_is_fitted_as_it_is(tmp_path):
     run = tmp_path / "run"
     proc = porolube("run", str(CASES / "rigid_porous_k1e-14.toml"), "--method", "harmonic", "--no-plots", "--out",
@@ -163,6 +164,7 @@ def test_a_strain_history_and_a_creep_ramp(tmp_path):
         assert p["value"] == pytest.approx(TRUTH[p["name"]], rel=1e-6)
 
 
+@pytest.mark.slow
 def test_a_master_curve_with_repeated_times_and_a_joint_fit(tmp_path):
     t = np.repeat(np.logspace(-2, 2, 30), 2)  # two temperatures shifted onto one axis
     G = model().relaxation(t) * (1 + 0.01 * np.random.default_rng(9).standard_normal(t.size))
@@ -253,6 +255,7 @@ def test_shipped_material_examples_are_what_the_package_makes():
         assert material_csv_path(name).read_text() == material_csv_text(name), name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, options, chosen", [
     ("relaxation", (), "fractional_zener_solid"), ("oscillation", (), "fractional_maxwell"),
     ("history", (), "fractional_zener_solid"), ("ramp", ("--ramp", "1 s", "--model", "fractional_zener_solid"),
