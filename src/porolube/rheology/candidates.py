@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import zlib
 from dataclasses import dataclass
-from typing import Callable, Mapping
+from typing import Mapping
 
 import numpy as np
 
@@ -249,5 +249,3 @@ def kind_unit(kind: str, stiffness: str, order: float | None = None) -> str:
             "compliance": f"1/({stiffness})" if "/" in stiffness else f"1/{stiffness}",
             "quasi": f"{stiffness}·s^{order:.3g}" if order is not None else f"{stiffness}·s^a"}[kind]
 
-
-Builder = Callable[[Mapping[str, float]], object]

@@ -289,8 +289,7 @@ def _thinned(d: Dataset, points: int = SCOUT_POINTS) -> Dataset:
     if obs.kind == "history":
         fitted = np.zeros(obs.x.size, dtype=bool)
         fitted[pick] = True
-        return Dataset(Observation("history", obs.x, obs.y, control=obs.control, input=obs.input, fitted=fitted,
-                                   _cache=obs._cache), d.weight, d.label)
+        return Dataset(obs.fitting_only(fitted), d.weight, d.label)
     if obs.kind == "oscillation":
         n = obs.x.size
         fitted = np.concatenate([obs.fitted[:n][pick], obs.fitted[n:][pick]])

@@ -90,6 +90,11 @@ class Observation:
         """Values fitted."""
         return int(np.count_nonzero(self.fitted))
 
+    def fitting_only(self, fitted: np.ndarray) -> "Observation":
+        """The same observation fitting only the entries ``fitted`` (a history's operator and
+        Talbot nodes are shared, not built again)."""
+        return Observation(self.kind, self.x, self.y, self.ramp_s, self.control, self.input, fitted, self._cache)
+
     def predict(self, model) -> np.ndarray:
         """The model's values at every entry of ``y`` (their unit)."""
         if self.kind == "oscillation":
@@ -117,7 +122,7 @@ class Observation:
     def _kernel_derivatives(self, model, kind: str, k: int, key: str, t: np.ndarray) -> list[np.ndarray]:
         """∂K⁽⁻ᵏ⁾(t)/∂p for every derivative of ``model.response_s``: the Talbot inverse of
         ∂G*/∂p / s^(1+k) (relaxation) or −∂G*/∂p / (s^(1+k) G*²) (creep)."""
-        out = [np.zeros(t.shape) for _ in range(0)]
+        out = []
         positive = t > 0
         if not np.any(positive):
             return None
