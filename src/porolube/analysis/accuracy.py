@@ -209,10 +209,6 @@ def _relative(a: float | np.ndarray, b: float | np.ndarray, scale=None):
 #: Storage and loss are estimated relative to themselves (floored at this fraction of |K*|, so a
 #: part that is exactly zero has a finite estimate).
 PART_FLOOR = 1e-6
-#: A part below this fraction of |K*(ω)| (a loss near a zero crossing, the storage of a dashpot at
-#: high ω) has its estimate reported and warned of, but a target does not hold it: it hardly moves
-#: the impedance.
-NEGLIGIBLE_PART = 1e-2
 
 
 def part_scale(part: np.ndarray, k: np.ndarray) -> np.ndarray:
@@ -248,8 +244,9 @@ class AccuracyReport:
     met : bool or None — every estimate at or below the target (None without a target)
     levels : tuple of dict — the meshes tried by a run refined to a target, coarsest first
     note : str — a limitation of these estimates ("" when there is none)
-    negligible : dict — key → boolean array over ω: where the spectrum's part is below
-        NEGLIGIBLE_PART |K*|, which a target does not hold
+    to_impedance : dict — key → array over ω: |part| / |K*(ω)| (floored), which turns a storage or
+        loss estimate (relative to the part) into the impedance's relative error, by which
+        warnings and targets judge it
     headline : tuple of str — the keys a warning and a target apply to: the steady state, K and
         B, the creep's final compliance, the run's fitted elements and the direct K*(ω) (and the
         reported spectra when they are the direct ones); the others (the one-element fit, a
@@ -265,19 +262,20 @@ class AccuracyReport:
     met: bool | None = None
     levels: tuple = ()
     note: str = ""
-    negligible: dict = field(default_factory=dict)
+    to_impedance: dict = field(default_factory=dict)
     headline: tuple = ()
 
     def is_headline(self, key: str) -> bool:
         return key in self.headline if self.headline else not key.startswith(("fitted.", "fit_one_element."))
 
-    def held(self, key: str):
-        """``key``'s estimate without the entries a target does not hold (NaN there)."""
-        value = self.estimates[key]
-        mask = self.negligible.get(key)
-        if mask is None or np.shape(mask) != np.shape(value):
+    def held(self, key: str, value=None):
+        """``key``'s estimate as warnings and targets judge it: a spectrum's part relative to |K*(ω)|,
+        anything else as it is (``value``: one part of it instead of the whole estimate)."""
+        value = self.estimates[key] if value is None else value
+        factor = self.to_impedance.get(key)
+        if factor is None or np.shape(factor) != np.shape(value):
             return value
-        return np.where(mask, np.nan, np.asarray(value, dtype=float))
+        return np.asarray(value, dtype=float) * factor
 
     def worst(self) -> tuple[str | None, float]:
         """(key, estimate) of the largest estimate, scalars and arrays alike (None, 0 if none);
@@ -310,13 +308,11 @@ class AccuracyReport:
             fit = largest(parts.get("fit", 0.0))
             rest = [np.asarray(p, dtype=float) for n, p in parts.items() if n != "fit"]
             if rest:
-                total = sum(rest)
-                mask = self.negligible.get(key)
-                if mask is not None and np.shape(mask) == np.shape(total):
-                    total = np.where(mask, np.nan, total)  # parts below 1 % of |K*| are not held
+                total = self.held(key, sum(rest))
                 v = largest(total)
                 if v > limit:
-                    numerics.append(f"{key} {_percent(v)}{' (largest over ω)' if np.ndim(total) else ''}")
+                    where = " (largest over ω, relative to |K*|)" if np.ndim(total) else ""
+                    numerics.append(f"{key} {_percent(v)}{where}")
             if fit > limit:
                 departs.append(f"{key} by up to {_percent(fit)}")
         out = []
@@ -425,7 +421,7 @@ def estimate(result, companion: Companion) -> AccuracyReport:
                 parts[key] = value
     _spectra_parts(result, companion, factor, parts, dC_mesh, dC_time)
     est = _totals(parts)
-    negligible = _negligible(result, est)
+    to_impedance = _to_impedance(result, est)
     model = result.model
     mesh = mesh_record(model) if model is not None else {}
     comp: dict[str, Any] = {"level": companion.level, "seconds": companion.seconds}
@@ -442,7 +438,7 @@ def estimate(result, companion: Companion) -> AccuracyReport:
               f"{TIME_TOL_FACTOR:g} x the time tolerance; fitted parameters: the creep's errors through the "
               f"fit's linearisation")
     return AccuracyReport(estimates=est, components=parts, method=method, mesh=mesh, companion=comp, note=note,
-                          negligible=negligible, headline=_headline_keys(result, est))
+                          to_impedance=to_impedance, headline=_headline_keys(result, est))
 
 
 def _headline_keys(result, est: dict) -> tuple[str, ...]:
@@ -458,8 +454,8 @@ def _headline_keys(result, est: dict) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _negligible(result, est: dict) -> dict:
-    """Per spectrum key, where its part is below NEGLIGIBLE_PART |K*(ω)| (see :attr:`AccuracyReport.negligible`)."""
+def _to_impedance(result, est: dict) -> dict:
+    """Per spectrum key, |part| / |K*(ω)| (floored): see :attr:`AccuracyReport.to_impedance`."""
     sources = {}
     if result.harmonic is not None:
         sources["harmonic.direct"] = np.asarray(result.harmonic.direct.impedance)
@@ -472,7 +468,7 @@ def _negligible(result, est: dict) -> dict:
         for part, values in (("storage", k.real), ("loss", k.imag)):
             key = f"{prefix}.{part}_N_per_m2"
             if key in est and np.size(est[key]) == k.size:
-                out[key] = np.abs(values) < NEGLIGIBLE_PART * np.abs(k)
+                out[key] = part_scale(values, k) / np.abs(k)
     return out
 
 
