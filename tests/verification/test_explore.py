@@ -135,7 +135,7 @@ def test_update_equals_a_fresh_model(flexible):
     assert _rel(u.curves.impedance, k) < 1e-10
     assert u.min_film_m == pytest.approx(steady.min_film, rel=1e-12)
     assert u.stable is True and u.storage_positive is True
-    assert set(u.timings) == {"case", "build", "steady", "harmonic"}
+    assert set(u.timings) == {"case", "build", "steady", "harmonic", "estimates"}
 
 
 @pytest.mark.parametrize("field, value", [("load_N_per_m", 700.0), ("speed_m_per_s", 0.05),

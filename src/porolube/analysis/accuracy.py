@@ -102,7 +102,25 @@ def level_case(case, level: int):
     sets.append(f"name={case.name}")
     with warnings.catch_warnings():  # the run's own case has warned already
         warnings.simplefilter("ignore", InputWarning)
-        return apply_overrides(case, sets)
+        try:
+            return apply_overrides(case, sets)
+        except UserInputError as exc:
+            # a wall cell the case sets may be too small for a coarser level's cell counts (its
+            # cells would grow too fast): that level takes the family's own wall cells instead
+            if level >= 0 or not any(f"numerics.{k}" in str(exc) for k in ("first_dx", "first_dy")):
+                raise
+            kept = [x for x in sets if not x.startswith(("numerics.first_dx=", "numerics.first_dy="))]
+            return apply_overrides(_without(case, ("first_dx", "first_dy")), kept)
+
+
+def _without(case, keys: tuple[str, ...]):
+    """``case`` with the numerics ``keys`` unset (their defaults)."""
+    from porolube.io.case import parse_case
+
+    data = case.to_dict()
+    for k in keys:
+        data.get("numerics", {}).pop(k, None)
+    return parse_case(data)
 
 
 # --------------------------------------------------------------------------- the companion
@@ -171,6 +189,23 @@ def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = N
     except (ConvergenceError, UserInputError) as exc:
         message = f"the level {level:+g} companion failed: {exc}"
     return Companion(case=c, level=level, seconds=time.perf_counter() - clock, message=message, **out)
+
+
+def companion_estimates(case, steady, impedance, omega) -> dict:
+    """Quick estimates (the explorer's): h_o and the minimum film, and storage and loss over
+    ``omega`` relative to |K*(ω)|, from the steady state and K*(ω) one level coarser; {} where
+    that level cannot be solved.  No fits, no creep: the same rule as :func:`estimate`."""
+    comp = companion_run(case, -1, creep=False, omega=np.asarray(omega))
+    if comp.steady is None or comp.impedance is None:
+        return {}
+    f = _mesh_factor(comp.level)
+    k, kc = np.asarray(impedance), np.asarray(comp.impedance)
+    return {
+        "steady.h_o_m": f * _relative(steady.h_o, comp.steady.h_o),
+        "steady.min_film_m": f * _relative(steady.min_film, comp.steady.min_film),
+        "storage": f * np.abs(k.real - kc.real) / np.abs(k),
+        "loss": f * np.abs(k.imag - kc.imag) / np.abs(k),
+    }
 
 
 def _loosened(case):

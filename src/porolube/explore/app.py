@@ -164,6 +164,13 @@ def _fmt(value: float | None, scale: float = 1.0, unit: str = "", digits: int = 
     return f"{value / scale:.{digits}g} {unit}".strip()
 
 
+def _pm(estimate: float | None) -> str:
+    """" ± 0.4 %" after a number with an error estimate (docs/trust.md), "" without one."""
+    if estimate is None or not math.isfinite(estimate):
+        return ""
+    return f" <span class='po-pm'>± {100 * estimate:.2g} %</span>"
+
+
 def _js_format(control) -> str:
     """JavaScript (a fixed template, no user text) that shows a slider position as its value."""
     unit = f' + " {control.unit}"' if control.unit else ""
@@ -480,9 +487,17 @@ class ExplorerPage:
         lines = []
         if u is not None and u.steady is not None:
             attrs |= {"data-h-o": repr(u.h_o_m), "data-min-film": repr(u.min_film_m)}
-            lines.append(f"<b>h_o = <span class='po-h-o'>{_fmt(u.h_o_m, 1e-6, 'µm')}</span></b> · "
-                         f"minimum film = <span class='po-min-film'>{_fmt(u.min_film_m, 1e-6, 'µm')}</span> · "
+            est = u.estimates or {}
+            lines.append(f"<b>outlet film h_o = <span class='po-h-o'>{_fmt(u.h_o_m, 1e-6, 'µm')}</span></b>"
+                         f"{_pm(est.get('steady.h_o_m'))} · "
+                         f"minimum film = <span class='po-min-film'>{_fmt(u.min_film_m, 1e-6, 'µm')}</span>"
+                         f"{_pm(est.get('steady.min_film_m'))} · "
                          f"load carried {_fmt(u.steady.load, 1, 'N/m')}")
+            if "storage" in est:
+                worst = max(float(np.nanmax(est["storage"])), float(np.nanmax(est["loss"])))
+                lines.append(f"<span class='po-estimate' data-impedance-estimate='{worst!r}'>numerical error "
+                             f"estimate of K*(ω) over the band: up to {100 * worst:.2g} % of |K*| (one mesh level "
+                             f"coarser; docs/trust.md)</span>")
         if u is not None and u.ok:
             lines.append(f"<span class='po-verdict'>{html.escape(verdict(u))}</span>")
             lines.append(f"update {u.seconds:.2f} s ({'pad reused' if u.reused_pad else 'new pad'}; "

@@ -126,6 +126,8 @@ class DesignUpdate:
     capacity_N_per_m : float or None — the load capacity, where a failed steady solve found it (N/m)
     diagnostics : dict — the failed solver's scalar diagnostics
     reused_pad : bool — the pad (and its modal basis) came from the cache
+    estimates : dict — relative error estimates: "steady.h_o_m", "steady.min_film_m" (floats) and
+        "storage", "loss" (arrays over the band, relative to |K*|), from one mesh level coarser
     seconds : float — wall-clock time of the update (s)
     timings : dict — seconds per part: "case", "build", "steady", "harmonic"
     """
@@ -141,6 +143,7 @@ class DesignUpdate:
     capacity_N_per_m: float | None = None
     diagnostics: dict = field(default_factory=dict, repr=False)
     reused_pad: bool = False
+    estimates: dict = field(default_factory=dict)
     seconds: float = 0.0
     timings: dict = field(default_factory=dict, repr=False)
 
@@ -357,10 +360,20 @@ class Explorer:
             return done("failed", f"direct impedance: {exc}", case=case, steady=steady, reused_pad=reused,
                         diagnostics=_scalars(getattr(exc, "diagnostics", {})))
         times["harmonic"] = time.perf_counter() - t
+        t = time.perf_counter()
+        estimates = self._estimates(case, steady, h, band)
+        times["estimates"] = time.perf_counter() - t
         curves = Curves(label=design.label(), frequency_hz=band.frequency_hz(), impedance=h.direct.impedance)
         verb = "pad reused" if reused else "new pad"
         return done("ok", f"steady state and K*(ω) at {band.n_points} frequencies ({verb})", case=case,
-                    steady=steady, harmonic=h, curves=curves, reused_pad=reused)
+                    steady=steady, harmonic=h, curves=curves, reused_pad=reused, estimates=estimates)
+
+    def _estimates(self, case, steady, harmonic, band) -> dict:
+        """Relative error estimates of h_o, the minimum film and K*(ω) over the band, from the same
+        solves one mesh level coarser (docs/trust.md); {} where that level cannot be solved."""
+        from porolube.analysis.accuracy import companion_estimates
+
+        return companion_estimates(case, steady, harmonic.direct.impedance, band.omega())
 
 
 def _capacity(diagnostics: dict) -> float | None:

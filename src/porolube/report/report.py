@@ -300,9 +300,10 @@ def _flexible_differences(study) -> list[str]:
             f"5. **Flexible h_o.** Δh_o: nonporous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'nonporous' in k])}, "
             f"porous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'porous_k' in k])}. SPEC §1: an independent "
             "check of the incompressible reading of the nonporous pad reproduces the study's flexible film thickness "
-            "to about 1 %. The porous pads' h_o is set by the wall cell at the drained outlet corner; at the default "
-            "2.5 µm it is within ≈ 0.5 % and still falls (by ≈ 0.05 % per halving) under refinement, so refining "
-            "widens the gap (docs/validation.md, \"Wall cell at 80 × 24\").",
+            "to about 1 %. The flexible pads' mesh is refined geometrically into the glued outlet corner, where "
+            "the film closes; its h_o agrees with an independent discretisation to ≈ 0.15 % at the default 80 × 24 "
+            "(docs/validation.md, \"Mesh convergence across the design space\"), and every h_o in the tables "
+            "carries its own error estimate (docs/trust.md).",
             "",
         ]
     counts = {c.name: len(c.elements("fit")) for c in study.flexible if c.elements("fit")}
@@ -386,7 +387,11 @@ def _convergence_section(study) -> list[str]:
     body = []
     for c in study.cases:
         n = c.case["numerics"]
-        if c.kind == "flexible":
+        mesh = ((c.record.get("accuracy") or {}).get("mesh") or {})
+        if c.kind == "flexible" and mesh.get("smallest_film_cell_m") is not None:
+            wall = f"{mesh['smallest_film_cell_m'] * 1e9:.3g} nm at the outlet corner" if mesh.get("corner_patch") \
+                else f"{mesh['smallest_film_cell_m'] * 1e6:.3g} µm"
+        elif c.kind == "flexible":
             dx = n["first_dx"] or default_first_dx(c.case["geometry"]["length"], n["nx"])
             wall = f"{dx * 1e6:.3g} µm"
         else:
@@ -424,11 +429,11 @@ def _convergence_section(study) -> list[str]:
         "nonlinearity at ΔW = 2 % W: ≈ 1.3 % rigid, 2.6–4 % flexible, ∝ ΔW).", "",
         markdown_table(header, body), "",
         "What docs/validation.md establishes for the default numerics: the rigid pads' h_o is mesh-converged to 0.02 % "
-        "at 80 × 24 and agrees with the closed form to 1.1e-4 (second-order convergence); the flexible nonporous h_o "
-        "converges at second order (≈ 0.1 % at 80 × 24), the porous pads' h_o within ≈ 0.5 % (set by the wall cell); "
-        "C(t) of the flexible pads is converged to 0.2 % from 1e-2 s on and C(1e-5 s) to ≈ 2–3 % at the 2.5 µm wall "
-        "cell; the flexible creep's backward Euler carries ≈ 0.2–0.4 % in C(1 s) at time_tol = 1e-3 (first order: "
-        "error ∝ time_tol^½); the rigid creep fit's τ is within 0.1 % of the linear τ at time_tol = 1e-4.", "",
+        "at 80 × 24 and agrees with the closed form to 1.1e-4 (second-order convergence); the flexible pads' h_o, K "
+        "and B converge at second order on the corner-refined mesh and agree with an independent discretisation "
+        "to ≈ 0.2 % (h_o), 0.4 % (K) at the reference; every run's own estimates are in its result.json "
+        "(\"accuracy\") and the h_o column above (docs/trust.md); the rigid creep fit's τ is within 0.1 % of the "
+        "linear τ at time_tol = 1e-4.", "",
     ]
 
 

@@ -33,7 +33,7 @@ __all__ = ["RIGID_COLUMNS", "FLEXIBLE_COLUMNS", "rigid_rows", "flexible_rows", "
 
 RIGID_COLUMNS = (
     "case", "permeability_m2", "status",
-    "h_o_m", "published_h_o_m", "h_o_rel_difference",
+    "h_o_m", "h_o_m_rel_error", "published_h_o_m", "h_o_rel_difference",
     "K_f_N_per_m2", "published_K_f_N_per_m2", "K_f_rel_difference",
     "nu_s", "published_nu_s", "nu_rel_difference",
     "alpha", "published_alpha", "alpha_difference",
@@ -42,7 +42,7 @@ RIGID_COLUMNS = (
 
 FLEXIBLE_COLUMNS = (
     "case", "permeability_m2", "status", "capacity_N_per_m",
-    "h_o_m", "published_h_o_m", "h_o_rel_difference",
+    "h_o_m", "h_o_m_rel_error", "published_h_o_m", "h_o_rel_difference",
     "fit_model", "n_elements", "element",
     "K_f_N_per_m2", "published_K_f_N_per_m2", "K_f_rel_difference",
     "nu_s", "published_nu_s", "nu_rel_difference",
@@ -84,7 +84,8 @@ def _element_cells(ours: dict | None, theirs: dict | None) -> dict:
 def _h_o_cells(c) -> dict:
     entry = published_entry(c.name)
     ph = None if entry is None else published_micrometres_in_m(entry["h_o_um"])
-    return {"h_o_m": c.h_o, "published_h_o_m": ph, "h_o_rel_difference": _rel(c.h_o, ph)}
+    est = ((c.record.get("accuracy") or {}).get("estimates") or {}).get("steady.h_o_m")
+    return {"h_o_m": c.h_o, "h_o_m_rel_error": est, "published_h_o_m": ph, "h_o_rel_difference": _rel(c.h_o, ph)}
 
 
 def rigid_rows(study) -> list[dict]:
@@ -176,8 +177,12 @@ def _dalpha(v) -> str:
     return "—" if v is None else f"{v:+.4f}".replace("-", "−")
 
 
-def _um(v) -> str:
-    return "—" if v is None else f"{v * 1e6:.4g}"
+def _um(v, estimate=None) -> str:
+    """h_o in µm, with its numerical error estimate ("5.809 ± 0.21 %", docs/trust.md) where there is one."""
+    if v is None:
+        return "—"
+    text = f"{v * 1e6:.4g}"
+    return text if estimate is None else f"{text} ± {100 * estimate:.2g} %"
 
 
 def _pub_um(v) -> str:
@@ -199,7 +204,8 @@ def rigid_markdown(rows: list[dict]) -> str:
     """``table_rigid`` for reading: ours, published (as printed), difference."""
     header = ["case", "k (m²)", "h_o (µm)", "pub.", "Δ", "K_f (N/m²)", "pub.", "Δ", "ν (s)", "pub.", "Δ",
               "α", "pub.", "Δα", "linear K (N/m²)", "B (N·s/m²)", "τ = B/K (s)"]
-    body = [[r["case"], _k(r["permeability_m2"]), _um(r["h_o_m"]), _pub_um(r["published_h_o_m"]),
+    body = [[r["case"], _k(r["permeability_m2"]), _um(r["h_o_m"], r.get("h_o_m_rel_error")),
+             _pub_um(r["published_h_o_m"]),
              _pct(r["h_o_rel_difference"]), _g(r["K_f_N_per_m2"]), _pub(r["published_K_f_N_per_m2"]),
              _pct(r["K_f_rel_difference"]), _g(r["nu_s"]), _pub(r["published_nu_s"]), _pct(r["nu_rel_difference"]),
              _alpha(r["alpha"]), _pub(r["published_alpha"]), _dalpha(r["alpha_difference"]),
@@ -220,7 +226,8 @@ def flexible_markdown(rows: list[dict]) -> str:
             continue
         fit = "" if r["fit_model"] is None else ("auto" if r["fit_model"] == FIT_AUTO else "2 el.")
         n = "" if r["element"] is None else f"{r['element']}/{r['n_elements']}"
-        body.append([r["case"], _k(r["permeability_m2"]), _um(r["h_o_m"]), _pub_um(r["published_h_o_m"]),
+        body.append([r["case"], _k(r["permeability_m2"]), _um(r["h_o_m"], r.get("h_o_m_rel_error")),
+                     _pub_um(r["published_h_o_m"]),
                      _pct(r["h_o_rel_difference"]), fit, n, _g(r["K_f_N_per_m2"]), _pub(r["published_K_f_N_per_m2"]),
                      _pct(r["K_f_rel_difference"]), _g(r["nu_s"]), _pub(r["published_nu_s"]),
                      _pct(r["nu_rel_difference"]), _alpha(r["alpha"]), _pub(r["published_alpha"]),
