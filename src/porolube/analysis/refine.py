@@ -35,6 +35,8 @@ MAX_VERTICES = 40_000
 MAX_CREEP_VERTICES = 8_000
 #: Most refinements of one run (mesh and time tolerance together).
 MAX_LEVELS = 8
+#: Refinements in a row that may leave the largest estimate above 0.9 of the previous one.
+MAX_STALLED = 2
 #: Tightest time tolerance a refinement may ask for.
 MIN_TIME_TOL = 1e-7
 
@@ -48,7 +50,7 @@ def _companion_of(previous: RunResult, level: float, loose=None) -> acc.Companio
 
 
 def _level_record(result: RunResult, report) -> dict:
-    key, value = report.worst() if report is not None else (None, None)
+    key, value = _targeted(report) if report is not None else (None, None)
     n = result.case.numerics
     return {"nx": n.nx, "ny": n.ny, "time_tol": n.time_tolerance(result.case.pad.kind),
             "vertices": acc.vertices_of(result.case), "worst": key, "worst_estimate": value,
@@ -92,6 +94,8 @@ def run_to_accuracy(case, analyses, target: float, run_once, *, progress=None, i
     and every level tried; a target not met is a failed check ("accuracy")
     """
     current = case
+    level = 0.0  # of the mesh, relative to ``case``: cells divided by 2^level
+    stalled = 0
     result = run_once(current, analyses, progress, inputs=inputs, model_options=model_options)
     report = result.accuracy
     levels = [_level_record(result, report)]
@@ -126,7 +130,10 @@ def run_to_accuracy(case, analyses, target: float, run_once, *, progress=None, i
             break
         else:
             try:
-                nxt = acc.level_case(current, STEP)
+                # every level from the case itself, so that √2 steps do not compound their rounding
+                nxt = acc.level_case(case, level + STEP)
+                if current.numerics.time_tol is not None:  # a tolerance tightened earlier stays
+                    nxt = acc.apply_settings(nxt, [f"numerics.time_tol={n.time_tolerance(case.pad.kind)!r}"])
             except UserInputError as exc:
                 why = f"the next mesh is outside the solvers' ranges ({exc})"
                 break
@@ -139,6 +146,7 @@ def run_to_accuracy(case, analyses, target: float, run_once, *, progress=None, i
                 why = f"the next mesh would have {vertices} vertices, more than the {limit} of {what}"
                 break
             new = run_once(nxt, analyses, progress, inputs=inputs, companion=_companion_of(result, -STEP))
+            level += STEP
             if new.accuracy is not None and report is not None:
                 new = replace(new, accuracy=acc.carry_time(new.accuracy, report))
         new_report = new.accuracy
@@ -146,12 +154,11 @@ def run_to_accuracy(case, analyses, target: float, run_once, *, progress=None, i
             result, report, current = new, None, nxt
             break
         levels.append(_level_record(new, new_report))
-        progressed = _targeted(new_report)[1] < 0.9 * worst
+        stalled = 0 if _targeted(new_report)[1] < 0.9 * worst else stalled + 1
         result, report, current = new, new_report, nxt
-        if not progressed:
-            why = f"refining the {part} did not lower the largest estimate ({key})"
-            if _targeted(report)[1] > target:
-                break
+        if stalled >= MAX_STALLED and _targeted(report)[1] > target:
+            why = f"{MAX_STALLED} refinements of the {part} in a row did not lower the largest estimate ({key})"
+            break
     if report is None:
         return result
     final = report.with_target(target, tuple(levels))
