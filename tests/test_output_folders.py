@@ -205,21 +205,30 @@ def test_each_demo_has_its_own_folder(tmp_path):
     assert (tmp_path / "porolube-out-rigid_nonporous" / "result.json").is_file()
 
 
-@pytest.mark.parametrize("name", ["a\nb", "tab\there", "bell\a"])
-def test_out_with_a_line_break_is_refused_like_output_directory(tmp_path, name):
-    done = porolube("run", CASE, "--out", tmp_path / name)
+def test_out_with_a_line_break_is_refused_like_output_directory(tmp_path):
+    from porolube.errors import UserInputError
+    from porolube.io.folder import check_output_folder
+
+    done = porolube("run", CASE, "--out", tmp_path / "a\nb")
     assert done.returncode == 2
     assert "--out: a folder name cannot hold a line break or control character" in one_line(done.stderr)
+    for name in ("tab\there", "bell\a", "nul\x00"):  # every control character, as output.directory
+        with pytest.raises(UserInputError, match="^--out: a folder name cannot hold a line break"):
+            check_output_folder(tmp_path / name)
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("setting, key", [('numerics.first_dy="1e-300 m"', "numerics.first_dy"),
-                                          ('numerics.first_dy="5e-324 m"', "numerics.first_dy")])
-def test_a_first_cell_no_mesh_takes_is_exit_2_naming_the_key(tmp_path, setting, key):
+def test_a_first_cell_no_mesh_takes_is_exit_2_naming_the_key(tmp_path):
     # a rigid nonporous pad ignores first_dy (a warning), but its mesh is still built from it
-    done = porolube("run", CASE, "--out", tmp_path / "o", "--set", setting)
+    from porolube.errors import UserInputError
+    from porolube.io.case import load_case
+
+    done = porolube("run", CASE, "--out", tmp_path / "o", "--set", 'numerics.first_dy="1e-300 m"')
     assert done.returncode == 2, done.stderr
-    assert f": {key}: must be ≥ 1e-08 × geometry.pad_height" in one_line(done.stderr)
+    assert ": numerics.first_dy: must be ≥ 1e-08 × geometry.pad_height" in one_line(done.stderr)
+    with pytest.raises(UserInputError, match="numerics.first_dy: must be ≥ 1e-08"):
+        load_case(CASE, ['numerics.first_dy="5e-324 m"'])  # the smallest subnormal too
+    assert not (tmp_path / "o").exists()
 
 
 # --------------------------------------------------------------------------- a scheduler that is not there

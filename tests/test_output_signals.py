@@ -29,7 +29,13 @@ def test_an_early_signal_says_one_line_and_leaves_no_empty_folder(tmp_path, sig,
     time.sleep(delay)
     proc.send_signal(sig)
     stdout, stderr = proc.communicate(timeout=120)
-    assert "Traceback" not in stdout + stderr
+    frames = stderr.split("Traceback", 1)[1].splitlines()[3:] if "Traceback" in stderr else []
+    if frames and not any("porolube" in f for f in frames):
+        # SIGINT while Python was still importing the entry script's first module, before any of
+        # porolube's own code ran (and so before it could handle the signal): nothing was made
+        assert not (tmp_path / "new").exists()
+        return
+    assert "Traceback" not in stdout + stderr, stderr
     if proc.returncode == 0:
         return  # it had finished (a fast machine): nothing to say
     if proc.returncode == -sig and not stdout + stderr:

@@ -31,12 +31,6 @@ References
 P. A. Smyth and I. Green, ASME J. Tribology 140 (2018) 041703.
 """
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version as _version
-
-try:
-    __version__ = _version("porolube")
-except PackageNotFoundError:  # running from a source tree without install
-    __version__ = "0.0.0+unknown"
 
 #: public name → the module that defines it
 _EXPORTS = {
@@ -70,7 +64,21 @@ _EXPORTS = {
 __all__ = ["__version__", *_EXPORTS]
 
 
+def _package_version() -> str:
+    # looked up on first use: importlib.metadata scans the installed distributions, and the
+    # ``porolube`` command imports this package before it can handle SIGINT (porolube.console)
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("porolube")
+    except PackageNotFoundError:  # running from a source tree without install
+        return "0.0.0+unknown"
+
+
 def __getattr__(name: str):
+    if name == "__version__":
+        globals()["__version__"] = value = _package_version()
+        return value
     try:
         module = _EXPORTS[name]
     except KeyError:
@@ -81,4 +89,4 @@ def __getattr__(name: str):
 
 
 def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+    return sorted(set(globals()) | set(_EXPORTS) | {"__version__"})
