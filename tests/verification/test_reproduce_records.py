@@ -136,3 +136,26 @@ def test_the_report_and_summary_of_a_study_without_a_steady_state():
     lines = summary_lines(study, "out")
     assert len([line for line in lines if "load capacity 513.2 N/m < W = 600 N/m" in line]) == 2
     assert lines[-2] == "report: out/report.html (self-contained: open it in a browser) and out/report.md"
+
+
+def test_every_study_figure_is_drawn_from_records_with_the_published_chains_dashed():
+    """The study's figures from records whose case folders hold no tables (no run): each is
+    drawn, and the published chains are there, dashed, on labelled axes."""
+    from porolube.io.case import reference_case
+    from porolube.report.reproduce_figures import FIGURES, build_figure
+
+    cases = []
+    for name in ("rigid_nonporous", "flexible_porous_k1e-13"):
+        record = _record(kind=name.split("_")[0])
+        record["inputs"]["resolved_case"] = reference_case(name).to_dict()
+        cases.append(CaseRecord(name, Path("no-such-folder") / name, record))
+    study = Study(tuple(cases), True, 0, 1.0, "", tuple(_outcome(c.name) for c in cases))
+    dashed = 0
+    for stem in FIGURES:
+        fig = build_figure(stem, study, "")
+        assert fig.axes, stem
+        for ax in fig.axes:
+            published = [line for line in ax.get_lines() if line.get_linestyle() == "--"]
+            assert not published or ax.get_xlabel(), stem
+            dashed += len(published)
+    assert dashed >= 5  # the rigid pad's published chain in its compliance and spectra, in several figures
