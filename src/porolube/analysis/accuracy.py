@@ -682,10 +682,48 @@ def reference_impedance(result, omega: np.ndarray) -> np.ndarray | None:
     if pad is None or pad.pad_mesh.mesh.nvertices > SPARSE_ABOVE_VERTICES or pad.step_method not in ("modal", "scaled"):
         return None
     try:
-        k = np.asarray(model.linearise(steady).impedance(1j * omega))
+        return sampled_impedance(model.linearise(steady), omega)
     except (ConvergenceError, UserInputError):
         return None
-    return k if np.all(np.isfinite(k)) else None
+
+
+#: At most this many frequencies of a spectrum are solved for the reference K*(iω); the rest come
+#: from the AAA rational approximant through them, checked at held-out frequencies.
+REFERENCE_SAMPLES = 41
+#: Largest relative error of that approximant at the held-out frequencies (else all are solved): the
+#: reference only measures a fitted chain's departure, warned of above 2 % (measured 6e-5 on the
+#: reference pad with 41 samples).
+REFERENCE_AAA_TOL = 1e-3
+
+
+def sampled_impedance(system, omega: np.ndarray) -> np.ndarray | None:
+    """K*(iω) at every ``omega`` from solves at REFERENCE_SAMPLES of them and the AAA rational
+    approximant through those, checked at the frequencies half-way between them (solved too);
+    all frequencies are solved where the check fails.  None if K* is not finite."""
+    from porolube.rheology.poles import aaa
+
+    omega = np.asarray(omega, dtype=float)
+    if omega.size <= 2 * REFERENCE_SAMPLES:
+        k = np.asarray(system.impedance(1j * omega))
+        return k if np.all(np.isfinite(k)) else None
+    picks = np.unique(np.linspace(0, omega.size - 1, REFERENCE_SAMPLES).round().astype(int))
+    held = np.unique(((picks[1:] + picks[:-1]) // 2)[::4])
+    held = held[~np.isin(held, picks)]
+    solved = np.asarray(system.impedance(1j * omega[np.concatenate([picks, held])]))
+    if not np.all(np.isfinite(solved)):
+        return None
+    k_picks, k_held = solved[: picks.size], solved[picks.size:]
+    import warnings
+
+    with warnings.catch_warnings():  # a fractional response's cut is approximated, never converged
+        warnings.simplefilter("ignore", RuntimeWarning)
+        r = aaa(1j * omega[picks], k_picks, rtol=1e-13, max_terms=min(picks.size - 1, 30))
+    if np.max(np.abs(r(1j * omega[held]) - k_held) / np.abs(k_held)) > REFERENCE_AAA_TOL:
+        k = np.asarray(system.impedance(1j * omega))
+        return k if np.all(np.isfinite(k)) else None
+    k = np.asarray(r(1j * omega))
+    k[picks], k[held] = k_picks, k_held
+    return k
 
 
 def _fitted_parts(fit, creep, omega, dC_mesh, dC_time, parts, prefix: str, direct=None) -> None:
