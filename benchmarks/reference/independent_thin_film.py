@@ -119,13 +119,16 @@ def run_design(name: str, levels: int, mesh: fe.MeshSpec, frequencies: bool,
         W2 = (1 + PERTURBATION) * d.W
         if prev is None:
             st = b.continuation(d.W)
-            K, z = b.tangent(st)
-            st2 = b.newton(st.x + z * (W2 - d.W), W2)
+            K, _ = b.tangent(st)
+            st2 = b.follow(st, W2)
         else:
             pb, pst, pst2 = prev
             st = b.newton(ts.prolong(pb, pst, b), d.W)
             K, _ = b.tangent(st)
-            st2 = b.newton(ts.prolong(pb, pst2, b), W2)
+            try:
+                st2 = b.newton(ts.prolong(pb, pst2, b), W2)
+            except ts.NoSolution:
+                st2 = b.follow(st, W2)
         values = level_values(b, st, st2, K)
         if frequencies:
             from thin_film_harmonic import impedance   # noqa: PLC0415
@@ -214,9 +217,36 @@ METHOD = ("independent P2 triangle pad (Taylor–Hood P2/P1 for k = 0, P2 draine
           "(benchmarks/reference/independent_thin_film.py)")
 
 
+SHORT = {"steady.h_o_m": ("h_o", 1e6, "µm"), "steady.min_film_m": ("min h", 1e6, "µm"),
+         "steady.max_pressure_Pa": ("max P", 1e-3, "kPa"),
+         "steady.friction_N_per_m": ("friction", 1.0, "N/m"),
+         "linear.stiffness_N_per_m2": ("K", 1e-6, "MN/m²"),
+         "linear.damping_Ns_per_m2": ("B", 1e-6, "MN·s/m²"),
+         "creep.final_compliance_m2_per_N": ("C(∞)", 1e9, "1e-9 m²/N")}
+
+
+def markdown(data: dict) -> str:
+    """One row per design: extrapolated value ± uncertainty (relative) per quantity."""
+    keys = [k for k in SHORT]
+    head = "| design (E0, k, W) | " + " | ".join(f"{SHORT[k][0]} ({SHORT[k][2]})" for k in keys)
+    lines = [head + " | time |", "|---" * (len(keys) + 2) + "|"]
+    for name, d in data["designs"].items():
+        g = d["design"]
+        cells = []
+        for k in keys:
+            q = d["quantities"][k]
+            _, f, _ = SHORT[k]
+            rel = q["uncertainty"] / abs(q["value"])
+            cells.append(f"{q['value'] * f:.6g} ± {rel:.0e}")
+        lines.append(f"| {name} ({g['E0_Pa'] / 1e6:g} MPa, {g['k_m2']:g} m², "
+                     f"{g['load_N_per_m']:g} N/m) | " + " | ".join(cells)
+                     + f" | {d['seconds']:.0f} s |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--design", required=True, choices=sorted(DESIGNS) + ["all"])
+    ap.add_argument("--design", default="all", choices=sorted(DESIGNS) + ["all"])
     ap.add_argument("--levels", type=int, default=4)
     ap.add_argument("--json", type=Path, default=None,
                     help="merge the result into this JSON file")
@@ -224,7 +254,12 @@ def main(argv=None) -> int:
                     help="override the base mesh (thin_film_fe.MeshSpec fields, metres)")
     ap.add_argument("--frequencies", action="store_true",
                     help="also the direct impedance at 0.1, 1 and 10 Hz")
+    ap.add_argument("--markdown", action="store_true",
+                    help="print the --json file's designs as a markdown table and exit")
     args = ap.parse_args(argv)
+    if args.markdown:
+        print(markdown(json.loads(args.json.read_text())))
+        return 0
     if args.levels < 1:
         print("independent_thin_film: --levels must be at least 1", file=sys.stderr)
         return 2

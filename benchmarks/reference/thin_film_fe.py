@@ -257,22 +257,22 @@ def _p2_extreme(values: np.ndarray, pick) -> float:
 
 
 @BilinearForm
-def _elastic_form(u, v, w):
+def elastic_form(u, v, w):
     return 2 * w["G"] * ddot(sym_grad(u), sym_grad(v)) + w["lam"] * div(u) * div(v)
 
 
 @BilinearForm
-def _laplace_form(p, q, w):
+def laplace_form(p, q, w):
     return dot(grad(p), grad(q))
 
 
 @BilinearForm
-def _div_form(p, v, w):   # ∫ p ∇·v  (rows: v, columns: p)
+def div_form(p, v, w):   # ∫ p ∇·v  (rows: v, columns: p)
     return p * div(v)
 
 
 @BilinearForm
-def _mass_form(p, q, w):
+def mass_form(p, q, w):
     return p * q
 
 
@@ -345,8 +345,8 @@ def pad_matrices(mesh: MeshTri, E0: float, k: float, *, moduli=None) -> PadMatri
                              shape=(grid.n, grid.n))
     if k > 0:
         pb = Basis(mesh, ElementTriP2(), intorder=4)
-        elastic = asm(_elastic_form, ub, G=G, lam=lam).tocsr()
-        laplace = (asm(_laplace_form, pb) * (k / MU)).tocsr()
+        elastic = asm(elastic_form, ub, G=G, lam=lam).tocsr()
+        laplace = (asm(laplace_form, pb) * (k / MU)).tocsr()
         p_top = _sorted_top(pb, top)
         if not np.allclose(pb.doflocs[0, p_top], grid.x, rtol=0, atol=1e-12 * L):
             raise RuntimeError("pad_matrices: top displacement and pressure nodes differ")
@@ -354,11 +354,11 @@ def pad_matrices(mesh: MeshTri, E0: float, k: float, *, moduli=None) -> PadMatri
         pmass = None
     else:
         pb = Basis(mesh, ElementTriP1(), intorder=4)
-        elastic = asm(_elastic_form, ub, G=G, lam=0.0).tocsr()
+        elastic = asm(elastic_form, ub, G=G, lam=0.0).tocsr()
         laplace, p_top = None, None
         p_free = np.arange(pb.N)
-        pmass = asm(_mass_form, pb).tocsr()
-    div_ = asm(_div_form, pb, ub).tocsr()
+        pmass = asm(mass_form, pb).tocsr()
+    div_ = asm(div_form, pb, ub).tocsr()
     return PadMatrices(mesh=mesh, E0=E0, k=k, u_basis=ub, p_basis=pb, elastic=elastic,
                        div=div_, laplace=laplace, pmass=pmass, u_free=u_free, p_free=p_free,
                        uy_top=uy_top, p_top=p_top, grid=grid, top_mass=top_mass)

@@ -27,6 +27,10 @@ import scipy.sparse.linalg as spla
 import thin_film_fe as fe
 
 
+#: relative size of the k = 0 multiplier block's regularisation in the factorised matrix
+REGULARISATION = 1e-8
+
+
 class NoSolution(RuntimeError):
     """Newton or a continuation did not converge."""
 
@@ -129,8 +133,9 @@ class Bearing:
         return F, t, h
 
     def jacobian(self, t: fe.FilmTerms, s: float = 1.0, regularise: bool = True):
-        """The exact Jacobian (k = 0: plus −1e-8 G·M/mean diag M on the multiplier block
-        when ``regularise``, which Newton tolerates and iterative refinement removes)."""
+        """The exact Jacobian (k = 0: plus −ε G M on the multiplier block when
+        ``regularise``; with q scaled by G its Schur complement is ~G M, so ε = 1e-8 is a
+        relative perturbation that Newton tolerates and iterative refinement removes)."""
         n = self.size
         parts = [self._constant.tocoo()]
         g = self.pad.grid
@@ -150,7 +155,7 @@ class Bearing:
         if self.k == 0 and regularise:
             pm = self.pad.pmass
             i0 = self.nu
-            reg = sp.coo_matrix(pm * (-1e-8 * self.q_scale / pm.diagonal().mean()))
+            reg = sp.coo_matrix(pm * (-REGULARISATION * self.q_scale))
             Jreg = J + sp.coo_matrix((reg.data, (reg.row + i0, reg.col + i0)), shape=(n, n))
         return J, Jreg.tocsr()
 
@@ -188,7 +193,7 @@ class Bearing:
         lu, dz = None, None
         for it in range(1, max_iter + 1):
             if lu is None:
-                lu = _splu(Dr @ Jreg @ Dc)
+                lu = splu(Dr @ Jreg @ Dc)
                 self.factorisations += 1
                 rhs = -row * F
                 dz = lu.solve(rhs)
@@ -237,12 +242,12 @@ class Bearing:
             A_reg = A_ff
             if self.k == 0:
                 pm = self.pad.pmass
-                reg = sp.coo_matrix(pm * (-1e-8 * self.q_scale / pm.diagonal().mean()))
+                reg = sp.coo_matrix(pm * (-REGULARISATION * self.q_scale))
                 A_reg = A_ff + sp.coo_matrix((reg.data, (reg.row + self.nu, reg.col + self.nu)),
                                              shape=A_ff.shape)
             col = self.column_scales(1.0, 1.0)[free]
             row = 1.0 / np.maximum(abs(A_ff) @ col, 1e-300)
-            lu = _splu(sp.diags(row) @ A_reg @ sp.diags(col))
+            lu = splu(sp.diags(row) @ A_reg @ sp.diags(col))
             self.factorisations += 1
             self._pad_solver = (free, row, col, lu, sp.diags(row) @ A_ff @ sp.diags(col))
         free, row, col, lu, Ae = self._pad_solver
@@ -281,6 +286,27 @@ class Bearing:
             ds = min(0.3, ds * (1.6 if new.iterations < 7 else 0.8))
         return st
 
+    def follow(self, st: State, W: float, log=None) -> State:
+        """The steady state at load W from the one at st.load: Euler predictor along the
+        branch tangent, Newton corrector, the load step halved on failure."""
+        W0 = st.load
+        step = W - W0
+        while st.load != W:
+            target = W if abs(W - st.load) <= abs(step) else st.load + step
+            _, z = self.tangent(st)
+            try:
+                new = self.newton(st.x + z * (target - st.load), target, max_iter=25)
+            except NoSolution:
+                step *= 0.5
+                if abs(step) < 1e-6 * abs(W - W0):
+                    raise NoSolution(f"load continuation stalled at W = {st.load:.6g} N/m")
+                continue
+            st = new
+            if log:
+                log(f"    W = {st.load:.6g} N/m  h_o = {st.h_o * 1e6:.6f} um")
+            step *= 1.5
+        return st
+
     # -- linear coefficients --------------------------------------------------------
     def tangent(self, st: State) -> tuple[float, np.ndarray]:
         """K = −dW/dh_o along the steady branch, and the branch tangent dx/dW.
@@ -288,7 +314,8 @@ class Bearing:
         With M the bordered Jacobian (film, pad and load rows; h_o a column), M z = e_W
         gives z = dx/dW along the branch of solutions, so dh_o/dW = z[h_o] and
         K = −1/z[h_o].  Solved by iterative refinement against the exact Jacobian at the
-        solution, with the last Newton factorisation (or a new one), to 1e-14.
+        solution, with the last Newton factorisation (or a new one), to 1e-14 or its
+        round-off floor (at most 1e-10).
         """
         F, t, _ = self.residual(st.x, st.load)
         J, Jreg = self.jacobian(t)
@@ -298,20 +325,23 @@ class Bearing:
             else:
                 col = self.column_scales(st.load, st.h_o)
                 row = 1.0 / np.maximum(abs(J) @ col, 1e-300)
-                lu = _splu(sp.diags(row) @ Jreg @ sp.diags(col))
+                lu = splu(sp.diags(row) @ Jreg @ sp.diags(col))
                 self.factorisations += 1
             Ae = sp.diags(row) @ J @ sp.diags(col)
             target = np.zeros(self.size)
             target[self.h_pos] = row[self.h_pos]
             z = lu.solve(target)
+            scale = np.abs(target).max()
+            best = np.inf
             for _ in range(40):
                 r = target - Ae @ z
-                if np.abs(r).max() < 1e-14 * np.abs(target).max():
+                rn = np.abs(r).max() / scale
+                if rn < 1e-14 or rn > 0.5 * best:          # converged, or at round-off
                     break
+                best = rn
                 z += lu.solve(r)
-            else:
-                continue
-            break
+            if rn < 1e-10:
+                break
         else:
             raise NoSolution("the tangent's refinement did not converge")
         dx_dW = col * z
@@ -327,7 +357,7 @@ class Bearing:
         return float(v @ spla.spsolve(A, v))
 
 
-def _splu(A: sp.spmatrix):
+def splu(A: sp.spmatrix):
     """SuperLU with a symmetric minimum-degree ordering and diagonal pivots.  The scaled
     Jacobian is nearly symmetric with a dominant diagonal, so this keeps the fill 2× below
     partial pivoting; every solve is followed by a refinement step against the exact
