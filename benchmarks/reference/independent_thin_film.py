@@ -241,6 +241,20 @@ def markdown(data: dict) -> str:
         lines.append(f"| {name} ({g['E0_Pa'] / 1e6:g} MPa, {g['k_m2']:g} m², "
                      f"{g['load_N_per_m']:g} N/m) | " + " | ".join(cells)
                      + f" | {d['seconds']:.0f} s |")
+    imp = [(name, d) for name, d in data["designs"].items()
+           if any(k.startswith("impedance.") for k in d["quantities"])]
+    if imp:
+        lines += ["", "| design | " + " | ".join(
+            f"{w} {f:g} Hz (MN/m²)" for f in FREQUENCIES_HZ for w in ("K′", "K″")) + " |",
+            "|---" * (2 * len(FREQUENCIES_HZ) + 1) + "|"]
+        for name, d in imp:
+            cells = []
+            for f in FREQUENCIES_HZ:
+                for w in ("storage", "loss"):
+                    q = d["quantities"][f"impedance.{w}_N_per_m2_at_{f:g}Hz"]
+                    rel = q["uncertainty"] / abs(q["value"])
+                    cells.append(f"{q['value'] / 1e6:.6g} ± {rel:.0e}")
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 

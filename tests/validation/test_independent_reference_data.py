@@ -67,9 +67,11 @@ def test_schema_and_self_consistency(data):
         assert v["steady.min_film_m"] <= v["steady.h_o_m"] * (1 + 1e-9)
         assert v["linear.stiffness_N_per_m2"] > 0 and v["linear.damping_Ns_per_m2"] > 0
         assert v["creep.final_compliance_m2_per_N"] > 0
-        # the secant C(∞) and the tangent 1/K differ by O(ΔW/W) only
-        assert v["creep.final_compliance_m2_per_N"] * v["linear.stiffness_N_per_m2"] == \
-            pytest.approx(1.0, abs=0.15), name
+        # the secant C(∞) over +2 % of load is at most the tangent compliance 1/K (h_o(W)
+        # is convex): 0.94–0.99 on most designs, 0.68 and 0.75 on the 1 MPa pads, whose
+        # h_o(W) bends sharply near 600 N/m
+        ck = v["creep.final_compliance_m2_per_N"] * v["linear.stiffness_N_per_m2"]
+        assert 0.5 < ck <= 1.0 + 1e-3, (name, ck)
 
 
 def test_the_reference_is_converged_to_better_than_half_a_percent(data):
@@ -83,7 +85,8 @@ def test_the_reference_is_converged_to_better_than_half_a_percent(data):
 def test_stiff_pad_reproduces_the_rigid_plane_slider():
     """E0 = 1.5e12 Pa (1e5 × the reference), k = 0: h_o, K and B of the rigid slider
     (docs/theory.md: 18.2712 µm, 6.5591e7 N/m², 6.8750e7 N·s/m² at 600 N/m), to the O(1/E0)
-    deflection (≈ 3e-7 relative here) plus the coarse mesh's film error."""
+    deflection (2.6e-6 in h_o, 4.3e-6 in K and 1.5e-7 in B on the base mesh: the package's
+    E0 × 1e4 study in docs/validation.md measured 2.66e-5, the same O(1/E0))."""
     mesh = fe.graded_mesh(ref.BASE_MESH, 0)
     bearing = ts.Bearing(fe.pad_matrices(mesh, 15e6 * 1e5, 0.0))
     st = bearing.continuation(600.0)
@@ -91,9 +94,14 @@ def test_stiff_pad_reproduces_the_rigid_plane_slider():
     B = bearing.damping(st)
     h_exact = fe.rigid_slider(600.0)
     assert h_exact == pytest.approx(18.2712e-6, rel=1e-5)
-    assert st.h_o == pytest.approx(h_exact, rel=2e-5)
-    assert K == pytest.approx(6.5591e7, rel=2e-4)
-    assert B == pytest.approx(6.8750e7, rel=2e-4)
+    h_i = h_exact + fe.TILT
+    K_exact = 6 * fe.MU * fe.U * fe.L**2 * fe.TILT / (h_i * h_exact * (h_i + h_exact) ** 2)
+    B_exact = 2 * fe.L * 600.0 / (fe.TILT * fe.U)
+    assert K_exact == pytest.approx(6.5591e7, rel=1e-4)
+    assert B_exact == pytest.approx(6.8750e7, rel=1e-4)
+    assert st.h_o == pytest.approx(h_exact, rel=1e-5)
+    assert K == pytest.approx(K_exact, rel=1e-5)
+    assert B == pytest.approx(B_exact, rel=1e-6)
     # the glued incompressible pad keeps its volume: ∫u_y dx = 0 over the top, exactly
     u, _, _, _ = bearing.fields(st.x)
     uy = u[bearing.pad.uy_top]
@@ -138,4 +146,5 @@ def test_manufactured_solution_for_the_pad_operator_converges_at_order_three():
         errors.append(np.sqrt(err2.assemble(ub, uh=ub.interpolate(u))))
         sizes.append(fe.H / n)
     slope = np.polyfit(np.log(sizes), np.log(errors), 1)[0]
+    print(f"manufactured solution: L2 errors {errors}, slope {slope:.3f}")
     assert slope == pytest.approx(3.0, abs=0.25), (slope, errors)
