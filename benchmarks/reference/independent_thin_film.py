@@ -272,6 +272,10 @@ def main(argv=None) -> int:
                     help="print the --json file's designs as a markdown table and exit")
     args = ap.parse_args(argv)
     if args.markdown:
+        if args.json is None or not args.json.exists():
+            print("independent_thin_film: --markdown needs --json FILE (an existing file)",
+                  file=sys.stderr)
+            return 2
         print(markdown(json.loads(args.json.read_text())))
         return 0
     if args.levels < 1:

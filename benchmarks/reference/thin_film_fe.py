@@ -25,12 +25,10 @@ elements", "Coupled flexible pad", "Frequency domain".
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from skfem import (Basis, BilinearForm, ElementTriP1, ElementTriP2, ElementVector,
                    MeshTri, asm)
 from skfem.helpers import ddot, div, dot, grad, sym_grad
@@ -165,16 +163,6 @@ class FilmGrid:
         np.add.at(v, self.elements, ell[:, None] * np.array([1, 4, 1]) / 6)
         return v
 
-    def mass(self) -> np.ndarray:
-        """M_ij = ∫ψ_iψ_j dx (m), dense."""
-        loc = np.array([[4, 2, -1], [2, 16, 2], [-1, 2, 4]]) / 30.0
-        M = np.zeros((self.n, self.n))
-        for a in range(3):
-            for b in range(3):
-                np.add.at(M, (self.elements[:, a], self.elements[:, b]),
-                          self.lengths * loc[a, b])
-        return M
-
 
 def gap(grid: FilmGrid, h_o: float) -> np.ndarray:
     """Slider gap above the undeformed pad, h_s = h_o + m (1 − x/L) (m)."""
@@ -183,7 +171,7 @@ def gap(grid: FilmGrid, h_o: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class FilmTerms:
-    """Film residual R_i = ∫(aP′ − b)ψ_i′ dx (m²/s) and its exact derivatives (dense)."""
+    """Film residual R_i = ∫(aP′ − b)ψ_i′ dx (m²/s) and its exact derivatives (sparse)."""
 
     R: np.ndarray
     dR_dP: sp.csr_matrix   # ∂R_i/∂P_j = ∫ a ψ_j′ ψ_i′ dx (m²/(Pa s))
