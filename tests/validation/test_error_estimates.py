@@ -31,6 +31,7 @@ SCRIPT = Path(sys.executable).with_name("porolube")
 LOW, HIGH = 0.5, 5.0
 
 
+@pytest.mark.slow
 def test_rigid_nonporous_estimates_against_the_closed_forms():
     case = reference_case("rigid_nonporous")
     result = run(case, ("harmonic",))
@@ -106,6 +107,7 @@ def _porolube(*args, cwd=None):
     return done
 
 
+@pytest.mark.slow
 def test_a_default_run_above_2_percent_warns_naming_accuracy(tmp_path):
     done = _porolube("run", ROOT / "cases" / "flexible_nonporous.toml", "--method", "harmonic", "--no-plots",
                      "--set", "numerics.nx=20", "--set", "numerics.ny=6", "--set", "pad.youngs_modulus=5 MPa",
