@@ -125,7 +125,7 @@ REPORT = ("porolube.report",)
 #: Modules that write a run's or a fit's files into an output folder.
 WRITERS = ("porolube.io.outputs", "porolube.io.fit_files", "porolube.io.folder", "porolube.io.sweep_table")
 #: The io writers that draw the figures of what they write (through report), as docs/architecture.md says.
-DRAWING_WRITERS = ("porolube.io.outputs", "porolube.io.fit_files")
+DRAWING_WRITERS = ("porolube.io.outputs", "porolube.io.fit_files", "porolube.io.data_fit_files")
 
 
 def _under(module: str, prefixes) -> bool:

@@ -263,61 +263,8 @@ def _beside_a_complete_run(target: Path) -> Path:
 
 
 # --- fit: creep models fitted to a creep CSV (issue 11) -------------------------------
-_ASCII_NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
-
-
-def _number(text: str, option: str, what: str = "a number") -> float:
-    """A finite float written in plain ASCII (no '1,5', '1_0', '٣' or arithmetic)."""
-    import math
-    import re
-
-    shown = text if len(text) <= 40 else text[:40] + "..."
-    if not re.fullmatch(_ASCII_NUMBER, text.strip(), flags=re.ASCII):
-        raise UserInputError(f"{option}: expected {what}, got {shown!r}")
-    value = float(text)
-    if not math.isfinite(value):
-        raise UserInputError(f"{option}: expected a finite number, got {shown!r}")
-    return value
-
-
-def _count(text: str, option: str, lo: int, hi: int) -> int:
-    if not (text.isascii() and text.isdigit()) or not lo <= int(text) <= hi:
-        raise UserInputError(f"{option} must be an integer {lo}-{hi} (ASCII digits), got {text[:40]!r}")
-    return int(text)
-
-
-def _assignments(items: list[str], option: str, sep: str = "=") -> list[tuple[str, str]]:
-    from porolube.rheology.parameters import parse_name
-    from porolube.rheology.springpots import FAMILIES
-
-    family_names = {p for f in FAMILIES.values() for p in f.parameters}
-    out = []
-    for item in items or []:
-        name, eq, value = item.partition(sep)
-        if not eq or not name.strip() or not value.strip():
-            raise UserInputError(f"{option}: expected NAME{sep}VALUE, got {item[:60]!r}")
-        name = name.strip()
-        try:
-            parse_name(name)
-        except UserInputError as exc:
-            if name not in family_names:  # a spring-pot family's parameter (G, V, alpha, eta, …) is one too
-                raise UserInputError(f"{option}: {exc}; or a model's: {', '.join(sorted(family_names))}") from None
-        if name in dict(out):
-            raise UserInputError(f"{option}: {name} given twice")
-        out.append((name, value.strip()))
-    return out
-
-
-def _span(text: str, option: str, what: str) -> tuple[float | None, float | None]:
-    lo, colon, hi = text.partition(":")
-    if not colon:
-        raise UserInputError(f"{option}: expected {what}, got {text[:60]!r}")
-    values = [None if not v.strip() else _number(v, option) for v in (lo, hi)]
-    if values == [None, None]:
-        raise UserInputError(f"{option}: expected {what}, got {text[:60]!r}")
-    if None not in values and not values[0] < values[1]:
-        raise UserInputError(f"{option}: the lower end must be below the upper, got {text[:60]!r}")
-    return values[0], values[1]
+from porolube.cli_options import ASCII_NUMBER as _ASCII_NUMBER  # noqa: E402
+from porolube.cli_options import assignments as _assignments, count as _count, number as _number, span as _span  # noqa: E402,E501
 
 
 def _fit_options(model, elements, objective, fix, bounds, max_elements, time_window, robust=False, loss=None,

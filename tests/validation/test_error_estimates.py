@@ -75,6 +75,10 @@ def test_flexible_estimates_against_the_independent_reference(name):
             values[key] = float(np.interp(np.log(2 * np.pi * f), w, arr))
             estimates[key] = float(np.interp(np.log(2 * np.pi * f), w,
                                              np.asarray(acc.estimates[f"harmonic.direct.{part}_N_per_m2"])))
+    # an estimate is never less than half the true error; on the reference design it is within a
+    # factor 5 above it, on the thin-film one within 10 (its 57 x 17 companion is pre-asymptotic for
+    # h_o: docs/validation.md, "Error estimates: effectivity", where over-estimates up to 6x are listed)
+    high = HIGH if name == "reference" else 2 * HIGH
     checked = 0
     for key, q in REFERENCE[name]["quantities"].items():
         if key not in values:
@@ -83,7 +87,7 @@ def test_flexible_estimates_against_the_independent_reference(name):
         if true <= 3 * q["uncertainty"] / abs(q["value"]) or true <= 2e-5:
             continue  # the reference cannot tell an error this small
         checked += 1
-        assert LOW <= estimates[key] / true <= HIGH, (key, estimates[key], true)
+        assert LOW <= estimates[key] / true <= high, (key, estimates[key], true)
     assert checked >= 5
 
 

@@ -44,6 +44,19 @@ from typing import Any
 
 import numpy as np
 
+from porolube.analysis.estimate_parts import (
+    ELEMENT_KEYS,
+    chain_params,
+    direct_mesh_parts,
+    fit_parts,
+    parameter_sensitivity,
+    part_scale,
+    reference_impedance,
+    relative,
+    sampled_impedance,
+    spectra_parts,
+    supported_band,
+)
 from porolube.errors import ConvergenceError, UserInputError
 
 __all__ = ["AccuracyReport", "Companion", "level_case", "companion_run", "estimate", "headline_values",
@@ -51,6 +64,12 @@ __all__ = ["AccuracyReport", "Companion", "level_case", "companion_run", "estima
 
 #: Assumed ratio of a level's error to the next finer level's (second order, cells halved).
 REDUCTION = 4.0
+#: The companion level of the steady state, K, B, the settled compliance and K*(iω): cells √2 times
+#: larger (closer to the asymptotic range on thin films than twice as large: docs/validation.md,
+#: "Error estimates: effectivity").
+STEADY_LEVEL = -0.5
+#: The companion level of the creep curve (both time tolerances): cells twice as large.
+CREEP_LEVEL = -1.0
 #: Safety factor on the two-level estimate (Roache's F_s for an assumed order is 3; 1.25 is his
 #: value when the order is confirmed, which docs/validation.md does across the design grid).
 SAFETY = 1.25
@@ -65,8 +84,6 @@ TIME_ERROR_RATIO = {"rigid": 4.0, "flexible": 4.0}
 STEADY_KEYS = ("h_o_m", "min_film_m", "max_pressure_Pa", "friction_N_per_m")
 LINEAR_KEYS = ("stiffness_N_per_m2", "damping_Ns_per_m2")
 _STEADY_ATTR = {"h_o_m": "h_o", "min_film_m": "min_film", "friction_N_per_m": "friction"}
-#: Element parameters estimated, as (fit.to_dict key suffix, attribute).
-_ELEMENT_KEYS = (("K_f_N_per_m2", "K_f"), ("nu_s", "nu"), ("alpha", "alpha"))
 
 
 # --------------------------------------------------------------------------- levels
@@ -138,6 +155,8 @@ class Companion:
     creep : CreepResult or None — at the run's ΔW
     creep_loose : CreepResult or None — at TIME_TOL_FACTOR × the time tolerance
     impedance : ndarray or None — K*(iω) at the run's ω (N/m²)
+    secant : float or None — (h_o(W) − h_o(W + ΔW))/ΔW, the compliance a creep test settles to
+        (m²/N), from one more steady solve
     seconds : float — wall-clock time spent on it
     message : str — what failed, "" when everything needed was computed
     """
@@ -149,12 +168,13 @@ class Companion:
     creep: Any = None
     creep_loose: Any = None
     impedance: np.ndarray | None = None
+    secant: float | None = None
     seconds: float = 0.0
     message: str = ""
 
 
-def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = None,
-                  time_error: bool = False) -> Companion:
+def companion_run(case, level: float, *, creep: bool, omega: np.ndarray | None = None,
+                  time_error: bool = False, secant: bool = False) -> Companion:
     """The steady state, K and B, the creep (and a loose-tolerance creep) and K*(iω) of
     ``case`` on ``level``, without fits: the estimates' companion.
 
@@ -175,6 +195,8 @@ def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = N
         model = model_for(c)
         out["steady"] = model.steady()
         out["linear"] = model.linear(out["steady"])
+        if secant:
+            out["secant"] = settled_compliance(model, out["steady"], c.load_step)
         if creep:
             out["creep"] = model.creep(out["steady"], None, out["linear"])
             if time_error:
@@ -191,18 +213,28 @@ def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = N
     return Companion(case=c, level=level, seconds=time.perf_counter() - clock, message=message, **out)
 
 
+def settled_compliance(model, steady, delta_W: float) -> float | None:
+    """(h_o(W) − h_o(W + ΔW))/ΔW (m²/N): what a creep test settles to; None if W + ΔW has no
+    steady state."""
+    try:
+        after = model.steady(steady.load + delta_W)
+    except (ConvergenceError, UserInputError):
+        return None
+    return abs(after.h_o - steady.h_o) / delta_W
+
+
 def companion_estimates(case, steady, impedance, omega) -> dict:
     """Quick estimates (the explorer's): h_o and the minimum film, and storage and loss over
     ``omega`` relative to |K*(ω)|, from the steady state and K*(ω) one level coarser; {} where
     that level cannot be solved.  No fits, no creep: the same rule as :func:`estimate`."""
-    comp = companion_run(case, -1, creep=False, omega=np.asarray(omega))
+    comp = companion_run(case, STEADY_LEVEL, creep=False, omega=np.asarray(omega))
     if comp.steady is None or comp.impedance is None:
         return {}
     f = _mesh_factor(comp.level)
     k, kc = np.asarray(impedance), np.asarray(comp.impedance)
     return {
-        "steady.h_o_m": f * _relative(steady.h_o, comp.steady.h_o),
-        "steady.min_film_m": f * _relative(steady.min_film, comp.steady.min_film),
+        "steady.h_o_m": f * relative(steady.h_o, comp.steady.h_o),
+        "steady.min_film_m": f * relative(steady.min_film, comp.steady.min_film),
         "storage": f * np.abs(k.real - kc.real) / np.abs(k),
         "loss": f * np.abs(k.imag - kc.imag) / np.abs(k),
     }
@@ -230,25 +262,6 @@ def headline_values(steady=None, linear=None, creep=None) -> dict[str, float]:
     if creep is not None and creep.C.size > 1:
         out["creep.final_compliance_m2_per_N"] = float(creep.C[-1])
     return out
-
-
-def _relative(a: float | np.ndarray, b: float | np.ndarray, scale=None):
-    """|a − b| / |scale or a| (inf where the scale is zero)."""
-    a, b = np.asarray(a, dtype=complex if np.iscomplexobj(a) else float), np.asarray(b)
-    s = np.abs(a if scale is None else scale)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r = np.where(s > 0, np.abs(a - b) / s, np.where(np.abs(a - b) > 0, np.inf, 0.0))
-    return float(r) if r.ndim == 0 else r
-
-
-#: Storage and loss are estimated relative to themselves (floored at this fraction of |K*|, so a
-#: part that is exactly zero has a finite estimate).
-PART_FLOOR = 1e-6
-
-
-def part_scale(part: np.ndarray, k: np.ndarray) -> np.ndarray:
-    """The scale of a storage or loss estimate: max(|part|, PART_FLOOR |K*|)."""
-    return np.maximum(np.abs(part), PART_FLOOR * np.abs(k))
 
 
 def _mesh_factor(level: int) -> float:
@@ -282,6 +295,8 @@ class AccuracyReport:
     to_impedance : dict — key → array over ω: |part| / |K*(ω)| (floored), which turns a storage or
         loss estimate (relative to the part) into the impedance's relative error, by which
         warnings and targets judge it
+    secant : float or None — the run's own settled compliance (h_o(W) − h_o(W + ΔW))/ΔW (m²/N),
+        the companion of the next level of a run refined to a target
     headline : tuple of str — the keys a warning and a target apply to: the steady state, K and
         B, the creep's final compliance, the run's fitted elements and the direct K*(ω) (and the
         reported spectra when they are the direct ones); the others (the one-element fit, a
@@ -299,6 +314,7 @@ class AccuracyReport:
     note: str = ""
     to_impedance: dict = field(default_factory=dict)
     headline: tuple = ()
+    secant: float | None = None
 
     def is_headline(self, key: str) -> bool:
         return key in self.headline if self.headline else not key.startswith(("fitted.", "fit_one_element."))
@@ -428,33 +444,63 @@ def mesh_record(model) -> dict:
 # --------------------------------------------------------------------------- estimating
 
 
-def estimate(result, companion: Companion) -> AccuracyReport:
+def estimate(result, companion: Companion, creep_companion: Companion | None = None) -> AccuracyReport:
     """Error estimates of ``result`` (a RunResult) from ``companion`` (module docstring).
 
     Parameters
     ----------
     result : porolube.analysis.results.RunResult — the run, with its model
-    companion : Companion — another level of the same case (and its loose-tolerance creep)
+    companion : Companion — another level of the same case: its steady state, K, B, settled
+        compliance and K*(iω) give those quantities' mesh parts
+    creep_companion : Companion, optional — a level with the creep test at the run's tolerance
+        and at TIME_TOL_FACTOR times it, for the creep curve's errors (default ``companion``)
 
     Returns
     -------
     AccuracyReport — without a target
     """
     parts: dict[str, dict] = {}
-    factor = _mesh_factor(companion.level)
     ours = headline_values(result.steady, result.linear, result.creep)
-    theirs = headline_values(companion.steady, companion.linear, companion.creep)
-    for key, value in ours.items():
-        if key in theirs:
-            parts.setdefault(key, {})["mesh"] = factor * _relative(value, theirs[key])
-    _settle_part(result, parts)
-    dC_mesh, dC_time = _creep_errors(result, companion, factor)
+    secant = _settle_part(result, parts)
+    # the mesh part of each steady-type number: the larger of its two-level estimates against every
+    # level given (the coarser one alone can sit on a plateau of a pre-asymptotic mesh, the nearer
+    # one on another: docs/validation.md, "Error estimates: effectivity")
+    levels = [companion]
+    if creep_companion is not None and creep_companion is not companion and creep_companion.steady is not None:
+        levels.append(creep_companion)
+    mesh: dict[str, Any] = {}
+    direct = None
+    for comp in levels:
+        f = _mesh_factor(comp.level)
+        theirs = headline_values(comp.steady, comp.linear, comp.creep)
+        here = {key: f * relative(value, theirs[key]) for key, value in ours.items() if key in theirs}
+        if "steady.max_pressure_Pa" in here and comp.steady is not None:
+            # the two levels' pressure curves' peaks, not their nodal maxima (which also move
+            # with where the nodes fall); the run's own nodal sampling is a part of its own below
+            here["steady.max_pressure_Pa"] = f * relative(peak(result.steady.x, result.steady.P),
+                                                          peak(comp.steady.x, comp.steady.P))
+        if secant is not None and comp.secant is not None and "creep.final_compliance_m2_per_N" in ours:
+            # the settled compliance of both levels: a creep's last sample adds its own time error
+            here["creep.final_compliance_m2_per_N"] = f * relative(secant, comp.secant)
+        for key, value in here.items():
+            mesh[key] = value if key not in mesh else np.maximum(mesh[key], value)
+        d = direct_mesh_parts(result, comp.impedance, f)
+        if d is not None:
+            direct = d if direct is None else {k: np.maximum(direct[k], d[k]) for k in d}
+    for key, value in mesh.items():
+        parts.setdefault(key, {})["mesh"] = float(value) if np.ndim(value) == 0 else value
+    if "steady.max_pressure_Pa" in parts and result.steady is not None:
+        nodal = float(result.steady.P.max())
+        parts["steady.max_pressure_Pa"]["sampling"] = relative(peak(result.steady.x, result.steady.P), nodal,
+                                                               scale=nodal)
+    cc = companion if creep_companion is None else creep_companion
+    dC_mesh, dC_time = _creep_errors(result, cc, _mesh_factor(cc.level))
     for route in ("fit", "fit_one_element"):
         fit = result.fit if route == "fit" else result.fit_one
         if fit is not None and result.creep is not None and dC_mesh is not None:
-            for key, value in _fit_parts(fit, result.creep, dC_mesh, dC_time, route).items():
+            for key, value in fit_parts(fit, result.creep, dC_mesh, dC_time, route).items():
                 parts[key] = value
-    _spectra_parts(result, companion, factor, parts, dC_mesh, dC_time)
+    spectra_parts(result, direct, parts, dC_mesh, dC_time)
     est = _totals(parts)
     to_impedance = _to_impedance(result, est)
     model = result.model
@@ -467,13 +513,20 @@ def estimate(result, companion: Companion) -> AccuracyReport:
     note = ""
     if companion.message:
         note = f"some estimates are missing: {companion.message}"
+    rho = REDUCTION ** abs(companion.level)
     method = (f"two-level: the same solves on the mesh family's {'coarser' if companion.level < 0 else 'finer'} "
-              f"level ({'nx/2, ny/2' if companion.level == -1 else f'level {companion.level:+g}'}), "
-              f"{SAFETY:g} |Q - Q_c| / (rho - 1) with rho = {REDUCTION:g}; creep time steps: the same at "
+              f"level (cells {2 ** abs(companion.level):.3g} x {'larger' if companion.level < 0 else 'smaller'}), "
+              f"{SAFETY:g} |Q - Q_c| / (rho - 1) with rho = {rho:.3g} (second order); the creep curve's: "
+              f"level {cc.level:+g}; creep time steps: the same at "
               f"{TIME_TOL_FACTOR:g} x the time tolerance; fitted parameters: the creep's errors through the "
               f"fit's linearisation")
+    if creep_companion is not None and creep_companion is not companion:
+        comp["coarse_level"] = creep_companion.level
+        comp["coarse_seconds"] = creep_companion.seconds
+        if creep_companion.message:
+            note = (note + "; " if note else "some estimates are missing: ") + creep_companion.message
     return AccuracyReport(estimates=est, components=parts, method=method, mesh=mesh, companion=comp, note=note,
-                          to_impedance=to_impedance, headline=_headline_keys(result, est))
+                          to_impedance=to_impedance, headline=_headline_keys(result, est), secant=secant)
 
 
 def _headline_keys(result, est: dict) -> tuple[str, ...]:
@@ -507,20 +560,32 @@ def _to_impedance(result, est: dict) -> dict:
     return out
 
 
-def _settle_part(result, parts: dict) -> None:
-    """How far the creep's last compliance is from the settled one, (h_o(W) − h_o(W + ΔW))/ΔW.
+def peak(x: np.ndarray, P: np.ndarray) -> float:
+    """The largest value of the curve through nodal values P at nodes x: the vertex of the
+    parabola through the largest nodal value and its neighbours (the nodal maximum at an end)."""
+    i = int(np.argmax(P))
+    if i == 0 or i == P.size - 1:
+        return float(P[i])
+    xs, ps = x[i - 1:i + 2] - x[i], P[i - 1:i + 2]
+    a, b, c = np.polyfit(xs, ps, 2)
+    if a >= 0:
+        return float(P[i])
+    return float(max(P[i], c - b * b / (4.0 * a)))
 
-    One more steady solve on the run's own mesh (its operators cached)."""
+
+def _settle_part(result, parts: dict) -> float | None:
+    """How far the creep's last compliance is from the settled one, (h_o(W) − h_o(W + ΔW))/ΔW,
+    which it returns (m²/N; None without a creep test).  One more steady solve on the run's own
+    mesh (its operators cached)."""
     creep, model, steady = result.creep, result.model, result.steady
     if creep is None or model is None or steady is None or creep.C.size < 2:
-        return
-    try:
-        after = model.steady(steady.load + creep.delta_W)
-    except (ConvergenceError, UserInputError):
-        return
-    settled = abs(after.h_o - steady.h_o) / creep.delta_W
-    parts.setdefault("creep.final_compliance_m2_per_N", {})["settle"] = _relative(settled, float(creep.C[-1]),
+        return None
+    settled = settled_compliance(model, steady, creep.delta_W)
+    if settled is None:
+        return None
+    parts.setdefault("creep.final_compliance_m2_per_N", {})["settle"] = relative(settled, float(creep.C[-1]),
                                                                                   scale=settled)
+    return settled
 
 
 def _on_log_time(t_src: np.ndarray, C_src: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -551,213 +616,6 @@ def _creep_errors(result, companion: Companion, factor: float):
         tight = _on_log_time(companion.creep.t, companion.creep.C, t[late])
         dC_time[late] = (loose - tight) / (ratio - 1.0)
     return dC_mesh, dC_time
-
-
-def _log_weights(t: np.ndarray) -> np.ndarray:
-    """Width in ln t of the cell each sample represents (the fits' log-time weights)."""
-    lt = np.log(t)
-    edges = np.concatenate([[lt[0] - (lt[1] - lt[0]) / 2], (lt[1:] + lt[:-1]) / 2, [lt[-1] + (lt[-1] - lt[-2]) / 2]])
-    w = np.diff(edges)
-    return w * (w.size / w.sum())
-
-
-def _chain_params(chain) -> np.ndarray:
-    return np.array([[e.K_f, e.nu, e.alpha] for e in chain.elements], dtype=float)
-
-
-def _chain_from(params: np.ndarray, template):
-    from porolube.rheology.models import Chain, FractionalKelvinVoigt
-
-    elements = [FractionalKelvinVoigt(K_f=float(k), nu=float(n), alpha=float(min(1.0, a))) for k, n, a in params]
-    return Chain(elements, C0=template.C0, eta=template.eta)
-
-
-def parameter_sensitivity(chain, t: np.ndarray, dC_list: list[np.ndarray]) -> list[np.ndarray]:
-    """δθ = (JᵀWJ)⁺ JᵀW δC for each δC: the change of each element's (K_f, ν, α) that a
-    change δC(t) of the fitted curve would cause, to first order (arrays n_elements × 3)."""
-    p0 = _chain_params(chain)
-    n = p0.shape[0]
-    w = np.sqrt(_log_weights(t))
-    cols = []
-    for i in range(n):
-        for j in range(3):
-            p = p0.copy()
-            if j < 2:
-                h = 1e-6 * p[i, j]
-            else:
-                h = 1e-6 if p[i, 2] < 1.0 - 1e-6 else -1e-6
-            p[i, j] += h
-            cols.append((_chain_from(p, chain).compliance(t) - chain.compliance(t)) / h)
-    J = np.column_stack(cols) * w[:, None]
-    scale = np.linalg.norm(J, axis=0)
-    scale[scale == 0] = 1.0
-    out = []
-    for dC in dC_list:
-        sol, *_ = np.linalg.lstsq(J / scale, dC * w, rcond=1e-10)
-        out.append((sol / scale).reshape(n, 3))
-    return out
-
-
-def _impedance_change(chain, p0: np.ndarray, d: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    """The first-order change of the chain's K*(ω) for a parameter change d (n × 3): a
-    directional difference small enough to keep every parameter in range, scaled back."""
-    rel = np.max(np.abs(d) / np.abs(p0)) if np.any(d) else 0.0
-    if rel == 0.0:
-        return np.zeros(omega.shape, dtype=complex)
-    eps = min(1.0, 1e-4 / rel)
-    p = p0 + eps * d
-    p[:, 2] = np.minimum(p[:, 2], 1.0)
-    return (np.asarray(_chain_from(p, chain).impedance(omega)) - np.asarray(chain.impedance(omega))) / eps
-
-
-def _fit_parts(fit, creep, dC_mesh, dC_time, route: str) -> dict:
-    """Per element parameter: {"mesh": …, "time": …} relative estimates."""
-    if not getattr(fit, "success", False) or fit.chain is None or len(fit.chain.elements) == 0:
-        return {}
-    late = creep.t > 0
-    t = creep.t[late]
-    dCs = [dC_mesh[late]] + ([dC_time[late]] if dC_time is not None else [])
-    try:
-        deltas = parameter_sensitivity(fit.chain, t, dCs)
-    except (ValueError, np.linalg.LinAlgError, FloatingPointError):
-        return {}
-    p0 = _chain_params(fit.chain)
-    out: dict[str, dict] = {}
-    for i in range(p0.shape[0]):
-        for j, (suffix, _) in enumerate(_ELEMENT_KEYS):
-            key = f"{route}.elements[{i}].{suffix}"
-            out[key] = {"mesh": abs(deltas[0][i, j]) / abs(p0[i, j])}
-            if len(deltas) > 1:
-                out[key]["time"] = abs(deltas[1][i, j]) / abs(p0[i, j])
-    return out
-
-
-def _spectra_parts(result, companion: Companion, factor: float, parts: dict, dC_mesh, dC_time) -> None:
-    """Storage and loss: the direct ones' mesh estimate per ω, and the reported spectra's."""
-    h = result.harmonic
-    direct_parts = None
-    if h is not None and companion.impedance is not None:
-        k, kc = h.direct.impedance, companion.impedance
-        direct_parts = {  # relative to |K*|, so that a loss crossing zero has a finite estimate
-            "storage": factor * _relative(k.real, kc.real, scale=part_scale(k.real, k)),
-            "loss": factor * _relative(k.imag, kc.imag, scale=part_scale(k.imag, k)),
-        }
-        parts["harmonic.direct.storage_N_per_m2"] = {"mesh": direct_parts["storage"]}
-        parts["harmonic.direct.loss_N_per_m2"] = {"mesh": direct_parts["loss"]}
-    spectra = result.spectra
-    if spectra is None:
-        return
-    from porolube.analysis.results import ROUTE_DIRECT
-
-    fit, creep = result.fit, result.creep
-    if result.spectra_route == ROUTE_DIRECT:
-        if direct_parts is not None:
-            parts["spectra.storage_N_per_m2"] = {"mesh": direct_parts["storage"]}
-            parts["spectra.loss_N_per_m2"] = {"mesh": direct_parts["loss"]}
-            if fit is not None and fit.success and creep is not None and dC_mesh is not None:
-                _fitted_parts(fit, creep, np.asarray(h.direct.omega), dC_mesh, dC_time, parts,
-                              "fitted", direct=np.asarray(h.direct.impedance))
-        return
-    if fit is None or creep is None or dC_mesh is None or not fit.success:
-        return
-    omega = np.asarray(spectra.omega)
-    _fitted_parts(fit, creep, omega, dC_mesh, dC_time, parts, "spectra",
-                  direct=reference_impedance(result, omega))
-
-
-def reference_impedance(result, omega: np.ndarray) -> np.ndarray | None:
-    """The bearing's own K*(iω) where it costs little beside a creep test: a rigid pad's exact
-    K + iωB, or a flexible pad's from the modal basis its creep test built (None otherwise).
-
-    Only the estimates use it: the fitted chain's departure from it is part of the fitted
-    spectra's estimate, so a chain that misrepresents the bearing says so."""
-    from porolube.coupled.harmonic import SPARSE_ABOVE_VERTICES
-
-    model, steady, linear = result.model, result.steady, result.linear
-    if model is None or steady is None or linear is None:
-        return None
-    if model.kind == "rigid":
-        return linear.stiffness + 1j * omega * linear.damping
-    pad = getattr(model.bearing, "pad", None)
-    if pad is None or pad.pad_mesh.mesh.nvertices > SPARSE_ABOVE_VERTICES or pad.step_method not in ("modal", "scaled"):
-        return None
-    try:
-        return sampled_impedance(model.linearise(steady), omega)
-    except (ConvergenceError, UserInputError):
-        return None
-
-
-#: At most this many frequencies of a spectrum are solved for the reference K*(iω); the rest come
-#: from the AAA rational approximant through them, checked at held-out frequencies.
-REFERENCE_SAMPLES = 41
-#: Largest relative error of that approximant at the held-out frequencies (else all are solved): the
-#: reference only measures a fitted chain's departure, warned of above 2 % (measured 6e-5 on the
-#: reference pad with 41 samples).
-REFERENCE_AAA_TOL = 1e-3
-
-
-def sampled_impedance(system, omega: np.ndarray) -> np.ndarray | None:
-    """K*(iω) at every ``omega`` from solves at REFERENCE_SAMPLES of them and the AAA rational
-    approximant through those, checked at the frequencies half-way between them (solved too);
-    all frequencies are solved where the check fails.  None if K* is not finite."""
-    from porolube.rheology.poles import aaa
-
-    omega = np.asarray(omega, dtype=float)
-    if omega.size <= 2 * REFERENCE_SAMPLES:
-        k = np.asarray(system.impedance(1j * omega))
-        return k if np.all(np.isfinite(k)) else None
-    picks = np.unique(np.linspace(0, omega.size - 1, REFERENCE_SAMPLES).round().astype(int))
-    held = np.unique(((picks[1:] + picks[:-1]) // 2)[::4])
-    held = held[~np.isin(held, picks)]
-    solved = np.asarray(system.impedance(1j * omega[np.concatenate([picks, held])]))
-    if not np.all(np.isfinite(solved)):
-        return None
-    k_picks, k_held = solved[: picks.size], solved[picks.size:]
-    import warnings
-
-    with warnings.catch_warnings():  # a fractional response's cut is approximated, never converged
-        warnings.simplefilter("ignore", RuntimeWarning)
-        r = aaa(1j * omega[picks], k_picks, rtol=1e-13, max_terms=min(picks.size - 1, 30))
-    if np.max(np.abs(r(1j * omega[held]) - k_held) / np.abs(k_held)) > REFERENCE_AAA_TOL:
-        k = np.asarray(system.impedance(1j * omega))
-        return k if np.all(np.isfinite(k)) else None
-    k = np.asarray(r(1j * omega))
-    k[picks], k[held] = k_picks, k_held
-    return k
-
-
-def _fitted_parts(fit, creep, omega, dC_mesh, dC_time, parts, prefix: str, direct=None) -> None:
-    """The fitted chain's storage and loss: its parameters' errors (mesh, time) carried to K*(ω)
-    and, beside the bearing's own K*(ω), its departure from it ("fit"); each relative to the part
-    itself (:func:`part_scale`), NaN outside the band the creep record supports."""
-    late = creep.t > 0
-    try:
-        dCs = [dC_mesh[late]] + ([dC_time[late]] if dC_time is not None else [])
-        deltas = parameter_sensitivity(fit.chain, creep.t[late], dCs)
-    except (ValueError, np.linalg.LinAlgError, FloatingPointError):
-        return
-    k0 = np.asarray(fit.chain.impedance(omega))
-    p0 = _chain_params(fit.chain)
-    st, lo = {}, {}
-    band = supported_band(creep)
-    outside = (omega < band[0]) | (omega > band[1]) if band is not None else np.zeros(omega.shape, bool)
-    for name, d in zip(("mesh", "time"), deltas):
-        dk = _impedance_change(fit.chain, p0, d, omega)
-        st[name] = np.where(outside, np.nan, np.abs(dk.real) / part_scale(k0.real, k0))
-        lo[name] = np.where(outside, np.nan, np.abs(dk.imag) / part_scale(k0.imag, k0))
-    if direct is not None:
-        st["fit"] = np.where(outside, np.nan, _relative(k0.real, direct.real, scale=part_scale(direct.real, direct)))
-        lo["fit"] = np.where(outside, np.nan, _relative(k0.imag, direct.imag, scale=part_scale(direct.imag, direct)))
-    parts[f"{prefix}.storage_N_per_m2"] = st
-    parts[f"{prefix}.loss_N_per_m2"] = lo
-
-
-def supported_band(creep) -> tuple[float, float] | None:
-    """The band of ω a creep record pins down: 1/t_end … 1/t_start (rad/s)."""
-    if creep is None or creep.t.size < 2:
-        return None
-    t = creep.t[creep.t > 0]
-    return float(1.0 / t[-1]), float(1.0 / t[0])
 
 
 def describe_level(case) -> str:

@@ -44,8 +44,9 @@ MIN_TIME_TOL = 1e-7
 def _companion_of(previous: RunResult, level: float, loose=None) -> acc.Companion:
     """A finished run as the companion of the next one (``level`` relative to it)."""
     h = previous.harmonic
+    secant = None if previous.accuracy is None else previous.accuracy.secant
     return acc.Companion(case=previous.case, level=level, steady=previous.steady, linear=previous.linear,
-                         creep=previous.creep, creep_loose=loose,
+                         creep=previous.creep, creep_loose=loose, secant=secant,
                          impedance=None if h is None else h.direct.impedance)
 
 

@@ -208,13 +208,19 @@ def _estimate(r: "_Run", companion=None):
     from porolube.analysis import accuracy as acc
 
     partial = r.result()
+    creep_companion = None
     if companion is None:
         creep = partial.creep is not None and partial.creep.success
         omega = partial.harmonic.direct.omega if partial.harmonic is not None else None
-        companion = acc.companion_run(partial.case, -1, creep=creep, omega=omega, time_error=creep)
+        companion = acc.companion_run(partial.case, acc.STEADY_LEVEL, creep=False, omega=omega, secant=creep)
         if companion.case is None:
-            companion = acc.companion_run(partial.case, +1, creep=creep, omega=omega, time_error=creep)
-    return acc.estimate(partial, companion)
+            companion = acc.companion_run(partial.case, -acc.STEADY_LEVEL, creep=False, omega=omega, secant=creep)
+        # the coarser level: the creep curve's errors, and a second two-level estimate of the rest
+        creep_companion = acc.companion_run(partial.case, acc.CREEP_LEVEL, creep=creep, time_error=creep,
+                                            omega=omega, secant=creep)
+        if creep_companion.case is None:
+            creep_companion = None
+    return acc.estimate(partial, companion, creep_companion)
 
 
 def _case_dir(inputs: dict):

@@ -181,8 +181,10 @@ def rigid_modes(system: RigidLinearSystem) -> np.ndarray:
 
 
 #: Pads with more vertices take the monolithic sparse route for K*(s) instead of the dense
-#: modal basis (whose set-up grows as the cube of the vertex count; docs/performance.md).
-SPARSE_ABOVE_VERTICES = 5_000
+#: modal basis, whose set-up grows as the cube of the vertex count and whose memory as its
+#: square (≈ 3 GB at 10 000): below it the modal route is the faster for a spectrum of 201
+#: frequencies (at 4 165 vertices 20 s against 2–3 s per frequency; docs/performance.md).
+SPARSE_ABOVE_VERTICES = 10_000
 
 
 @dataclass(frozen=True, eq=False)
