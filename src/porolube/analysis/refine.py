@@ -33,6 +33,9 @@ STEP = 0.5
 MAX_VERTICES = 40_000
 #: Most pad mesh vertices of a flexible creep test (its modal basis is dense).
 MAX_CREEP_VERTICES = 8_000
+#: Most pad mesh vertices of a flexible pad's K*(ω) in a refined run: the modal route's limit
+#: (:data:`porolube.coupled.harmonic.SPARSE_ABOVE_VERTICES`).
+MAX_HARMONIC_VERTICES = 10_000
 #: Most refinements of one run (mesh and time tolerance together).
 MAX_LEVELS = 8
 #: Refinements in a row that may leave the largest estimate above 0.9 of the previous one.
@@ -140,10 +143,15 @@ def run_to_accuracy(case, analyses, target: float, run_once, *, progress=None, i
                 break
             vertices = acc.vertices_of(nxt)
             creep_limited = result.creep is not None and current.pad.kind == "flexible"
-            limit = MAX_CREEP_VERTICES if creep_limited else MAX_VERTICES
+            harmonic_limited = result.harmonic is not None and current.pad.kind == "flexible"
+            limit = MAX_CREEP_VERTICES if creep_limited else (
+                MAX_HARMONIC_VERTICES if harmonic_limited else MAX_VERTICES)
             if vertices > limit:
                 what = ("a flexible creep test (its modal basis is dense; --method harmonic refines further)"
-                        if creep_limited else "this machine's memory and time budget")
+                        if creep_limited else
+                        "a flexible pad's K*(ω) at every frequency (its modal basis is dense, and a sparse "
+                        "solve per frequency costs seconds beyond it)" if harmonic_limited else
+                        "this machine's memory and time budget")
                 why = f"the next mesh would have {vertices} vertices, more than the {limit} of {what}"
                 break
             new = run_once(nxt, analyses, progress, inputs=inputs, companion=_companion_of(result, -STEP))
