@@ -453,7 +453,7 @@ def test_shipped_case_has_the_stated_values(path):
     assert g.tilt == pytest.approx(40e-6 * 1.2 / 2.2, rel=1e-15)
     assert g.initial_outlet_film == pytest.approx(40e-6 / 2.2, rel=1e-15)
     assert p.slip_length == pytest.approx(math.sqrt(PERMEABILITY[porosity]) / 0.1, rel=1e-15)
-    # SPEC §5: long-time moduli are 0.186 × instantaneous, E∞ = 2.79 MPa, ν∞ = 0.3.
+    # docs/theory.md, "Pad equations and boundary conditions": long-time moduli are 0.186 × instantaneous, E∞ = 2.79 MPa, ν∞ = 0.3.
     g_inf, k_inf = p.relaxed_shear_modulus, p.relaxed_bulk_modulus
     assert g_inf / p.shear_modulus == pytest.approx(0.186, rel=1e-12)
     assert 9 * k_inf * g_inf / (3 * k_inf + g_inf) == pytest.approx(2.79e6, rel=1e-12)

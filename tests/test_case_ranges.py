@@ -3,7 +3,7 @@
 The ranges and the measurements behind them are in docs/case-files.md and
 porolube.io.ranges.  "Solves" means the solver the edge protects runs to a result that
 is checked against an independent number where one exists: the plane-slider closed form
-(SPEC §10) for the rigid nonporous pad, the scale-free similarity of the film equations,
+(docs/theory.md, "Closed-form checks") for the rigid nonporous pad, the scale-free similarity of the film equations,
 the measured mesh errors, the linear coefficients for a creep.  The rigid pads are used
 wherever they exercise the edge; a coarse flexible mesh (16 × 5) where the edge is the
 flexible pad's.

@@ -13,10 +13,10 @@ creep compliance and reports storage, loss and damping across frequency.
 =====================  ====================================================
 module                 its one job (where each equation lives)
 =====================  ====================================================
-``film``               modified Reynolds equation, closed forms (SPEC §3–§4)
-``pad``                pad meshes and finite-element pad models (SPEC §5)
-``coupled``            solvers: steady, creep, K, B, K*(s), load histories (SPEC §6–§7, §10)
-``rheology``           Mittag-Leffler, fractional chains, fits (SPEC §8)
+``film``               modified Reynolds equation, closed forms (theory: "Film: modified Reynolds equation")
+``pad``                pad meshes and finite-element pad models (theory: "Pad equations and boundary conditions")
+``coupled``            solvers: steady, creep, K, B, K*(s), load histories (theory: "Steady state", "Creep test")
+``rheology``           Mittag-Leffler, fractional chains, fits (theory: "Fractional Kelvin–Voigt models")
 ``analysis``           ``run()``, ``fit_creep()``: what a user asks for
 ``io``                 case files, creep CSV, names table, output folders
 ``report``             figures (matplotlib, imported lazily)

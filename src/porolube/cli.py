@@ -262,7 +262,7 @@ def _beside_a_complete_run(target: Path) -> Path:
     return check_output_folder(target.with_name(target.name + "-interrupted"), kind="run", warn=_warn)
 
 
-# --- fit: creep models fitted to a creep CSV (issue 11) -------------------------------
+# --- fit: creep models fitted to a creep CSV -------------------------------------
 _ASCII_NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 
 
@@ -547,7 +547,7 @@ def fit_command(
         _fit_and_write(data, options, target, plots=not no_plots)
 
 
-# --- reproduce: the whole reference study (issue 13) ----------------------------------
+# --- reproduce: the whole reference study ----------------------------------------
 @app.command("reproduce")
 def reproduce_command(
     out: str = typer.Option("porolube-reproduce", "--out", metavar="DIR", help="output folder"),
@@ -604,7 +604,7 @@ def demo_command(
         _run_and_write(case, ("creep",), target, {"reference_case": case_name})
 
 
-# --- sweep: many cases of one design on Dask, resumable (issue 15) -----------------------
+# --- sweep: many cases of one design on Dask, resumable -----------------------------
 @app.command("sweep")
 def sweep_command(
     sweep_file: str = typer.Argument(None, metavar="SWEEP.toml", help="sweep file (see docs/design-example.md)"),
@@ -668,7 +668,7 @@ def sweep_command(
     raise typer.Exit(summary.exit_status)
 
 
-# --- explore: the design explorer in the browser (issue 16) ---------------------------
+# --- explore: the design explorer in the browser ---------------------------------
 #: The explorer's starting design when no --case is given.
 EXPLORE_CASE = "flexible_porous_k1e-15"
 
@@ -772,7 +772,7 @@ THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"
 
 
 def _one_blas_thread_unless_asked() -> None:
-    """One BLAS thread unless the user chose a count (docs/performance.md, "Threads").
+    """One BLAS thread unless the user chose a count (docs/performance.md, "Flexible bearing").
 
     On a 2-core machine that others also load, a multi-threaded BLAS made the flexible pad's
     dense set-up about ten times slower (threads waiting for each other), against at most

@@ -1,8 +1,6 @@
-"""Flexible reference pads against the reference study's qualitative findings (SPEC §9).
+"""Flexible reference pads against the reference study's qualitative findings (docs/theory.md, "Findings of the reference study").
 
-Source: Smyth & Green, ASME J. Tribol. 140 (2018) 041703, as restated in SPEC §9 (its
-numbers are held back, so only the qualitative statements are tested, at tolerances
-that a coarse 20 × 6 graded mesh supports; docs/validation.md has converged values).
+Source: Smyth & Green, ASME J. Tribol. 140 (2018) 041703, as restated in docs/theory.md, "Findings of the reference study".
 """
 from __future__ import annotations
 

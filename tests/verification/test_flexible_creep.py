@@ -1,4 +1,4 @@
-"""Verification of the flexible-pad creep test (SPEC §7): balances at every step, time orders.
+"""Verification of the flexible-pad creep test (docs/theory.md, "Creep test"): balances at every step, time orders.
 
 Every accepted step must conserve the film's mass (inlet = outlet + leakage into the pad
 + change of film volume) and carry W + ΔW, to solver tolerance, for every integrator.  The

@@ -1,4 +1,4 @@
-"""Verification of the coupled flexible pad's steady state (SPEC §3–§6).
+"""Verification of the coupled flexible pad's steady state (docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions", "Steady state").
 
 Checks: the condensed Jacobian against finite differences; the film sees exactly the
 pad's own surface displacement and flux; mesh convergence of h_o with a fitted rate; the

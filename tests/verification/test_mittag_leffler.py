@@ -1,6 +1,6 @@
 """Verification of ``porolube.rheology.mittag_leffler`` against independent references.
 
-References (SPEC §8, §10):
+References (docs/theory.md, "Fractional Kelvin–Voigt models", "Closed-form checks"):
 
 * (a) the power series E_α(z) = Σ z^k/Γ(αk + 1), summed in mpmath at a precision
   chosen to beat its cancellation (derivation in :func:`_series_dps`);

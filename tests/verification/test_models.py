@@ -1,4 +1,4 @@
-"""Verification of the fractional Kelvin–Voigt element and chain (SPEC §8, §10).
+"""Verification of the fractional Kelvin–Voigt element and chain (docs/theory.md, "Fractional Kelvin–Voigt models", "Closed-form checks").
 
 * closed forms: α = 1 gives (1 − e^(−t/τ))/K, α = 1/2 gives (1 − erfcx(√(t/ν)))/K;
 * the Laplace pair: a quadrature of ∫₀^∞ C(t) e^(−st) dt (log-transformed time)

@@ -1,5 +1,5 @@
 """Viscoelastic pad in time: creep and relaxation closed forms, the initial history of a
-state held forever, and the affine interface operator (SPEC §5, §7, §10;
+state held forever, and the affine interface operator (docs/theory.md, "Pad equations and boundary conditions", "Creep test", "Closed-form checks";
 docs/validation.md, "Pad")."""
 from __future__ import annotations
 
@@ -101,7 +101,7 @@ def ref_mesh():
     PadMaterial.reference(saturated=False),             # dry: g_i = k_i, both scale alike
 ])
 def test_pad_creep_correspondence(ref_mesh, material):
-    """Reference pad (SPEC §2), parabolic load, from rest: with a single relaxation function
+    """Reference pad (docs/theory.md, "Reference parameters"), parabolic load, from rest: with a single relaxation function
     (k = 0: G(t) only; dry with g_i = k_i: G and K alike) the correspondence principle gives
     u(t) = u(0+) · J(t)·G0 exactly; the FE surface deflection matches within 0.5 %."""
     pad = PoroviscoelasticPad(ref_mesh, material)

@@ -1,4 +1,4 @@
-"""Pad finite elements, elastic and incompressible limits (SPEC §5; docs/validation.md, "Pad").
+"""Pad finite elements, elastic and incompressible limits (docs/theory.md, "Pad equations and boundary conditions"; docs/validation.md, "Pad").
 
 * patch tests on a strongly graded mesh (uniaxial strain; hydrostatic pore pressure),
 * convergence rates of the Q2 displacement (compressible, manufactured solution),

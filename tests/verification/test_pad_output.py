@@ -77,7 +77,7 @@ def test_darcy_flux_field():
     wy_top = -mat.mobility * P0 * c * np.sin(c * mesh.x_nodes) * np.tanh(c * H)
     pointwise = resp.flux / pad.ops.nodal_length
     assert np.max(np.abs(pointwise[1:-1] - wy_top[1:-1])) < 0.005 * np.max(np.abs(wy_top))
-    # fluid leaves the film into the pad where ∂p/∂y > 0 (SPEC §4): here everywhere
+    # fluid leaves the film into the pad where ∂p/∂y > 0 (docs/theory.md, "Film: modified Reynolds equation"): here everywhere
     assert np.all(resp.flux[1:-1] < 0)
 
 

@@ -1,4 +1,4 @@
-"""Prony-series kernels of the pad skeleton (SPEC §5; docs/validation.md, "Pad")."""
+"""Prony-series kernels of the pad skeleton (docs/theory.md, "Pad equations and boundary conditions"; docs/validation.md, "Pad")."""
 from __future__ import annotations
 
 import numpy as np
@@ -18,7 +18,7 @@ REF = PronySeries(g=(0.152, 0.135, 0.310, 0.217), k=(0.152, 0.135, 0.310, 0.217)
 
 
 def test_reference_moduli():
-    """SPEC §2: G0, K0 from E0 = 15 MPa, ν0 = 0.3; long-time fraction 0.186, E∞ = 2.79 MPa."""
+    """docs/theory.md, "Reference parameters": G0, K0 from E0 = 15 MPa, ν0 = 0.3; long-time fraction 0.186, E∞ = 2.79 MPa."""
     G0, K0 = instantaneous_moduli(15e6, 0.3)
     assert G0 == pytest.approx(15e6 / 2.6, rel=1e-15)
     assert K0 == pytest.approx(15e6 / 1.2, rel=1e-15)
@@ -121,7 +121,7 @@ def test_bad_series_rejected(kwargs):
 
 
 def test_material_from_case_record():
-    """The case file's Pad record (SPEC §2 defaults) gives the reference pad material."""
+    """The case file's Pad record (docs/theory.md, "Reference parameters" defaults) gives the reference pad material."""
     from porolube.io.case import Pad
     from porolube.pad.records import PadMaterial
 

@@ -1,4 +1,4 @@
-"""Mesh convergence of the reference pad's surface deflection (SPEC §2, §5; docs/validation.md, "Pad").
+"""Mesh convergence of the reference pad's surface deflection (docs/theory.md, "Reference parameters", "Pad equations and boundary conditions"; docs/validation.md, "Pad").
 
 The reference pad (L = 25 mm, H = 6.25 mm, glued walls and base) under the parabolic film
 pressure P(x) = 1.5 (W/L) · 4x(L − x)/L² that carries W = 600 N/m, in its steady state.

@@ -1,4 +1,4 @@
-"""Terzaghi's 1-D consolidation in the 2-D pad code (SPEC §10; docs/validation.md, "Pad").
+"""Terzaghi's 1-D consolidation in the 2-D pad code (docs/theory.md, "Closed-form checks"; docs/validation.md, "Pad").
 
 A 1 × 40 column (roller walls, sealed walls and bottom, glued bottom, free-draining
 loaded top, p = 0 there) under a step load P0.  Reference: the classical series

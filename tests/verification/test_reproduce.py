@@ -180,7 +180,7 @@ def test_the_quick_run_says_so_everywhere(study):
         assert "Quick run: " in Image.open(out / f"{stem}.png").text["Title"], stem
         caption = next(line for line in md.splitlines() if line.startswith(f"**Figure {FIGURES.index(stem) + 1}.**"))
         assert "Quick run: " in caption, stem
-    for section in ("## Parameters (SPEC §2)", "## Where we differ from the study, and why",
+    for section in ("## Parameters", "## Where we differ from the study, and why",
                     "## Evidence of convergence for these settings", "## Quick against default", "## Provenance"):
         assert section in md
 

@@ -1,4 +1,4 @@
-"""Verification of the finite-volume Reynolds film (SPEC §4, §10).
+"""Verification of the finite-volume Reynolds film (docs/theory.md, "Film: modified Reynolds equation", "Closed-form checks").
 
 * the closed forms of the plane inclined slider against independent quadrature;
 * the exact Jacobian against central finite differences;

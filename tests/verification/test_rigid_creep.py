@@ -1,4 +1,4 @@
-"""Verification of the creep test of rigid pads (SPEC §7, §10).
+"""Verification of the creep test of rigid pads (docs/theory.md, "Creep test", "Closed-form checks").
 
 A rigid pad has no memory, so for a small load step the creep is exactly
 Kelvin–Voigt with K = −dW/dh_o and τ = B/K from the linearisation.  Checked for

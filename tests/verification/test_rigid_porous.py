@@ -1,4 +1,4 @@
-"""Verification of the rigid porous pad and its coupling to the film (SPEC §4–§6).
+"""Verification of the rigid porous pad and its coupling to the film (docs/theory.md, "Film: modified Reynolds equation", "Pad equations and boundary conditions", "Steady state").
 
 * Darcy pad: a manufactured separable solution of Laplace's equation with the
   pad's boundary conditions; consistent nodal leakage converging at second order;

@@ -1,7 +1,7 @@
-"""Verification of the model-free retardation spectrum and the frequency tables (SPEC §8).
+"""Verification of the model-free retardation spectrum and the frequency tables (docs/theory.md, "Fractional Kelvin–Voigt models").
 
 The synthetic creep compliance comes from a known chain like the flexible/porous
-fits of SPEC §9: a classical element with ν = 10 µs and a fractional one
+fits of docs/theory.md, "Findings of the reference study": a classical element with ν = 10 µs and a fractional one
 (α = 0.7) with ν = 30 s, sampled at t = 0 and 201 log-spaced times over
 1e-7 … 1e3 s.  The data constrain K*(ω) over 1/t_max ≲ ω ≲ 1/t_min, i.e.
 1e-3 … 1e7 rad/s.  The tolerances below are about 4× the measured errors (in

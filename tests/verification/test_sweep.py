@@ -126,7 +126,7 @@ def test_two_workers_table_complete_and_closed_form(two_workers):
                                                                       / r["stiffness_N_per_m2"], rel=1e-10)
         assert r["peak_loss_factor"] is None and r["peak_loss_factor_frequency_hz"] is None  # K″/K′ ∝ ω
         assert r["capacity_N_per_m"] is None  # no load curve asked for
-    # more load, thinner film; more permeability, thinner film (SPEC §9)
+    # more load, thinner film; more permeability, thinner film (docs/theory.md, "Findings of the reference study")
     h = np.array([r["h_o_m"] for r in rows]).reshape(3, 3)
     assert np.all(np.diff(h, axis=1) < 0) and np.all(np.diff(h, axis=0) < 0)
     # the CSV holds the same numbers (header on line 1, repr digits) and the design is recorded

@@ -1,4 +1,4 @@
-"""Analyses: what a user asks of a bearing, strung together from the solvers (issue 12).
+"""Analyses: what a user asks of a bearing, strung together from the solvers (docs/architecture.md).
 
 =================  =======================================================
 module             its one job

@@ -16,7 +16,7 @@ units (:func:`porolube.io.names.fit_keys`).
 
 References
 ----------
-SPEC §8; docs/fitting.md; docs/theory.md, "Fitting".
+docs/theory.md, "Fractional Kelvin–Voigt models"; docs/fitting.md; docs/theory.md, "Fitting".
 """
 from __future__ import annotations
 

@@ -9,7 +9,7 @@ Laplace transform of 1/(s K*(s)).
 
 References
 ----------
-SPEC §8 (K* = 1/(sC(s))); issue 6 (direct impedance); issue 13 (errors relative to each
+docs/theory.md, "Fractional Kelvin–Voigt models" (K* = 1/(sC(s))), "Frequency domain" (direct impedance); docs/validation.md (errors relative to each
 part's own direct value).
 """
 from __future__ import annotations
@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 from porolube.coupled.harmonic import HarmonicResult, RigidLinearSystem, harmonic_impedance, inverted_compliance
 from porolube.rheology.poles import chain_singularities, rational_poles
 
-#: Only sampled times after this are compared with the inverted compliance (issue 6).
+#: Only sampled times after this are compared with the inverted compliance (docs/validation.md).
 CREEP_CHECK_AFTER_S = 1e-6
 #: Flexible pads: at most this many sampled times (evenly by index) are inverted, 12 pad solves each.
 CREEP_CHECK_SAMPLES = 80
@@ -62,7 +62,7 @@ def fit_error_table(model, direct: HarmonicResult) -> tuple[DecadeError, ...]:
 
     The complex error is relative to |K*|; the storage and loss errors are each relative to
     their own direct value, so a fitted K′ that is 267 times the direct one where K″
-    dominates reads as 266, not as 2.5e-4 (issue 13).
+    dominates reads as 266, not as 2.5e-4.
 
     Parameters
     ----------
@@ -75,7 +75,7 @@ def fit_error_table(model, direct: HarmonicResult) -> tuple[DecadeError, ...]:
 
     References
     ----------
-    Issue 6 §2, issue 13.
+    docs/theory.md, "Frequency domain"; docs/validation.md.
     """
     omega = direct.omega
     fit = np.asarray(model.impedance(omega), dtype=complex)
@@ -190,7 +190,7 @@ def harmonic_analysis(model, steady, *, omega: ArrayLike | None = None, creep=No
 
     References
     ----------
-    Issue 6; SPEC §8.
+    docs/theory.md, "Frequency domain", "Fractional Kelvin–Voigt models".
     """
     clock = time.perf_counter()
     system = model.linearise(steady)

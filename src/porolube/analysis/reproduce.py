@@ -1,6 +1,6 @@
 """The reference study in one go: every configuration run, read back from its files, compared.
 
-``porolube reproduce`` runs the ten reference configurations of the study (SPEC §1, §2:
+``porolube reproduce`` runs the ten reference configurations of the study (docs/theory.md, "Configurations", "Reference parameters":
 rigid and flexible pads, nonporous and k = 1e-16 … 1e-13 m²), each with the creep test
 and its fits, the direct impedance K*(ω) and the load curve h_o(W), through the runner
 every many-case job uses (:func:`porolube.analysis.runner.run_tasks`).  Each case writes
@@ -22,7 +22,7 @@ Two modes:
 
 References
 ----------
-SPEC §1–§2, §6–§8; issue 13.  P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) 041703.
+docs/theory.md, "Configurations", "Reference parameters", "Steady state", "Creep test", "Fractional Kelvin–Voigt models"; docs/reproduce.md.  P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) 041703.
 """
 from __future__ import annotations
 

@@ -10,7 +10,7 @@ otherwise 1 (a failed check), 3 (a solver found no solution) or 4 (an internal e
 
 References
 ----------
-Issue 13.
+docs/reproduce.md.
 """
 from __future__ import annotations
 

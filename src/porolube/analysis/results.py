@@ -16,7 +16,7 @@ from the direct impedance instead, and ``spectra_route`` says so.
 
 References
 ----------
-SPEC §6–§8; issue 10 (keep what was computed), issue 12 (one set of records).
+docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models"; docs/errors.md (keep what was computed); docs/architecture.md (one set of records).
 """
 from __future__ import annotations
 

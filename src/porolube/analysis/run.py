@@ -18,7 +18,7 @@ partial result.
 
 References
 ----------
-SPEC §6 (steady state), §7 (creep test), §8 (fits and spectra), §10; issue 12.
+docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models" (fits and spectra), "Closed-form checks"; docs/architecture.md.
 """
 from __future__ import annotations
 
@@ -142,7 +142,7 @@ def run(
 
     References
     ----------
-    SPEC §6–§8; module docstring.
+    docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models"; module docstring.
     """
     case = _as_case(case)
     if history is not None:

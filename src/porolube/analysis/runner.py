@@ -27,7 +27,7 @@ closes the cluster before the interrupt goes on; outcomes already handed to
 
 References
 ----------
-Issue 13 (reproduce), issue 15 (sweeps on Dask).
+docs/reproduce.md (reproduce); README, "Design sweeps" (sweeps on Dask).
 """
 from __future__ import annotations
 

@@ -34,7 +34,7 @@ search in log ω; a maximum at the band's end is not a peak and is left empty.
 
 References
 ----------
-Issue 15; SPEC §8 (K*, K′, K″, B = K″/ω).
+README, "Design sweeps"; docs/design-example.md; docs/theory.md, "Fractional Kelvin–Voigt models".
 """
 from __future__ import annotations
 
@@ -94,7 +94,7 @@ def loss_factor_peak(impedance: Callable[[np.ndarray], np.ndarray], omega: np.nd
 
     References
     ----------
-    SPEC §8 (loss tangent K″/K′).
+    docs/theory.md, "Fractional Kelvin–Voigt models" (loss tangent K″/K′).
     """
     from scipy.optimize import minimize_scalar
 
@@ -167,7 +167,7 @@ def case_row(result, frequencies_hz: Sequence[float] = ()) -> dict:
 
     References
     ----------
-    Module docstring; SPEC §6–§8.
+    Module docstring; docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models".
     """
     from porolube.rheology.spectrum import default_omega
 

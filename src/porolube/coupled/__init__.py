@@ -1,4 +1,4 @@
-"""Coupled film–pad solvers (SPEC §6–§7, §10): pure computation, no files, no figures.
+"""Coupled film–pad solvers (docs/theory.md, "Steady state", "Creep test", "Closed-form checks"): pure computation, no files, no figures.
 
 (Also: ``history_load`` — prescribed W(t), U(t); ``history_steppers`` — one step of each pad
 kind under them; ``history`` — the transient run, docs/transient.md.)

@@ -1,14 +1,14 @@
-"""What every bearing shares: the slider over the film grid, and the Newton scales (SPEC §3).
+"""What every bearing shares: the slider over the film grid, and the Newton scales (docs/theory.md, "Geometry and film thickness").
 
 A rigid slider of fixed tilt m runs over the pad; its gap above the undeformed pad
-surface is h_s(x) = h_o + m(1 − x/L) (SPEC §3).  :class:`SliderBearing` holds the film
+surface is h_s(x) = h_o + m(1 − x/L) (docs/theory.md, "Geometry and film thickness").  :class:`SliderBearing` holds the film
 grid, the film's properties and that geometry; the rigid-pad and flexible-pad bearings
 extend it with their pads.  :class:`Scales` makes the load-controlled Newton systems of
 both kinds O(1).
 
 References
 ----------
-SPEC §3 (geometry and film thickness), §4 (film), §6 (load-controlled steady state).
+docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Steady state".
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ import numpy as np
 from porolube.errors import UserInputError
 from porolube.film.reynolds import FilmGrid, FilmProperties, film_thickness
 
-#: Film cavitation models (SPEC §4): none (the study's), or Swift–Stieber P ≥ 0.
+#: Film cavitation models (docs/theory.md, "Film: modified Reynolds equation"): none (the study's), or Swift–Stieber P ≥ 0.
 CAVITATION_MODELS = ("none", "swift_stieber")
 
 

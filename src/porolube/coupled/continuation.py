@@ -1,4 +1,4 @@
-"""Pseudo-arclength continuation of the flexible bearing's steady branch h_o(W) (SPEC §6).
+"""Pseudo-arclength continuation of the flexible bearing's steady branch h_o(W) (docs/theory.md, "Steady state").
 
 The load curve runs from a light load, where Newton from the rigid pad converges, up to
 the target, past folds in W, until the film closes or W has clearly passed its maximum:
@@ -7,7 +7,7 @@ it, and ``porolube run CASE --load-curve`` writes it.
 
 References
 ----------
-SPEC §6; H. B. Keller, in Applications of Bifurcation Theory (1977) 359–384;
+docs/theory.md, "Steady state"; H. B. Keller, in Applications of Bifurcation Theory (1977) 359–384;
 docs/theory.md, "Coupled flexible pad".
 """
 from __future__ import annotations
@@ -64,7 +64,7 @@ def load_curve(
 
     References
     ----------
-    SPEC §6; H. B. Keller, in Applications of Bifurcation Theory (1977) 359–384.
+    docs/theory.md, "Steady state"; H. B. Keller, in Applications of Bifurcation Theory (1977) 359–384.
     """
     if not (np.isfinite(target_load) and target_load > 0):
         raise UserInputError(f"operation.load must be positive (N/m), got {target_load!r}")

@@ -1,4 +1,4 @@
-"""Creep test of a rigid-pad bearing: a step in load, followed in time (SPEC §7).
+"""Creep test of a rigid-pad bearing: a step in load, followed in time (docs/theory.md, "Creep test").
 
 From the steady state at load W the load steps at t0 = 0 to W + ΔW and is held.
 The slider is massless, so the unknowns P(t) and h_o(t) satisfy, at every instant,
@@ -28,7 +28,7 @@ settle_tol in the last decade of time.
 
 References
 ----------
-SPEC §7; E. Hairer and G. Wanner, Solving ODEs II (1996), §III.5 and §VI.1.
+docs/theory.md, "Creep test"; E. Hairer and G. Wanner, Solving ODEs II (1996), §III.5 and §VI.1.
 """
 from __future__ import annotations
 
@@ -105,7 +105,7 @@ def creep(
 
     References
     ----------
-    SPEC §7.
+    docs/theory.md, "Creep test".
     """
     if not (np.isfinite(delta_W) and delta_W != 0):
         raise UserInputError(f"perturbation: the load step must be non-zero, got {delta_W!r} N/m")

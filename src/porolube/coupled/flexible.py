@@ -1,4 +1,4 @@
-"""Flexible pads coupled to the film: the condensed system and the steady state (SPEC §3–§6).
+"""Flexible pads coupled to the film: the condensed system and the steady state (docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions", "Steady state").
 
 The pad is linear, so it is condensed onto the film nodes (its top vertices).  Over
 any one step (or at steady state) the pad model gives an affine interface map
@@ -26,8 +26,7 @@ The load curve (pseudo-arclength continuation past folds) is in
 
 References
 ----------
-SPEC §3 (film thickness), §4 (Reynolds, leakage, load balance), §5 (pad), §6 (steady
-state), §7 (creep test); docs/theory.md, "Coupled flexible pad".
+docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions", "Steady state", "Creep test", "Coupled flexible pad".
 """
 from __future__ import annotations
 
@@ -134,7 +133,7 @@ def flexible_bearing(
 
     References
     ----------
-    SPEC §3–§5.
+    docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions".
     """
     if slip_coefficient <= 0:
         raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
@@ -301,7 +300,7 @@ def coupled_system(
 
     References
     ----------
-    SPEC §3, §4.
+    docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation".
     """
     grid, film = bearing.grid, bearing.film
     n = grid.n_nodes

@@ -1,4 +1,4 @@
-"""Creep test of a flexible-pad bearing: the load step followed in time (SPEC §7).
+"""Creep test of a flexible-pad bearing: the load step followed in time (docs/theory.md, "Creep test").
 
 Time integrators, one driver loop:
 
@@ -19,7 +19,7 @@ modal coordinates, with no sparse solve per step.
 
 References
 ----------
-SPEC §7; docs/theory.md, "Coupled flexible pad"; E. Hairer and G. Wanner, Solving ODEs II
+docs/theory.md, "Creep test", "Coupled flexible pad"; E. Hairer and G. Wanner, Solving ODEs II
 (1996), §III.5; Z. Li and H.-L. Liao, "Stability of variable-step BDF2 and BDF3 methods",
 arXiv:2201.00527.
 """
@@ -50,7 +50,7 @@ _MIN_STEP_FRACTION = 1e-10
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class FlexibleCreepResult(CreepResult):
-    """The creep response after a load step, with the per-step balances (SPEC §7).
+    """The creep response after a load step, with the per-step balances (docs/theory.md, "Creep test").
 
     Attributes
     ----------
@@ -110,7 +110,7 @@ def flexible_creep(
     step_sizes=None,
     progress: Callable[[float], None] | None = None,
 ) -> FlexibleCreepResult:
-    """Follow the slider after the load steps from W to W + ΔW at t0 = 0 (SPEC §7).
+    """Follow the slider after the load steps from W to W + ΔW at t0 = 0 (docs/theory.md, "Creep test").
 
     Each step of size Δt is one dense Newton solve on the condensed system: the pad's
     one-step map is affine in the end-of-step pressure given the history, and the film's
@@ -156,7 +156,7 @@ def flexible_creep(
 
     References
     ----------
-    SPEC §7.
+    docs/theory.md, "Creep test".
     """
     if not (np.isfinite(delta_W) and delta_W != 0):
         raise UserInputError(f"perturbation: the load step must be non-zero, got {delta_W!r} N/m")

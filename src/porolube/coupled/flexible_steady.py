@@ -1,4 +1,4 @@
-"""Steady state of a flexible-pad bearing: Newton, then continuation where Newton alone fails (SPEC §6).
+"""Steady state of a flexible-pad bearing: Newton, then continuation where Newton alone fails (docs/theory.md, "Steady state").
 
 The condensed film–pad system of :mod:`porolube.coupled.flexible` is solved by the damped
 Newton of :mod:`porolube.coupled.newton`: first directly from the rigid pad's solution
@@ -10,7 +10,7 @@ capacity, or a film that closes.
 
 References
 ----------
-SPEC §6; docs/theory.md, "Coupled flexible pad".
+docs/theory.md, "Steady state", "Coupled flexible pad".
 """
 from __future__ import annotations
 
@@ -36,7 +36,7 @@ CONTINUATION_ITERATIONS = 12
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class FlexibleSteadyResult(SteadyResult):
-    """A steady operating state of a flexible-pad bearing (SPEC §6).
+    """A steady operating state of a flexible-pad bearing (docs/theory.md, "Steady state").
 
     Attributes
     ----------
@@ -71,7 +71,7 @@ def solve_flexible_steady(
     max_iter: int = 50,
     initial: tuple[np.ndarray, float] | None = None,
 ) -> FlexibleSteadyResult:
-    """Load-controlled steady state with the relaxed, steadily draining pad (SPEC §6).
+    """Load-controlled steady state with the relaxed, steadily draining pad (docs/theory.md, "Steady state").
 
     Strategy: Newton from ``initial`` (default: the rigid solution with the same k); if
     that fails, continuation in the pad compliance s = 0 → 1 from the rigid solution; if
@@ -98,7 +98,7 @@ def solve_flexible_steady(
 
     References
     ----------
-    SPEC §6.
+    docs/theory.md, "Steady state".
     """
     if not (np.isfinite(load) and load > 0):
         raise UserInputError(f"operation.load must be positive (N/m), got {load!r}")

@@ -1,4 +1,4 @@
-"""Direct frequency-domain impedance of the linearised bearing (issue 6).
+"""Direct frequency-domain impedance of the linearised bearing (docs/theory.md, "Frequency domain").
 
 For a small motion δh_o(t) = Re(δĥ e^{st}) about the steady state, every field
 moves as e^{st} and the film's mass balances, linearised with their exact
@@ -13,14 +13,14 @@ with, for a pad condensed onto the film nodes as δu_y = A_u(s) δP and
 
 A rigid pad has A_u = 0, and its Darcy flow is instantaneous (A_f = −S, the
 Dirichlet-to-Neumann matrix, independent of s), so A(s) = A is real and
-K*(s) = K + sB exactly, the Kelvin–Voigt element of SPEC §10.  A flexible pad's
+K*(s) = K + sB exactly, a Kelvin–Voigt element (docs/theory.md, "Rigid pads: closed forms").  A flexible pad's
 A_u(s), A_f(s) come from :class:`porolube.pad.harmonic.FrequencyPad` (complex Prony
 moduli, Biot flow with s∇·u), one dense film solve per s.  This module still
 solves the complex system at every s, so that the same route serves the flexible
 pads, whose A(s) carries the Prony and Biot memory; the identity with
 :func:`porolube.coupled.linear.linear_coefficients` is a test of the route.
 
-Stability (SPEC §9, issue 6 §3).  The bearing's modes under load control are the
+Stability (docs/theory.md, "Poles, modes and stability").  The bearing's modes under load control are the
 zeros of K*(s) (the poles of the compliance sC(s) = 1/K*(s)); the impedance's own
 poles are the modes at fixed slider height.  For the rigid pads the modes are the
 finite generalised eigenvalues of the bordered pencil
@@ -35,7 +35,7 @@ figures are written by :mod:`porolube.io.outputs` and :mod:`porolube.report`.
 
 References
 ----------
-SPEC §4 (film), §6 (steady state), §8 (K* = 1/(sC(s))), §10 (rigid checks);
+docs/theory.md, "Film: modified Reynolds equation", "Steady state", "Fractional Kelvin–Voigt models" (K* = 1/(sC(s))), "Closed-form checks";
 Y. Nakatsukasa, O. Sète, L. N. Trefethen, "The AAA algorithm for rational
 approximation", SIAM J. Sci. Comput. 40 (2018) A1494.
 """
@@ -118,7 +118,7 @@ def check_smooth(bearing, steady) -> None:
 
     References
     ----------
-    SPEC §4 (the Swift–Stieber option).
+    docs/theory.md, "Film: modified Reynolds equation" (the Swift–Stieber option).
     """
     if bearing.cavitation == "swift_stieber" and steady.min_pressure <= 0.0:
         raise UserInputError(
@@ -146,7 +146,7 @@ def linearise_rigid(bearing: RigidBearing, steady: SteadyResult) -> RigidLinearS
 
     References
     ----------
-    SPEC §4, §10.
+    docs/theory.md, "Film: modified Reynolds equation", "Closed-form checks".
     """
     check_smooth(bearing, steady)
     scales = bearing_scales(bearing, steady.load, steady.h_o)
@@ -165,7 +165,7 @@ def rigid_modes(system: RigidLinearSystem) -> np.ndarray:
 
     References
     ----------
-    SPEC §10.
+    docs/theory.md, "Closed-form checks".
     """
     A = system.A.toarray() if sp.issparse(system.A) else np.asarray(system.A)
     n = A.shape[0]
@@ -298,7 +298,7 @@ def linearise_flexible(bearing, steady) -> FlexibleLinearSystem:
 
     References
     ----------
-    SPEC §3–§6; module docstring.
+    docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions", "Steady state"; module docstring.
     """
     from porolube.film.reynolds import film_jacobian
     from porolube.pad.harmonic import FrequencyPad
@@ -351,7 +351,7 @@ class HarmonicResult:
 
     @property
     def storage_positive(self) -> bool:
-        """K'(ω) > 0 at every sampled ω (issue 6 §3)."""
+        """K'(ω) > 0 at every sampled ω."""
         return bool(np.all(self.storage > 0))
 
     def to_dict(self) -> dict:
@@ -404,7 +404,7 @@ def harmonic_impedance(
 
     References
     ----------
-    SPEC §8; module docstring.
+    docs/theory.md, "Fractional Kelvin–Voigt models"; module docstring.
     """
     omega = default_omega() if omega is None else np.asarray(omega, dtype=float)
     if omega.ndim != 1 or omega.size == 0 or not (np.all(np.isfinite(omega)) and np.all(omega > 0)):
@@ -441,7 +441,7 @@ def inverted_compliance(
 
     References
     ----------
-    SPEC §8; :mod:`porolube.rheology.laplace`.
+    docs/theory.md, "Fractional Kelvin–Voigt models"; :mod:`porolube.rheology.laplace`.
     """
     rule = talbot_rule(t, n_nodes)
     k = np.asarray(impedance_s(rule.s), dtype=complex)

@@ -1,4 +1,4 @@
-"""Linearised film coefficients of a rigid-pad bearing at its steady state (SPEC §10).
+"""Linearised film coefficients of a rigid-pad bearing at its steady state (docs/theory.md, "Closed-form checks").
 
 Perturb the steady state by a slider displacement δh_o and a slider speed δḣ_o.
 The film's mass balances, linearised with the exact Jacobian, give
@@ -18,7 +18,7 @@ frequency response is :mod:`porolube.coupled.harmonic`).
 
 References
 ----------
-SPEC §6, §10.
+docs/theory.md, "Steady state", "Closed-form checks".
 """
 from __future__ import annotations
 
@@ -76,7 +76,7 @@ def linear_coefficients(bearing: RigidBearing, steady: SteadyResult) -> LinearCo
 
     References
     ----------
-    SPEC §10.
+    docs/theory.md, "Closed-form checks".
     """
     scales = bearing_scales(bearing, steady.load, steady.h_o)
     s = rigid_system(
@@ -106,7 +106,7 @@ def flexible_linear_coefficients(bearing: FlexibleBearing, steady) -> LinearCoef
 
     References
     ----------
-    SPEC §6, §10 (the rigid analogue).
+    docs/theory.md, "Steady state", "Closed-form checks" (the rigid analogue).
     """
     op = bearing.pad.steady_operator()
     sc = bearing_scales(bearing, steady.load, steady.h_o)

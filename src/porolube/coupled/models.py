@@ -11,9 +11,9 @@ the numerics) and each kind writes only what differs.
 method                     returns
 =========================  ================================================
 ``from_case(case)``        the model, with its discretised bearing
-``steady()``               SteadyResult at the case's load (SPEC §6)
-``linear(steady)``         LinearCoefficients K, B (SPEC §10)
-``creep(steady)``          CreepResult after the step W → W + ΔW (SPEC §7)
+``steady()``               SteadyResult at the case's load (docs/theory.md, "Steady state")
+``linear(steady)``         LinearCoefficients K, B (docs/theory.md, "Closed-form checks")
+``creep(steady)``          CreepResult after the step W → W + ΔW (docs/theory.md, "Creep test")
 ``linearise(steady)``      a linear system with ``impedance(s)`` = K*(s)
 ``modes(system, poles)``   the load-controlled modes (1/s)
 ``companions(steady)``     the results a kind owns besides (a dict)
@@ -22,7 +22,7 @@ method                     returns
 
 References
 ----------
-SPEC §1 (configurations), §6–§8, §10.
+docs/theory.md, "Configurations", "Steady state", "Creep test", "Fractional Kelvin–Voigt models", "Closed-form checks".
 """
 from __future__ import annotations
 
@@ -112,10 +112,10 @@ class _BearingModelBase(ABC):
 
 
 class RigidModel(_BearingModelBase):
-    """A rigid pad, impermeable or porous (Darcy flow in a rigid matrix): SPEC §1, §5.
+    """A rigid pad, impermeable or porous (Darcy flow in a rigid matrix): docs/theory.md, "Configurations", "Pad equations and boundary conditions".
 
     The pad has no memory: the bearing is exactly a Kelvin–Voigt element for small
-    motions, K*(s) = K + sB (SPEC §10).
+    motions, K*(s) = K + sB (docs/theory.md, "Closed-form checks").
     """
 
     kind = "rigid"
@@ -166,7 +166,7 @@ class RigidModel(_BearingModelBase):
 
 
 class FlexibleModel(_BearingModelBase):
-    """A flexible pad: saturated poroviscoelastic (k > 0), incompressible (k = 0) or dry: SPEC §1, §5.
+    """A flexible pad: saturated poroviscoelastic (k > 0), incompressible (k = 0) or dry: docs/theory.md, "Configurations", "Pad equations and boundary conditions".
 
     Companions: the rigid pad with the same k on the same grid (``"rigid_pad"``), which
     the film-against-rigid outputs compare with.

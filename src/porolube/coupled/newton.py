@@ -1,4 +1,4 @@
-"""Damped Newton for the load-controlled bearing systems, rigid and flexible pads alike (SPEC §6).
+"""Damped Newton for the load-controlled bearing systems, rigid and flexible pads alike (docs/theory.md, "Steady state").
 
 The unknowns are the interior film pressures and the slider height h_o, scaled by
 :class:`porolube.coupled.bearing.Scales`; the equations are the film's mass balances and
@@ -10,7 +10,7 @@ line-search loop both use.
 
 References
 ----------
-SPEC §6; J. Nocedal and S. J. Wright, Numerical Optimization (2006), §3.1 (backtracking).
+docs/theory.md, "Steady state"; J. Nocedal and S. J. Wright, Numerical Optimization (2006), §3.1 (backtracking).
 """
 from __future__ import annotations
 
@@ -91,7 +91,7 @@ def newton_solve(
 
     References
     ----------
-    SPEC §6.
+    docs/theory.md, "Steady state".
     """
 
     def safe(P, h):

@@ -7,7 +7,7 @@ test of every kind ends by one rule (:func:`settled`).
 
 References
 ----------
-SPEC §6 (steady state), §7 (creep test).
+docs/theory.md, "Steady state", "Creep test".
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ import numpy as np
 
 @dataclass(frozen=True, eq=False)
 class SteadyResult:
-    """A steady operating state (SPEC §6).
+    """A steady operating state (docs/theory.md, "Steady state").
 
     Attributes
     ----------
@@ -92,7 +92,7 @@ class SteadyResult:
 
 @dataclass(frozen=True, eq=False)
 class CreepResult:
-    """The creep response D(t), C(t) after a load step (SPEC §7).
+    """The creep response D(t), C(t) after a load step (docs/theory.md, "Creep test").
 
     Attributes
     ----------
@@ -172,7 +172,7 @@ def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
 
     References
     ----------
-    SPEC §7.
+    docs/theory.md, "Creep test".
     """
     t = np.asarray(t, dtype=float)
     D = np.asarray(D, dtype=float)
@@ -186,7 +186,7 @@ def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
 
 @dataclass(frozen=True, eq=False)
 class LoadCurve:
-    """h_o(W) along the steady branch, from a light load up to the load capacity (SPEC §6).
+    """h_o(W) along the steady branch, from a light load up to the load capacity (docs/theory.md, "Steady state").
 
     Attributes
     ----------

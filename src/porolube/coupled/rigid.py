@@ -1,4 +1,4 @@
-"""The rigid-pad bearing: film on a rigid (impermeable or porous) pad (SPEC §3–§5).
+"""The rigid-pad bearing: film on a rigid (impermeable or porous) pad (docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions").
 
 Unknowns are the interior film pressures P_1 … P_{N−1} and the slider height h_o;
 the slider's tilt m is fixed and the pad does not deform, so h = h_o + m(1 − x/L)
@@ -11,7 +11,7 @@ share.
 
 References
 ----------
-SPEC §3 (film thickness), §4 (Reynolds, load balance), §5 (rigid porous pad).
+docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions" (rigid porous pad).
 """
 from __future__ import annotations
 
@@ -89,7 +89,7 @@ def rigid_bearing(
 
     References
     ----------
-    SPEC §3–§5.
+    docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions".
     """
     if permeability < 0:
         raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
@@ -186,7 +186,7 @@ def rigid_system(
 
     References
     ----------
-    SPEC §4.
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     grid, film = bearing.grid, bearing.film
     P = bearing.full_pressure(P_interior)

@@ -1,4 +1,4 @@
-"""Load-controlled steady state of a rigid-pad bearing (SPEC §6).
+"""Load-controlled steady state of a rigid-pad bearing (docs/theory.md, "Steady state").
 
 Find the film pressure P and the slider height h_o such that every control
 volume balances with ∂h/∂t = 0 (the porous pad's steady Darcy leakage included)
@@ -9,7 +9,7 @@ the trapezoidal load integral).
 
 References
 ----------
-SPEC §4 (Reynolds, load balance), §6 (steady state).
+docs/theory.md, "Film: modified Reynolds equation", "Steady state".
 """
 from __future__ import annotations
 
@@ -121,7 +121,7 @@ def solve_steady(
 
     References
     ----------
-    SPEC §6.
+    docs/theory.md, "Steady state".
     """
     if not (np.isfinite(load) and load > 0):
         raise UserInputError(f"operation.load must be positive (N/m), got {load!r}")
@@ -207,7 +207,7 @@ def rigid_load_curve(
     parametrised by h_o, which passes a maximum of W, the load capacity, without any
     continuation in W.  An impermeable pad carries W → ∞ as h_o → 0 (no capacity); a
     porous pad loses its film pressure to the pad as the film thins, so W(h_o) has a
-    maximum (SPEC §2: beyond k = 1e-13 m² the rigid pad cannot carry the reference load).
+    maximum (docs/theory.md, "Reference parameters": beyond k = 1e-13 m² the rigid pad cannot carry the reference load).
 
     Parameters
     ----------
@@ -225,7 +225,7 @@ def rigid_load_curve(
 
     References
     ----------
-    SPEC §4, §6.
+    docs/theory.md, "Film: modified Reynolds equation", "Steady state".
     """
     h_top = 4.0 * (h_start if h_start is not None else closed_form_guess(bearing, target_load)[1])
     hs = np.geomspace(h_top, h_top / span, points)
@@ -352,7 +352,7 @@ def solve_prescribed_film(
 
     References
     ----------
-    SPEC §4.
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     import scipy.sparse as sp
     import scipy.sparse.linalg as spla

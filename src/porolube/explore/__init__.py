@@ -1,4 +1,4 @@
-"""``porolube explore``: a design explorer in the browser (issue 16).
+"""``porolube explore``: a design explorer in the browser (docs/explore.md).
 
 Move the pad's permeability, its modulus or the load and watch the bearing's steady
 film and its storage, loss and damping across frequency redraw.  Each update solves the
@@ -21,5 +21,5 @@ and ``server`` need Bokeh.
 
 References
 ----------
-Issue 16; SPEC §6 (steady state), §8 (K*, K′, K″, B).
+docs/explore.md; docs/theory.md, "Steady state", "Fractional Kelvin–Voigt models".
 """

@@ -17,7 +17,7 @@ numbers and choices from fixed lists, checked again here.
 
 References
 ----------
-Issue 16 §1 (controls, views, comparison, export), §2 (responsiveness), §3 (safety).
+docs/explore.md (controls, views, comparison, export, responsiveness, safety).
 """
 from __future__ import annotations
 

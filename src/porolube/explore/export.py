@@ -17,7 +17,7 @@ the first number not yet used in the folder.
 
 References
 ----------
-Issue 16 §1 (export), §3 (the app writes no files except the exports).
+docs/explore.md (export; the app writes no files except the exports).
 """
 from __future__ import annotations
 

@@ -1,10 +1,10 @@
 """Overlays the explorer can draw beside a design: the reference cases and the published chains.
 
-* The **reference cases** (SPEC §2: rigid and flexible pads, nonporous and k = 1e-16 …
+* The **reference cases** (docs/theory.md, "Reference parameters": rigid and flexible pads, nonporous and k = 1e-16 …
   1e-13 m²) are solved like any design, at the page's mesh level and band.
 * The **published chains** are the reference study's own fractional Kelvin–Voigt fits of
   its creep curves (Smyth & Green 2018, Tables 2 and 4): one element for the rigid pads,
-  two for the flexible ones, each 1/K* = Σ 1/(K_n (1 + (iων_n)^α_n)) (SPEC §8).  The
+  two for the flexible ones, each 1/K* = Σ 1/(K_n (1 + (iων_n)^α_n)) (docs/theory.md, "Fractional Kelvin–Voigt models").  The
   study's K_f is per unit depth of bearing (N/m of load per m of h_o), our N/m².
 
 The published numbers are read from the package data ``porolube/data/published.json``
@@ -14,7 +14,7 @@ here (transcribed from the study's tables, as restated in the project's shared
 
 References
 ----------
-P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) 041703, Tables 2 and 4; SPEC §2, §8.
+P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) 041703, Tables 2 and 4; docs/theory.md, "Reference parameters", "Fractional Kelvin–Voigt models".
 """
 from __future__ import annotations
 
@@ -111,7 +111,7 @@ def published_chains() -> dict[str, PublishedChain]:
 
 
 def published_curves(case: str, band: Band) -> Curves:
-    """K*(ω) of the published chain of ``case`` over ``band`` (SPEC §8).
+    """K*(ω) of the published chain of ``case`` over ``band`` (docs/theory.md, "Fractional Kelvin–Voigt models").
 
     Raises
     ------

@@ -27,7 +27,7 @@ is dropped after :data:`UNUSED_SESSION_LIFETIME_MS`, and its memory handed back.
 
 References
 ----------
-Issue 16 §1 (the command), §3 (safety: loopback by default, a warning otherwise).
+docs/explore.md (the command; safety: loopback by default, a warning otherwise).
 """
 from __future__ import annotations
 

@@ -16,7 +16,7 @@ hold the number the page displays.  The permeability slider's lowest stop is "no
 
 References
 ----------
-SPEC §1 (configurations), §2 (reference parameters), §3 (geometry); issue 16.
+docs/theory.md, "Configurations", "Reference parameters", "Geometry and film thickness"; docs/explore.md.
 """
 from __future__ import annotations
 
@@ -67,7 +67,7 @@ class Design:
 
     References
     ----------
-    SPEC §2; issue 16 §1.
+    docs/theory.md, "Reference parameters"; docs/explore.md.
     """
 
     kind: str
@@ -278,7 +278,7 @@ def _controls(*items: Control) -> dict[str, Control]:
     return {c.field: c for c in items}
 
 
-#: The sliders, by :class:`Design` field (ranges chosen around the reference study, SPEC §2).
+#: The sliders, by :class:`Design` field (ranges chosen around the reference study, docs/theory.md, "Reference parameters").
 CONTROLS: dict[str, Control] = _controls(
     Control("permeability_m2", "pad.permeability", "permeability k", "k", "m²", 1.0, True, -17.25, -12.0, 0.05,
             floor=-17.0),

@@ -26,7 +26,7 @@ Darcy operator; the same cache serves them.
 
 References
 ----------
-SPEC §6 (steady state), §8 (K*, K′, K″, B); issue 16 §2 (responsiveness, reuse).
+docs/theory.md, "Steady state", "Fractional Kelvin–Voigt models"; docs/explore.md (responsiveness, reuse).
 """
 from __future__ import annotations
 
@@ -67,7 +67,7 @@ class Curves:
 
     References
     ----------
-    SPEC §8: K′ = Re K*, K″ = Im K*, B = K″/ω, loss factor K″/K′.
+    docs/theory.md, "Fractional Kelvin–Voigt models": K′ = Re K*, K″ = Im K*, B = K″/ω, loss factor K″/K′.
     """
 
     label: str
@@ -217,7 +217,7 @@ class Explorer:
 
     References
     ----------
-    Issue 16 §2; module docstring.
+    docs/explore.md; module docstring.
     """
 
     def __init__(self, base, max_pads: int = 6, max_meshes: int = 3):
@@ -306,7 +306,7 @@ class Explorer:
 
         References
         ----------
-        SPEC §6, §8; issue 16 §2.
+        docs/theory.md, "Steady state", "Fractional Kelvin–Voigt models"; docs/explore.md.
         """
         band = Band() if band is None else band
         with self._lock:

@@ -1,4 +1,4 @@
-"""The lubricant film: modified Reynolds equation (SPEC §3–§4).
+"""The lubricant film: modified Reynolds equation (docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation").
 
 =================  ==================================================
 module             its one job

@@ -17,7 +17,7 @@ references the finite-volume film solver is verified against.
 
 References
 ----------
-SPEC §4, §10; O. Reynolds, Phil. Trans. R. Soc. 177 (1886); B. J. Hamrock,
+docs/theory.md, "Film: modified Reynolds equation", "Closed-form checks"; O. Reynolds, Phil. Trans. R. Soc. 177 (1886); B. J. Hamrock,
 Fundamentals of Fluid Film Lubrication (1994), ch. 8.
 """
 from __future__ import annotations
@@ -53,7 +53,7 @@ def wedge_load(h_o: float, tilt: float, length: float, viscosity: float, speed: 
 
     References
     ----------
-    SPEC §10.
+    docs/theory.md, "Closed-form checks".
     """
     h_i = h_o + tilt
     # log1p keeps the bracket accurate when the tilt is small against h_o
@@ -69,7 +69,7 @@ def wedge_stiffness(h_o: float, tilt: float, length: float, viscosity: float, sp
 
     References
     ----------
-    SPEC §10.
+    docs/theory.md, "Closed-form checks".
     """
     h_i = h_o + tilt
     return float(6.0 * viscosity * speed * length**2 * tilt / (h_i * h_o * (h_i + h_o) ** 2))
@@ -104,7 +104,7 @@ def wedge_squeeze_damping(h_o: float, tilt: float, length: float, viscosity: flo
 
     References
     ----------
-    SPEC §10; derivation in docs/theory.md.
+    docs/theory.md, "Closed-form checks"; derivation in docs/theory.md.
     """
     j0, j1, j2 = _moments(h_o, tilt, length)
     return float(12.0 * viscosity * (j2 - j1**2 / j0))
@@ -122,7 +122,7 @@ def wedge_pressure(
 
     References
     ----------
-    SPEC §4 (steady Reynolds, ∂h/∂t = 0, φ = 0).
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     x = np.asarray(x, dtype=float)
     h_i = h_o + tilt
@@ -157,7 +157,7 @@ def wedge_outlet_film(load: float, tilt: float, length: float, viscosity: float,
 
     References
     ----------
-    SPEC §10.
+    docs/theory.md, "Closed-form checks".
     """
     _check_positive(load=load, tilt=tilt, length=length, viscosity=viscosity, speed=speed)
 
@@ -229,7 +229,7 @@ def fixed_tilt_slider(load: float, tilt: float, length: float, viscosity: float,
 
     References
     ----------
-    SPEC §10.
+    docs/theory.md, "Closed-form checks".
     """
     h_o = wedge_outlet_film(load, tilt, length, viscosity, speed)
     k = wedge_stiffness(h_o, tilt, length, viscosity, speed)

@@ -1,4 +1,4 @@
-"""Conservative finite volumes for the modified Reynolds equation (SPEC §4).
+"""Conservative finite volumes for the modified Reynolds equation (docs/theory.md, "Film: modified Reynolds equation").
 
 The film lives on the pad mesh's top vertices x_0 < … < x_N (so the film and a
 pad share nodes).  Node i owns the control volume [x_{i−½}, x_{i+½}] between
@@ -19,7 +19,7 @@ coefficient.  h is linear between nodes and the integrals use Gauss–Legendre
 points, so when q is constant (a steady impermeable film) the nodal pressures are
 exact on any graded grid, and the only discretisation error left is the
 trapezoidal load integral, which is second order.  The tangential Darcy velocity
-in the pad (O(k/h²) against the film's) is neglected, as SPEC §4 allows.
+in the pad (O(k/h²) against the film's) is neglected (docs/theory.md, "Film: modified Reynolds equation").
 
 Every kernel here is a pure function of arrays.  :func:`film_jacobian` gives the
 exact derivatives of R with respect to P, the nodal film thickness, its rate and
@@ -29,7 +29,7 @@ the pad surface displacement u_y follow by the chain rule
 
 References
 ----------
-SPEC §3 (film thickness), §4 (modified Reynolds equation, slip factors).
+docs/theory.md, "Geometry and film thickness", "Film: modified Reynolds equation".
 """
 from __future__ import annotations
 
@@ -136,7 +136,7 @@ def film_thickness(x: np.ndarray, h_o: float, tilt: float, length: float, u_y: n
 
     References
     ----------
-    SPEC §3.
+    docs/theory.md, "Geometry and film thickness".
     """
     h = h_o + tilt * (1.0 - np.asarray(x, dtype=float) / length)
     if u_y is not None:
@@ -154,7 +154,7 @@ def slip_factors(h: np.ndarray, slip_length: float) -> tuple[np.ndarray, np.ndar
 
     References
     ----------
-    SPEC §4.
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     h = np.asarray(h, dtype=float)
     phi = slip_length
@@ -198,7 +198,7 @@ def face_coefficients(h: np.ndarray, grid: FilmGrid, film: FilmProperties) -> Fa
 
     References
     ----------
-    SPEC §4; the module docstring gives the construction.
+    docs/theory.md, "Film: modified Reynolds equation"; the module docstring gives the construction.
     """
     h = np.asarray(h, dtype=float)
     if np.any(h <= 0):
@@ -231,7 +231,7 @@ def face_flux(P: np.ndarray, h: np.ndarray, grid: FilmGrid, film: FilmProperties
 
     References
     ----------
-    SPEC §4.
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     fc = face_coefficients(h, grid, film)
     return (0.5 * film.speed * fc.I2 - np.diff(P)) / fc.I3
@@ -262,7 +262,7 @@ def film_residual(
 
     References
     ----------
-    SPEC §4.
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     q = face_flux(P, h, grid, film)
     i = grid.interior
@@ -302,7 +302,7 @@ def film_jacobian(P: np.ndarray, h: np.ndarray, grid: FilmGrid, film: FilmProper
 
     References
     ----------
-    SPEC §4.
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     fc = face_coefficients(h, grid, film)
     n = grid.n_nodes
@@ -349,7 +349,7 @@ def film_load(P: np.ndarray, grid: FilmGrid) -> float:
 
     References
     ----------
-    SPEC §4 (load balance).
+    docs/theory.md, "Film: modified Reynolds equation" (load balance).
     """
     return float(grid.volume @ np.asarray(P))
 
@@ -399,7 +399,7 @@ def sub_ambient(P: np.ndarray, x: np.ndarray) -> SubAmbient:
 
     References
     ----------
-    SPEC §4 ("any sub-ambient pressure must be reported").
+    docs/theory.md, "Film: modified Reynolds equation".
     """
     P = np.asarray(P, dtype=float)
     x = np.asarray(x, dtype=float)

@@ -7,9 +7,9 @@ A case is a TOML file with the sections ``[geometry]``, ``[operation]``,
 module reads SI floats from the frozen :class:`Case`.
 
 Every key except ``pad.kind`` and ``pad.permeability`` has a default: the
-reference study's value (SPEC §2) for physics, a sensible setting for
+reference study's value (docs/theory.md, "Reference parameters") for physics, a sensible setting for
 numerics.  The pad's kind and permeability are required because together
-they name the configuration (SPEC §1); a case that forgot them should not
+they name the configuration (docs/theory.md, "Configurations"); a case that forgot them should not
 silently become the rigid, nonporous bearing.
 
 Every numeric key has a range the solvers handle; keys that depend on each other
@@ -25,7 +25,7 @@ with one :class:`porolube.errors.InputWarning` per such key.
 
 References
 ----------
-SPEC §1 (configurations), §2 (reference parameters), §3 (geometry), §5 (pad).
+docs/theory.md, "Configurations", "Reference parameters", "Geometry and film thickness", "Pad equations and boundary conditions".
 """
 from __future__ import annotations
 
@@ -100,7 +100,7 @@ def _range_error(field: str, reason: str) -> PydanticCustomError:
 
 
 class Geometry(_Section):
-    """Slider and pad geometry (SPEC §2–§3).
+    """Slider and pad geometry (docs/theory.md, "Reference parameters", "Geometry and film thickness").
 
     Attributes
     ----------
@@ -137,17 +137,17 @@ class Geometry(_Section):
 
     @property
     def tilt(self) -> float:
-        """Fixed slider tilt m = h_i − h_i/a (m), SPEC §3."""
+        """Fixed slider tilt m = h_i − h_i/a (m), docs/theory.md, "Geometry and film thickness"."""
         return self.inlet_film - self.inlet_film / self.film_ratio
 
     @property
     def initial_outlet_film(self) -> float:
-        """Initial outlet film h_i/a (m), SPEC §3."""
+        """Initial outlet film h_i/a (m), docs/theory.md, "Geometry and film thickness"."""
         return self.inlet_film / self.film_ratio
 
 
 class Operation(_Section):
-    """Operating point (SPEC §2).
+    """Operating point (docs/theory.md, "Reference parameters").
 
     Attributes
     ----------
@@ -163,7 +163,7 @@ class Operation(_Section):
 
 
 class Lubricant(_Section):
-    """The lubricant, which also fills the pores (SPEC §2).
+    """The lubricant, which also fills the pores (docs/theory.md, "Reference parameters").
 
     Attributes
     ----------
@@ -175,7 +175,7 @@ class Lubricant(_Section):
 
 
 class PronyTerm(_Section):
-    """One Prony term in the ABAQUS convention on instantaneous moduli (SPEC §5).
+    """One Prony term in the ABAQUS convention on instantaneous moduli (docs/theory.md, "Pad equations and boundary conditions").
 
     Attributes
     ----------
@@ -191,14 +191,14 @@ class PronyTerm(_Section):
         description="relaxation time τ_i; ≥ 1e-12 s, τ_i/(1 - Σw) ≤ 0.01 × the creep's end (it must settle)")
 
 
-#: The reference Prony series (SPEC §2): identical shear and bulk weights.
+#: The reference Prony series (docs/theory.md, "Reference parameters"): identical shear and bulk weights.
 REFERENCE_PRONY: tuple[PronyTerm, ...] = tuple(
     PronyTerm(g=w, k=w, tau=t) for w, t in ((0.152, 7.682), (0.135, 0.238), (0.310, 2.229), (0.217, 5.617))
 )
 
 
 class Pad(_Section):
-    """The pad: rigid or flexible, porous (k > 0) or not (SPEC §1, §5).
+    """The pad: rigid or flexible, porous (k > 0) or not (docs/theory.md, "Configurations", "Pad equations and boundary conditions").
 
     Attributes
     ----------
@@ -245,7 +245,7 @@ class Pad(_Section):
     @field_validator("prony")
     @classmethod
     def _weights_below_one(cls, prony: tuple[PronyTerm, ...]) -> tuple[PronyTerm, ...]:
-        # Σ ≥ 1 would make the long-time modulus zero or negative (SPEC §5).
+        # Σ ≥ 1 would make the long-time modulus zero or negative (docs/theory.md, "Pad equations and boundary conditions").
         for symbol, name, total in (
             ("g", "shear", sum(t.g for t in prony)),
             ("k", "bulk", sum(t.k for t in prony)),
@@ -261,7 +261,7 @@ class Pad(_Section):
 
     @model_validator(mode="after")
     def _dry_pad_has_no_pore_flow(self) -> "Pad":
-        # A dry pad has no pore pressure (SPEC §5); a permeability would be silently ignored.
+        # A dry pad has no pore pressure (docs/theory.md, "Pad equations and boundary conditions"); a permeability would be silently ignored.
         if not self.saturated and self.permeability > 0:
             raise _range_error("permeability", "must be 0 for a dry pad (saturated = false), "
                                                f"got {self.permeability:g} m^2")
@@ -274,32 +274,32 @@ class Pad(_Section):
 
     @property
     def slip_length(self) -> float:
-        """Beavers–Joseph slip length φ = √k/α_BJ (m); 0 for a nonporous pad (SPEC §4)."""
+        """Beavers–Joseph slip length φ = √k/α_BJ (m); 0 for a nonporous pad (docs/theory.md, "Film: modified Reynolds equation")."""
         return self.permeability**0.5 / self.slip_coefficient if self.porous else 0.0
 
     @property
     def shear_modulus(self) -> float:
-        """Instantaneous shear modulus G0 = E0/(2(1+ν0)) (Pa), SPEC §5."""
+        """Instantaneous shear modulus G0 = E0/(2(1+ν0)) (Pa), docs/theory.md, "Pad equations and boundary conditions"."""
         return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
 
     @property
     def bulk_modulus(self) -> float:
-        """Instantaneous bulk modulus K0 = E0/(3(1−2ν0)) (Pa), SPEC §5."""
+        """Instantaneous bulk modulus K0 = E0/(3(1−2ν0)) (Pa), docs/theory.md, "Pad equations and boundary conditions"."""
         return self.youngs_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
 
     @property
     def relaxed_shear_modulus(self) -> float:
-        """Long-time shear modulus G∞ = G0 (1 − Σg) (Pa), SPEC §5."""
+        """Long-time shear modulus G∞ = G0 (1 − Σg) (Pa), docs/theory.md, "Pad equations and boundary conditions"."""
         return self.shear_modulus * (1.0 - sum(t.g for t in self.prony))
 
     @property
     def relaxed_bulk_modulus(self) -> float:
-        """Long-time bulk modulus K∞ = K0 (1 − Σk) (Pa), SPEC §5."""
+        """Long-time bulk modulus K∞ = K0 (1 − Σk) (Pa), docs/theory.md, "Pad equations and boundary conditions"."""
         return self.bulk_modulus * (1.0 - sum(t.k for t in self.prony))
 
 
 class Perturbation(_Section):
-    """The creep test's load step (SPEC §7).
+    """The creep test's load step (docs/theory.md, "Creep test").
 
     Attributes
     ----------
@@ -340,7 +340,7 @@ class Numerics(_Section):
         None takes the configuration's default, :meth:`time_tolerance`
     newton_tol : float — relative tolerance of Newton iterations, in [1e-14, 1e-5 × ΔW/W]
     max_newton : int — Newton iterations allowed per solve, in [10, 1000]
-    cavitation : {"none", "swift_stieber"} — film cavitation model (SPEC §4)
+    cavitation : {"none", "swift_stieber"} — film cavitation model (docs/theory.md, "Film: modified Reynolds equation")
     mesh : {"corner", "walls"} — a flexible pad's mesh: graded toward both walls with a
         geometric patch at the outlet corner (the default), or the tensor mesh graded toward
         both walls and the surface (the mesh before the corner patch); a rigid pad ignores it
@@ -446,7 +446,7 @@ class Case(_Section):
     Notes
     -----
     ``pad`` has no default (its ``kind`` and ``permeability`` are required);
-    every other section defaults to the reference study (SPEC §2).
+    every other section defaults to the reference study (docs/theory.md, "Reference parameters").
     """
 
     name: Annotated[str, StringConstraints(pattern=_NAME_PATTERN, max_length=_NAME_MAX)] = Field(
@@ -481,12 +481,12 @@ class Case(_Section):
 
     @property
     def load_step(self) -> float:
-        """Creep-test load step ΔW = (ΔW/W) W (N/m), SPEC §7."""
+        """Creep-test load step ΔW = (ΔW/W) W (N/m), docs/theory.md, "Creep test"."""
         return self.perturbation.load_fraction * self.operation.load
 
     @property
     def configuration(self) -> str:
-        """The SPEC §1 configuration name, e.g. ``"flexible/porous"`` (``"flexible/dry"`` if unsaturated)."""
+        """The configuration's name (docs/theory.md, "Configurations"), e.g. ``"flexible/porous"`` (``"flexible/dry"`` if unsaturated)."""
         if self.pad.kind == "flexible" and not self.pad.saturated:
             return "flexible/dry"
         return f"{self.pad.kind}/{'porous' if self.pad.porous else 'nonporous'}"
@@ -743,7 +743,7 @@ def case_hash(case: Case) -> str:
 
 # --------------------------------------------------------------------------- reference cases
 
-#: Permeabilities of the reference study (m²), SPEC §2.
+#: Permeabilities of the reference study (m²), docs/theory.md, "Reference parameters".
 REFERENCE_PERMEABILITIES: tuple[float, ...] = (1e-16, 1e-15, 1e-14, 1e-13)
 
 #: A bare number as a reference-case name writes it (ASCII only: float() would read "٣").
@@ -754,7 +754,7 @@ REFERENCE_CASES: tuple[str, ...] = ("rigid_nonporous", "rigid_porous", "flexible
 
 
 def reference_case(name: str, permeability: float | str | None = None) -> Case:
-    """A reference-study case (SPEC §2) with every default.
+    """A reference-study case (docs/theory.md, "Reference parameters") with every default.
 
     Parameters
     ----------

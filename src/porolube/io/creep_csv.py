@@ -1,4 +1,4 @@
-"""Creep-test CSV files: sampled compliance C(t) for fitting (SPEC §7).
+"""Creep-test CSV files: sampled compliance C(t) for fitting (docs/theory.md, "Creep test").
 
 A file has a header line naming its columns, then one sample per line:
 
@@ -14,7 +14,7 @@ Columns understood (extra columns are ignored):
 ``compliance_m2_per_N``    per unit depth (what ``porolube run`` writes)
 ``compliance_m_per_N``     a specimen or a lumped element
 ``compliance_1_per_Pa``    a material compliance
-``displacement_m``         with a load step ΔW: C = D/ΔW (SPEC §7); ``D_m`` too
+``displacement_m``         with a load step ΔW: C = D/ΔW (docs/theory.md, "Creep test"); ``D_m`` too
 ``C_m_per_N``              the old ``porolube run`` column, which held m²/N per depth
 =========================  ===================================================
 
@@ -81,7 +81,7 @@ class CreepData:
 
     References
     ----------
-    SPEC §7: C(t) = D(t)/ΔW.
+    docs/theory.md, "Creep test": C(t) = D(t)/ΔW.
     """
 
     time_s: np.ndarray

@@ -10,7 +10,7 @@ deleted.  Every file gets the user's umask.
 
 References
 ----------
-Issue 10 (output folders hold one run; check output paths before computing).
+docs/errors.md, "Output folders" (output folders hold one run; check output paths before computing).
 """
 from __future__ import annotations
 

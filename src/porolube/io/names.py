@@ -7,7 +7,7 @@ from :data:`NAMES`, so a JSON key, a CSV column and an axis can never disagree.
 
 Units per unit depth
 --------------------
-The bearing is infinitely long (SPEC §3), so the load, and everything derived from
+The bearing is infinitely long (docs/theory.md, "Geometry and film thickness"), so the load, and everything derived from
 it, is per unit depth of bearing.  Names carry the SI unit of the per-depth quantity
 itself:
 
@@ -28,7 +28,7 @@ A creep curve fitted by ``porolube fit`` keeps the unit of its data: a column
 
 References
 ----------
-SPEC §3 (long bearing), §7 (C = D/ΔW), §8 (K*, K′, K″, B).
+docs/theory.md, "Geometry and film thickness" (long bearing), "Creep test", "Fractional Kelvin–Voigt models".
 """
 from __future__ import annotations
 
@@ -174,7 +174,7 @@ NAMES: dict[str, Name] = _table(
     Name("t_max_s", "last sample fitted", "s"),
     Name("at_time_s", "where the largest fall is", "s"),
     Name("time_window_s", "time window fitted", "s"),
-    # the reproduce tables: our values beside the study's (issue 13)
+    # the reproduce tables: our values beside the study's (docs/reproduce.md)
     Name("permeability_m2", "permeability k", "m²"),
     Name("h_o_rel_difference", "(h_o − published h_o) / published h_o"),
     Name("K_f_rel_difference", "(K_f − published K_f) / published K_f"),
@@ -218,7 +218,7 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("schema_version", "version of the result.json layout"),
         ("status", "complete, partial or failed"),
         ("case", "case name"),
-        ("configuration", "SPEC §1 configuration"),
+        ("configuration", "rigid or flexible, porous or not (docs/theory.md, \"Configurations\")"),
         ("analyses", "analyses asked for"),
         ("spectra_route", "where storage, loss and damping came from"),
         ("step", "the step that failed"),
@@ -269,7 +269,7 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("run_mode", "default or quick numerics (porolube reproduce)"),
         ("fit_model", "which fit a table row belongs to"),
         ("element", "element number, in order of ν"),
-        # creep fits (porolube fit, issue 11)
+        # creep fits (porolube fit, docs/fitting.md)
         ("form", "model form: chain, chain+spring, chain+dashpot or chain+spring+dashpot"),
         ("chosen", "whether this candidate is the model chosen"),
         ("at_bound", "parameters that ended on a bound"),
@@ -494,7 +494,7 @@ def fit_keys(compliance_column: str) -> dict[str, str]:
     return {**keys, "stiffness_suffix": s, "compliance_suffix": c, "viscosity_suffix": v}
 
 
-# --------------------------------------------------------------------------- sweep tables (issue 15)
+# --------------------------------------------------------------------------- sweep tables (porolube sweep)
 
 #: Columns of a sweep table (``porolube sweep``) that are not quantities of one run
 #: (``status`` and ``spectra_route`` are :data:`RECORD_NAMES`'; a sweep's status may also be

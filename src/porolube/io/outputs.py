@@ -27,7 +27,7 @@ file                           when
 
 References
 ----------
-Issue 10 (plain files, one run per folder, inputs recorded), issue 12 (one names table).
+docs/errors.md (plain files, one run per folder, inputs recorded); docs/outputs.md (one names table).
 """
 from __future__ import annotations
 

@@ -13,7 +13,7 @@ ignores (the case reader warns about each one it was given).
 
 References
 ----------
-SPEC §1 (configurations), §2 (reference values), §3–§4 (film), §5 (pad), §7 (creep);
+docs/theory.md, "Configurations", "Reference parameters", "Geometry and film thickness", "Film: modified Reynolds equation", "Pad equations and boundary conditions", "Creep test";
 docs/case-files.md (every range and why).
 """
 from __future__ import annotations
@@ -35,7 +35,7 @@ __all__ = [
 
 # --------------------------------------------------------------------------- limits (SI or ratios)
 
-#: Film thinner than this fraction of L (Reynolds' equation, SPEC §4).
+#: Film thinner than this fraction of L (Reynolds' equation, docs/theory.md, "Film: modified Reynolds equation").
 THIN_FILM = 0.1
 #: Pad height H as a fraction of L: thinner acts as the rigid pad, deeper is held by its glued walls.
 MIN_PAD_HEIGHT_PER_LENGTH, MAX_PAD_HEIGHT_PER_LENGTH = 1e-4, 1.0
@@ -47,9 +47,9 @@ MIN_TILT_PER_LENGTH = 1e-6
 MAX_FILM_ERROR = 0.03
 #: Smallest plane-slider h_o/m the closed-form start of the steady solver brackets (e^−12 = 6.1e-6, margin).
 MIN_OUTLET_PER_TILT = 1e-5
-#: Largest k/h_i²: the tangential Darcy velocity, O(k/h²) of the film's, is neglected (SPEC §4).
+#: Largest k/h_i²: the tangential Darcy velocity, O(k/h²) of the film's, is neglected (docs/theory.md, "Film: modified Reynolds equation").
 MAX_PERMEABILITY_PER_FILM2 = 1e-2
-#: Largest mean film pressure over the relaxed Young's modulus (small strain, SPEC §5).
+#: Largest mean film pressure over the relaxed Young's modulus (small strain, docs/theory.md, "Pad equations and boundary conditions").
 MAX_STRAIN = 0.2
 #: The slowest Prony retardation time τ_i/(1 − Σw) at most this fraction of the creep's end
 #: (a retarded exponential changes by < 1e-4 per decade, the creep's settling test, after ~92 τ).
@@ -138,7 +138,7 @@ def plane_slider_film(case: Any, load: float) -> float:
 def plane_slider_time(case: Any) -> float:
     """Time constant τ = B/K (s) of the rigid impermeable plane slider at the case's load.
 
-    B = 2LW/(mU) and K = −dW/dh_o (SPEC §10): the rigid pads' creep time; flexible pads
+    B = 2LW/(mU) and K = −dW/dh_o (docs/theory.md, "Closed-form checks"): the rigid pads' creep time; flexible pads
     respond earlier still.
     """
     from porolube.film.closed_form import wedge_stiffness
@@ -159,7 +159,7 @@ def creep_end(case: Any) -> float | None:
 
 def _relaxed_youngs_modulus(pad: Any) -> float:
     """E∞ (Pa) that carries the steady load: 3 G∞ for the incompressible saturated
-    nonporous pad (only shear acts, SPEC §1), else 9 K∞ G∞ / (3 K∞ + G∞)."""
+    nonporous pad (only shear acts, docs/theory.md, "Configurations"), else 9 K∞ G∞ / (3 K∞ + G∞)."""
     G, K = pad.relaxed_shear_modulus, pad.relaxed_bulk_modulus
     if pad.saturated and pad.permeability == 0.0:
         return 3.0 * G

@@ -1,6 +1,6 @@
 """Sweep files: a base case, the keys to vary, the method and the frequencies to report.
 
-A sweep file is TOML.  The smallest one (issue 15)::
+A sweep file is TOML.  The smallest one::
 
     base = "rigid_nonporous"            # a reference name or a case-file path
     method = "harmonic"
@@ -43,7 +43,7 @@ file, the key and, for a value the case rejects, the value and the case's reason
 
 References
 ----------
-Issue 15 (design sweeps); SPEC §2 (the reference case every key defaults to).
+README, "Design sweeps"; docs/theory.md, "Reference parameters".
 """
 from __future__ import annotations
 

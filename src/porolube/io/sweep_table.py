@@ -19,7 +19,7 @@ cut mid-write) is skipped on reading and counted.
 
 References
 ----------
-Issue 15 (resume: finished cases are never recomputed).
+README, "Design sweeps" (resume: finished cases are never recomputed).
 """
 from __future__ import annotations
 

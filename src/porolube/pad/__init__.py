@@ -1,4 +1,4 @@
-"""Finite-element pad models on structured, graded meshes (SPEC §5).
+"""Finite-element pad models on structured, graded meshes (docs/theory.md, "Pad equations and boundary conditions").
 
 =================  ==================================================
 module             its one job

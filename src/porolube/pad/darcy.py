@@ -1,4 +1,4 @@
-"""Rigid porous pad: steady Darcy flow, condensed to the surface (SPEC §5).
+"""Rigid porous pad: steady Darcy flow, condensed to the surface (docs/theory.md, "Pad equations and boundary conditions").
 
 In a rigid matrix the pore pressure solves Laplace's equation
 
@@ -20,7 +20,7 @@ positive semi-definite, dense and small (one row per film node).
 
 References
 ----------
-SPEC §5 (rigid porous pad: ∇·w = 0, w = −(k/μ)∇p; boundary conditions Eqs. 20–29).
+docs/theory.md, "Pad equations and boundary conditions" (rigid porous pad: ∇·w = 0, w = −(k/μ)∇p; boundary conditions Eqs. 20–29).
 """
 from __future__ import annotations
 
@@ -105,7 +105,7 @@ def rigid_porous_pad(pad_mesh: PadMesh, permeability: float, viscosity: float) -
 
     References
     ----------
-    SPEC §5.
+    docs/theory.md, "Pad equations and boundary conditions".
     """
     if not (np.isfinite(permeability) and permeability > 0):
         raise UserInputError(f"pad.permeability must be > 0 (m²) for a porous pad, got {permeability!r}")

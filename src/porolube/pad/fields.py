@@ -1,4 +1,4 @@
-"""Pad fields at the mesh vertices, for output and plots (SPEC §5).
+"""Pad fields at the mesh vertices, for output and plots (docs/theory.md, "Pad equations and boundary conditions").
 
 Displacement and pore pressure are the finite-element values at the vertices; effective
 stress and Darcy flux are L2 projections of their quadrature-point values onto Q1.
@@ -61,7 +61,7 @@ def pad_fields(pad: PoroviscoelasticPad, state: PadState) -> PadFields:
 
     References
     ----------
-    SPEC §5; docs/theory.md, "Pad: poroviscoelastic finite elements".
+    docs/theory.md, "Pad equations and boundary conditions", "Pad: poroviscoelastic finite elements".
     """
     mat, ops = pad.material, pad.ops
     bu, bp = ops.basis_u, ops.basis_p

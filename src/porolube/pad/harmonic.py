@@ -43,7 +43,7 @@ Otherwise (g_i ≠ k_i) every s takes its own complex sparse LU (``method="direc
 
 References
 ----------
-SPEC §5; ABAQUS Theory Manual §4.8 (Prony series in the frequency domain); M. A. Biot,
+docs/theory.md, "Pad equations and boundary conditions"; ABAQUS Theory Manual §4.8 (Prony series in the frequency domain); M. A. Biot,
 J. Appl. Phys. 12 (1941) 155.
 """
 from __future__ import annotations
@@ -70,7 +70,7 @@ def complex_moduli(material, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
 
     References
     ----------
-    SPEC §5; module docstring.
+    docs/theory.md, "Pad equations and boundary conditions"; module docstring.
     """
     s = np.asarray(s, dtype=complex)
     pr = material.prony

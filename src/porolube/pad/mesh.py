@@ -1,6 +1,6 @@
 """Structured, graded pad meshes shared by every pad model.
 
-The pad occupies x ∈ [0, L], y ∈ [−H, 0] (SPEC §3).  Cells are graded
+The pad occupies x ∈ [0, L], y ∈ [−H, 0] (docs/theory.md, "Geometry and film thickness").  Cells are graded
 geometrically toward the loaded surface y = 0 and toward the glued, drained
 side walls x = 0 and x = L, where the film is thinnest and the pore pressure
 has boundary layers.

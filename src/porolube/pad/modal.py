@@ -30,7 +30,7 @@ by a band solve and never formed.
 
 References
 ----------
-SPEC §5; docs/theory.md, "Pad: poroviscoelastic finite elements"; M. A. Biot, J. Appl.
+docs/theory.md, "Pad equations and boundary conditions", "Pad: poroviscoelastic finite elements"; M. A. Biot, J. Appl.
 Phys. 12 (1941) 155.
 """
 from __future__ import annotations

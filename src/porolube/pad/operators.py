@@ -1,4 +1,4 @@
-"""Finite-element operators of the pad, assembled once per mesh (SPEC §5).
+"""Finite-element operators of the pad, assembled once per mesh (docs/theory.md, "Pad equations and boundary conditions").
 
 The four stiffness-like operators of the Q2/Q1 Taylor–Hood pad (deviatoric, volumetric,
 divergence coupling, Darcy Laplacian), the Q1 mass matrix and the surface load, all with
@@ -7,7 +7,7 @@ combination of them (docs/theory.md, "Pad: poroviscoelastic finite elements").
 
 References
 ----------
-SPEC §5; docs/theory.md, "Pad: poroviscoelastic finite elements".
+docs/theory.md, "Pad equations and boundary conditions", "Pad: poroviscoelastic finite elements".
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Mixed finite-element model of the poroviscoelastic pad (SPEC §5).
+"""Mixed finite-element model of the poroviscoelastic pad (docs/theory.md, "Pad equations and boundary conditions").
 
 Plane strain, small strain, Biot coefficient 1, incompressible fluid and grains.
 Displacement is Q2 (vector), pore pressure Q1: the Taylor–Hood pair, inf–sup stable,
@@ -34,7 +34,7 @@ sparse products per step (docs/theory.md).
 
 References
 ----------
-SPEC §1, §5; M. A. Biot, J. Appl. Phys. 12 (1941) 155; ABAQUS Theory Manual §4.8
+docs/theory.md, "Configurations", "Pad equations and boundary conditions"; M. A. Biot, J. Appl. Phys. 12 (1941) 155; ABAQUS Theory Manual §4.8
 (Prony series); docs/theory.md, "Pad: poroviscoelastic finite elements".
 """
 from __future__ import annotations
@@ -140,7 +140,7 @@ class PoroviscoelasticPad:
     ----------
     pad_mesh : PadMesh — graded structured mesh of [0, L] × [−H, 0]
     material : PadMaterial
-    bcs : PadBoundaryConditions, optional — SPEC §5 by default
+    bcs : PadBoundaryConditions, optional — docs/theory.md, "Pad equations and boundary conditions" by default
     operators : PadOperators, optional — assembled on the same mesh (they do not depend on the material)
     step_method : {"auto", "direct", "modal", "scaled"} — :attr:`step_method`
     setup_cache : SetupCache or None — where the operators and the modal set-up are looked up
@@ -156,7 +156,7 @@ class PoroviscoelasticPad:
 
     References
     ----------
-    SPEC §5; docs/theory.md, "Pad: poroviscoelastic finite elements".
+    docs/theory.md, "Pad equations and boundary conditions", "Pad: poroviscoelastic finite elements".
     """
 
     def __init__(self, pad_mesh: PadMesh, material: PadMaterial, bcs: PadBoundaryConditions | None = None,
@@ -506,7 +506,7 @@ class PoroviscoelasticPad:
         return self.pad_mesh.x_nodes
 
     def initial_state(self, t: float = 0.0) -> PadState:
-        """Stress-free, undeformed state with p = 0 and no history (SPEC §5)."""
+        """Stress-free, undeformed state with p = 0 and no history (docs/theory.md, "Pad equations and boundary conditions")."""
         return PadState(np.zeros(self.n_u), np.zeros(self.n_p), np.zeros((self.material.prony.n_terms, self.n_u)), t)
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -1,4 +1,4 @@
-"""Prony series of the pad skeleton (SPEC §5), in the ABAQUS convention.
+"""Prony series of the pad skeleton (docs/theory.md, "Pad equations and boundary conditions"), in the ABAQUS convention.
 
 The shear and bulk relaxation moduli are normalised on their instantaneous values,
 
@@ -33,7 +33,7 @@ class PronySeries:
 
     References
     ----------
-    SPEC §5 (ABAQUS Prony convention on instantaneous moduli).
+    docs/theory.md, "Pad equations and boundary conditions" (ABAQUS Prony convention on instantaneous moduli).
     """
 
     g: tuple[float, ...] = ()
@@ -127,7 +127,7 @@ def instantaneous_moduli(youngs_modulus: float, poisson_ratio: float) -> tuple[f
 
     References
     ----------
-    SPEC §5.
+    docs/theory.md, "Pad equations and boundary conditions".
     """
     if not (np.isfinite(youngs_modulus) and youngs_modulus > 0):
         raise UserInputError(f"pad.youngs_modulus must be positive (Pa), got {youngs_modulus!r}")
@@ -248,7 +248,7 @@ def creep_compliance_fraction(weights: ArrayLike, tau: ArrayLike, t: ArrayLike) 
 
     References
     ----------
-    SPEC §10 (confined-compression creep of a Prony solid); W. Flügge, Viscoelasticity (1975), ch. 3.
+    docs/theory.md, "Closed-form checks" (confined-compression creep of a Prony solid); W. Flügge, Viscoelasticity (1975), ch. 3.
     """
     from scipy.optimize import brentq
 

@@ -5,7 +5,7 @@ time, and the surface response and run result per solve (STYLE "State, kernels, 
 
 References
 ----------
-SPEC §5.
+docs/theory.md, "Pad equations and boundary conditions".
 """
 from __future__ import annotations
 
@@ -38,7 +38,7 @@ class PadMaterial:
 
     References
     ----------
-    SPEC §2 (reference values), §5.
+    docs/theory.md, "Reference parameters", "Pad equations and boundary conditions".
     """
 
     youngs_modulus: float
@@ -57,7 +57,7 @@ class PadMaterial:
 
     @classmethod
     def reference(cls, permeability: float = 0.0, saturated: bool = True) -> "PadMaterial":
-        """The study's pad solid (SPEC §2): E0 = 15 MPa, ν0 = 0.3, four Prony terms, μ = 0.1 Pa·s."""
+        """The study's pad solid (docs/theory.md, "Reference parameters"): E0 = 15 MPa, ν0 = 0.3, four Prony terms, μ = 0.1 Pa·s."""
         w = (0.152, 0.135, 0.310, 0.217)
         return cls(
             youngs_modulus=15.0e6,
@@ -98,13 +98,13 @@ class PadMaterial:
 
     @property
     def incompressible(self) -> bool:
-        """Saturated with k = 0: the mixture cannot change volume (SPEC §1)."""
+        """Saturated with k = 0: the mixture cannot change volume (docs/theory.md, "Configurations")."""
         return self.saturated and self.permeability == 0.0
 
 
 @dataclass(frozen=True)
 class PadBoundaryConditions:
-    """Boundary conditions of the pad; the defaults are SPEC §5.
+    """Boundary conditions of the pad; the defaults are docs/theory.md, "Pad equations and boundary conditions".
 
     Attributes
     ----------

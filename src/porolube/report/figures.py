@@ -11,7 +11,7 @@ the maps with colour bars keep matplotlib's constrained layout.
 
 References
 ----------
-Issue 13 (figures ready for a paper: captions, units per unit depth, log scales).
+docs/reproduce.md (figures ready for a paper: captions, units per unit depth, log scales).
 """
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ def case_differences(case) -> dict:
     """Keys (dotted) whose values differ from the reference study's case of the same configuration.
 
     The reference of a case is the reference-study case with the same pad kind, saturation
-    and permeability (SPEC §2); names, output settings and numerics are not compared.
+    and permeability (docs/theory.md, "Reference parameters"); names, output settings and numerics are not compared.
     """
     from porolube.io.case import parse_case
 

@@ -6,7 +6,7 @@ no backend is chosen here.  Axes are labelled from :mod:`porolube.io.names` (per
 
 References
 ----------
-SPEC §8; issue 6 (direct K*(ω)).
+docs/theory.md, "Fractional Kelvin–Voigt models", "Frequency domain" (direct K*(ω)).
 """
 from __future__ import annotations
 
@@ -101,7 +101,7 @@ def plot_harmonic_comparison(harmonic, axes=None):
     """Storage and loss (log–log) of the fitted chain against the direct K*(ω), and the errors.
 
     The third panel shows each error relative to its own direct value: |K′_fit − K′|/|K′|
-    and |K″_fit − K″|/|K″| (issue 13), beside the complex |K*_fit − K*|/|K*|.  Frequencies
+    and |K″_fit − K″|/|K″|, beside the complex |K*_fit − K*|/|K*|.  Frequencies
     outside the band the creep record constrains (1/t_max … 1/t_min) are shaded.
 
     Parameters

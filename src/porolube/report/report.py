@@ -1,6 +1,6 @@
 """The study's report: ``report.md`` and ``report.html``, one self-contained page.
 
-The page holds the parameters (SPEC §2), the two tables beside the published values, every
+The page holds the parameters (docs/theory.md, "Reference parameters"), the two tables beside the published values, every
 figure with its caption, for every difference from the study the explanation we have
 (docs/validation.md), the evidence of convergence for the settings used (mesh, wall cell,
 step counts, mass and load balances, fitted against direct spectra), the quick-run bounds
@@ -12,7 +12,7 @@ URIs so that the page opens offline on its own (``report.md`` links the files be
 
 References
 ----------
-Issue 13; docs/validation.md; SPEC §2.
+docs/reproduce.md; docs/validation.md; docs/theory.md, "Reference parameters".
 """
 from __future__ import annotations
 
@@ -170,9 +170,9 @@ def _parameters_section(study) -> list[str]:
         ["Prony times", "τ_i", f"{taus} s"],
         ["permeabilities", "k", "0 (nonporous), 1e-16, 1e-15, 1e-14, 1e-13 m²"],
     ]
-    return ["## Parameters (SPEC §2)", "",
+    return ["## Parameters", "",
             "The study's Tables 1 and 3 as every case here uses them (each case's `case.toml` holds its resolved "
-            "values). The bearing is infinitely long: loads, stiffnesses and damping are per unit depth of bearing "
+            "values; docs/theory.md, \"Reference parameters\"). The bearing is infinitely long: loads, stiffnesses and damping are per unit depth of bearing "
             "(N/m, N/m², N·s/m²); the study's K_f, printed as \"N/m per unit depth\", are the same numbers.", "",
             markdown_table(["quantity", "symbol", "value"], rows), ""]
 
@@ -189,7 +189,7 @@ def _tables_section(study, note: str) -> list[str]:
         "### Rigid pads (the study's Table 2): one element, linear K and B", "",
         rigid_markdown(rigid_rows(study)), "",
         "ν and α are the one-element fit of each computed creep curve (`fit_one_element` in the case's result.json); "
-        "K, B and τ = B/K are the linearised bearing's (SPEC §10).", "",
+        "K, B and τ = B/K are the linearised bearing's (docs/theory.md, \"Rigid pads: closed forms\").", "",
         "### Flexible pads (the study's Table 4): one row per element", "",
         flexible_markdown(flexible_rows(study)), "",
         "\"auto\": the automatic fit (element count by BIC, the run's fit); \"2 el.\": a two-element fit of the same "
@@ -258,7 +258,7 @@ def _differences_section(study) -> list[str]:
             "rigid cases\"). We have no explanation for the study's longer time constants within the described model.",
             "",
             f"2. **Rigid α.** Ours: |1 − α| ≤ {max(abs(1 - r['alpha']) for r in rigid):.1g}; the study's 0.988 … 0.993. "
-            "A rigid pad has no memory: for small steps its creep is exactly Kelvin–Voigt, α = 1 (SPEC §10; asserted "
+            "A rigid pad has no memory: for small steps its creep is exactly Kelvin–Voigt, α = 1 (docs/theory.md, \"Closed-form checks\"; asserted "
             "for all five rigid cases in tests/verification/test_rigid_creep.py).",
             "",
             f"3. **Rigid h_o.** Δh_o {_span([r['h_o_rel_difference'] for r in rigid])}: ours is larger. For the "
@@ -298,7 +298,7 @@ def _flexible_differences(study) -> list[str]:
     if flex:
         lines += [
             f"5. **Flexible h_o.** Δh_o: nonporous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'nonporous' in k])}, "
-            f"porous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'porous_k' in k])}. SPEC §1: an independent "
+            f"porous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'porous_k' in k])}. As docs/theory.md, \"Configurations\" says, an independent "
             "check of the incompressible reading of the nonporous pad reproduces the study's flexible film thickness "
             "to about 1 %. The porous pads' h_o is set by the wall cell at the drained outlet corner; at the default "
             "2.5 µm it is within ≈ 0.5 % and still falls (by ≈ 0.05 % per halving) under refinement, so refining "
@@ -334,7 +334,7 @@ def _flexible_differences(study) -> list[str]:
         lines += [
             "7. **The fast porous element (the study's ν₁ ≈ 5–8 µs).** The fastest element of any of our fits has "
             f"ν = {fastest:.3g} s. " + "; ".join(parts) + ". The direct impedance involves neither time stepping "
-            "nor a fit, so the described model (incompressible fluid and grains, SPEC §1, §5) is stiffer at these "
+            "nor a fit, so the described model (incompressible fluid and grains: docs/theory.md, \"Pad equations and boundary conditions\") is stiffer at these "
             "frequencies by the factor shown: the study's fast element, which gives "
             f"{100 * min(shares):.2g}–{100 * max(shares):.2g} % of its chain's static compliance within about 1e-4 s, "
             "cannot arise from it. The early porous creep is converged in the wall cell at the default (C(1e-5 s) → ≈ 3.50e-12 m²/N for "
@@ -353,7 +353,7 @@ def _flexible_differences(study) -> list[str]:
             "8. **Flexible/nonporous static stiffness.** The published chain's K*(0) = "
             f"{theirs:.3g} N/m² is above the published rigid K_f = {pub_rigid.static_stiffness:.3g} N/m², while the "
             "study finds the flexible pad \"far more compliant\" with \"lower storage at low frequency\" than the rigid "
-            f"one (SPEC §9). Ours, {ours:.3g} N/m², is {ours / pub_rigid.static_stiffness:.2g}× the rigid pad's and "
+            f"one (docs/theory.md, \"Findings of the reference study\"). Ours, {ours:.3g} N/m², is {ours / pub_rigid.static_stiffness:.2g}× the rigid pad's and "
             f"agrees with that finding. With its second element's K_f ten times smaller ({els[1]['K_f_N_per_m'] / 10:.3g}"
             f" N/m²) the published chain's K*(0) would be {alt:.3g} N/m², {_pct(alt / ours - 1)} from ours: a misprint "
             "would explain it, but we do not assume one.",
@@ -366,7 +366,7 @@ def _flexible_differences(study) -> list[str]:
                 f"its load capacity {c.capacity:.4g} N/m, where the film closes at the outlet (leakage into the pad "
                 "empties it; docs/validation.md, \"Robustness and no-steady-state errors\": 515 N/m at 40 × 12, "
                 "523 N/m at 80 × 24). The study printed no row for this case; the rigid pad with the same k carries "
-                "the load (SPEC §2: beyond 1e-13 m² the rigid pad cannot).",
+                "the load (docs/theory.md, \"Reference parameters\": beyond 1e-13 m² the rigid pad cannot).",
                 "",
             ]
     lines += [

@@ -16,7 +16,7 @@ SI prefix where a linear axis needs one (µm, mm, kPa).  Log scales where data s
 
 References
 ----------
-Issue 13; SPEC §7 (C = D/ΔW), §8 (K*, K′, K″, B).
+docs/reproduce.md; docs/theory.md, "Creep test", "Fractional Kelvin–Voigt models".
 """
 from __future__ import annotations
 

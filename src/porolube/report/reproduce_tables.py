@@ -15,7 +15,7 @@ every value at full precision (``repr``), the Markdown shows them rounded for re
 
 References
 ----------
-Issue 13; the study's Tables 2 and 4 (``porolube/data/published.json``).
+docs/reproduce.md; the study's Tables 2 and 4 (``porolube/data/published.json``).
 """
 from __future__ import annotations
 

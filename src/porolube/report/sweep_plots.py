@@ -21,7 +21,7 @@ the table (column → list) and the design record and returns pyplot-free
 
 References
 ----------
-Issue 15 (summary figures chosen by the number of swept keys).
+README, "Design sweeps" (summary figures chosen by the number of swept keys).
 """
 from __future__ import annotations
 

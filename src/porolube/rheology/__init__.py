@@ -1,4 +1,4 @@
-"""Rheology: Mittag-Leffler, fractional models, fitting and spectra (SPEC §8).
+"""Rheology: Mittag-Leffler, fractional models, fitting and spectra (docs/theory.md, "Fractional Kelvin–Voigt models").
 
 =====================  ====================================================
 module                 its one job

@@ -4,7 +4,7 @@
 name       file                        what it is
 =========  ==========================  =====================================================
 ``chain``  ``example_creep.csv``       a two-element chain of the kind the reference study
-                                       found for a flexible, porous pad (SPEC §9: one element
+                                       found for a flexible, porous pad (docs/theory.md, "Findings of the reference study": one element
                                        well below 1e-4 s, one of tens of seconds), 300
                                        log-spaced samples 1e-7 … 1e6 s, 0.5 % noise
 ``jump``   ``example_jump_creep.csv``  a cartilage-like material creep compliance J(t) (1/Pa):

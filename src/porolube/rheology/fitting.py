@@ -1,4 +1,4 @@
-"""Least-squares fits of creep models to a sampled creep compliance (SPEC §8).
+"""Least-squares fits of creep models to a sampled creep compliance (docs/theory.md, "Fractional Kelvin–Voigt models").
 
 A model is a chain of N fractional Kelvin–Voigt elements, optionally with a
 spring (instantaneous compliance C₀) and a dashpot (flow t/η) in series:
@@ -87,7 +87,7 @@ def element_shape_derivatives(t: np.ndarray, nu: float, alpha: float, G: np.ndar
 
     References
     ----------
-    SPEC §8; :func:`porolube.rheology.mittag_leffler.creep_shape`.
+    docs/theory.md, "Fractional Kelvin–Voigt models"; :func:`porolube.rheology.mittag_leffler.creep_shape`.
     """
     _, dlny, dalpha = creep_shape(np.asarray(t, dtype=float) / nu, alpha, derivatives=True, G=G)
     return -dlny, dalpha
@@ -485,7 +485,7 @@ def fit_model(
 
     References
     ----------
-    SPEC §8; docs/theory.md, "Fitting".
+    docs/theory.md, "Fractional Kelvin–Voigt models", "Fitting".
     """
     t, C, sigma = _check_data(t, C, sigma)
     params = (params if params is not None else Parameters()).fix(fix).bound(bounds)
@@ -535,7 +535,7 @@ def _select(tp: np.ndarray, Cp: np.ndarray, q: np.ndarray, params: Parameters, f
     the chosen candidate (polished), all candidates, the selection line and the model-free RMS."""
     cells = thin(tp, Cp, q, MAX_SEARCH_SAMPLES)
     ts, Cs, qs = cells.t, cells.C, cells.q
-    fit_cells = thin(tp, Cp, q, MAX_FIT_SAMPLES)  # bounded work (issue 10): 1e6 rows take seconds
+    fit_cells = thin(tp, Cp, q, MAX_FIT_SAMPLES)  # bounded work: 1e6 rows take seconds
     tf, Cf, qf = fit_cells.t, fit_cells.C, fit_cells.q
     spectra = {}
 
@@ -608,13 +608,13 @@ def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Para
               progress: ProgressCallback | None = None, objective: str = "scaled") -> ModelFit:
     """Fit a fractional Kelvin–Voigt chain (no series spring or dashpot) to C(t).
 
-    The fit of a bearing's creep curve, which starts from C(0) = 0 (SPEC §7):
+    The fit of a bearing's creep curve, which starts from C(0) = 0 (docs/theory.md, "Creep test"):
     :func:`fit_model` with ``model="chain"``, ``elements=n`` and, by default, the
     ``scaled`` objective.  Parameters as for :func:`fit_model`.
 
     References
     ----------
-    SPEC §8; docs/theory.md, "Fitting".
+    docs/theory.md, "Fractional Kelvin–Voigt models", "Fitting".
     """
     return fit_model(t, C, "chain", n, objective=objective, params=params, fix=fix, max_elements=max_elements,
                      delta_bic=delta_bic, rms_tolerance=rms_tolerance, progress=progress)

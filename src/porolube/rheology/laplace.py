@@ -31,7 +31,7 @@ References
 J. A. C. Weideman, "Optimizing Talbot's contours for the inversion of the Laplace
 transform", SIAM J. Numer. Anal. 44 (2006) 2342; L. N. Trefethen, J. A. C.
 Weideman, T. Schmelzer, "Talbot quadratures and rational approximations", BIT 46
-(2006) 653.  SPEC §8 (C(t) from sC(s)).
+(2006) 653.  docs/theory.md, "Fractional Kelvin–Voigt models" (C(t) from sC(s)).
 """
 from __future__ import annotations
 
@@ -148,6 +148,6 @@ def compliance_from_impedance(
 
     References
     ----------
-    SPEC §8 (K* = 1/(sC(s))).
+    docs/theory.md, "Fractional Kelvin–Voigt models" (K* = 1/(sC(s))).
     """
     return invert_laplace(lambda s: 1.0 / (s * np.asarray(impedance_s(s), dtype=complex)), t, n_nodes)

@@ -35,7 +35,7 @@ Garrappa's algorithm and a one-sided difference in α there.
 
 References
 ----------
-SPEC §8; R. Garrappa, SIAM J. Numer. Anal. 53 (2015) 1350; R. Gorenflo, A. A.
+docs/theory.md, "Fractional Kelvin–Voigt models"; R. Garrappa, SIAM J. Numer. Anal. 53 (2015) 1350; R. Gorenflo, A. A.
 Kilbas, F. Mainardi, S. V. Rogosin, Mittag-Leffler Functions, Related Topics and
 Applications (Springer, 2014), §4.7 (asymptotics on the negative axis).
 """
@@ -112,7 +112,7 @@ def mittag_leffler(z: ArrayLike, alpha: float, beta: float = 1.0) -> np.ndarray:
 
     References
     ----------
-    SPEC §8; R. Garrappa, SIAM J. Numer. Anal. 53 (2015) 1350.
+    docs/theory.md, "Fractional Kelvin–Voigt models"; R. Garrappa, SIAM J. Numer. Anal. 53 (2015) 1350.
     """
     _check(alpha, beta)
     z_arr = np.asarray(z)
@@ -241,7 +241,7 @@ def creep_shape(
 
     References
     ----------
-    SPEC §8; d/dt E_α(−λt^α) = −λ t^(α−1) E_{α,α}(−λt^α) (I. Podlubny, Fractional
+    docs/theory.md, "Fractional Kelvin–Voigt models"; d/dt E_α(−λt^α) = −λ t^(α−1) E_{α,α}(−λt^α) (I. Podlubny, Fractional
     Differential Equations, 1999, eq. 1.83); docs/theory.md, "Fitting".
     """
     y = np.asarray(y, dtype=float)

@@ -1,4 +1,4 @@
-"""Fractional Kelvin–Voigt elements and series chains (SPEC §8).
+"""Fractional Kelvin–Voigt elements and series chains (docs/theory.md, "Fractional Kelvin–Voigt models").
 
 One element is a spring K_f in parallel with a spring-pot of order α and time
 constant ν.  Its creep compliance and impedance are
@@ -71,7 +71,7 @@ class FractionalKelvinVoigt(Views):
 
     References
     ----------
-    SPEC §8.
+    docs/theory.md, "Fractional Kelvin–Voigt models".
     """
 
     K_f: float
@@ -129,7 +129,7 @@ class Chain(Views, TimeViews):
 
     References
     ----------
-    SPEC §8; docs/theory.md, "Spring and dashpot in series".
+    docs/theory.md, "Fractional Kelvin–Voigt models", "Spring and dashpot in series".
     """
 
     elements: tuple[FractionalKelvinVoigt, ...]

@@ -1,4 +1,4 @@
-"""Is a sampled creep curve monotone, given the noise it shows? (issue 10 item 5)
+"""Is a sampled creep curve monotone, given the noise it shows?
 
 Every model the fitter knows only rises, so a curve that falls back by more than
 its noise (the dry pad's creep overshoots by tens of %) cannot be represented
@@ -15,11 +15,11 @@ and its fit is refused.  A noisy plateau must not count as a fall:
    in the window at i, the second
    term being ``KAPPA`` standard deviations of a running median (extremes of
    the running maximum and of a later minimum both count; docs/theory.md,
-   "Monotone data").
+   "Checks: when the model cannot represent the data").
 
 References
 ----------
-docs/theory.md, "Monotone data"; docs/validation.md, "Noisy plateaus".
+docs/theory.md, "Checks: when the model cannot represent the data"; docs/validation.md, "Noisy plateaus".
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Poles and zeros of a sampled impedance, by AAA rational approximation (issue 6 §3).
+"""Poles and zeros of a sampled impedance, by AAA rational approximation (docs/theory.md, "Poles, modes and stability").
 
 The bearing's modes under load control are the poles of its compliance
 sC(s) = 1/K*(s) (the zeros of K*); the impedance's own poles are its modes at fixed
@@ -20,7 +20,7 @@ right half plane, and K'(ω) = Re K* > 0 for every ω.
 References
 ----------
 Y. Nakatsukasa, O. Sète, L. N. Trefethen, "The AAA algorithm for rational
-approximation", SIAM J. Sci. Comput. 40 (2018) A1494; SPEC §8.
+approximation", SIAM J. Sci. Comput. 40 (2018) A1494; docs/theory.md, "Fractional Kelvin–Voigt models".
 """
 from __future__ import annotations
 
@@ -99,7 +99,7 @@ class PoleReport:
 
     @property
     def unstable(self) -> np.ndarray:
-        """Modes and impedance poles with a non-negative real part (flagged, issue 6 §3)."""
+        """Modes and impedance poles with a non-negative real part (flagged)."""
         both = np.concatenate([self.modes, self.impedance_poles])
         return both[both.real >= 0.0]
 
@@ -255,7 +255,7 @@ def chain_singularities(chain, *, starts_per_decade: int = 2, tol: float = 1e-12
 
     References
     ----------
-    SPEC §8; module docstring.
+    docs/theory.md, "Fractional Kelvin–Voigt models"; module docstring.
     """
     elements = tuple(getattr(chain, "elements", (chain,)))
     K = np.array([e.K_f for e in elements])

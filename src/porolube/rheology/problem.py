@@ -1,6 +1,6 @@
 """One least-squares problem of the creep fitter: data, model form, bounds and kernels.
 
-The model (SPEC §8; docs/theory.md, "Fitting") is
+The model (docs/theory.md, "Fractional Kelvin–Voigt models", "Fitting") is
 
     C(t; θ) = C₀ + Σ_n G(t/ν_n; α_n)/K_n + φ t,    G(y; α) = 1 − E_α(−y^α),  φ = 1/η,
 

@@ -2,7 +2,7 @@
 
 :func:`log_time_weights` makes every decade of time count equally in a fit.
 :func:`thin` merges the samples of a long curve into at most ``n_max`` cells
-equally spaced in ln t, so that work stays bounded (issue 10): a weighted
+equally spaced in ln t, so that work stays bounded: a weighted
 least-squares problem Σ_i q_i² (m(t_i) − C_i)² becomes Σ_b Q_b (m(t_b) − C̄_b)²
 with Q_b = Σ_{i∈b} q_i², C̄_b = Σ q_i² C_i / Q_b and ln t_b = Σ q_i² ln t_i / Q_b.
 The two differ by Σ_i q_i² (C_i − C̄_b)², which does not depend on the model,
@@ -10,7 +10,7 @@ plus the model's variation inside a cell (second order in the cell width).
 
 References
 ----------
-docs/theory.md, "Fitting: objective and weighting" and "Bounded work".
+docs/theory.md, "Objectives" and "Bounded work".
 """
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ def log_time_weights(t: ArrayLike) -> np.ndarray:
 
     References
     ----------
-    docs/theory.md, "Fitting: objective and weighting".
+    docs/theory.md, "Objectives".
     """
     t = np.asarray(t, dtype=float)
     w = np.zeros_like(t)

@@ -1,4 +1,4 @@
-"""Model-free retardation spectrum and frequency tables (SPEC §8).
+"""Model-free retardation spectrum and frequency tables (docs/theory.md, "Fractional Kelvin–Voigt models").
 
 A discrete retardation spectrum is a set of classical Kelvin–Voigt elements in
 series with fixed, log-spaced retardation times τ_j and non-negative compliances
@@ -11,7 +11,7 @@ J_j:
 Fitting the J_j to a sampled creep compliance by non-negative least squares
 gives K*(ω) straight from C(t), with no fractional model in between: the
 "model-free" spectrum used to check the fractional fits.  A bearing's creep
-starts from C(t0) = 0 (SPEC §7); measured curves may also have an
+starts from C(t0) = 0 (docs/theory.md, "Creep test"); measured curves may also have an
 instantaneous compliance J₀ ≥ 0 (a spring in series) and a flow term φt,
 φ = 1/η ≥ 0 (a dashpot in series), the terms of the fitted models
 (:class:`porolube.rheology.Chain`), so the spectrum can carry them too:
@@ -20,7 +20,7 @@ instantaneous compliance J₀ ≥ 0 (a spring in series) and a flow term φt,
 
 A curve longer than ``MAX_SPECTRUM_SAMPLES`` is first merged into that many
 log-time cells (:func:`porolube.rheology.sampling.thin`), so the work stays
-bounded (issue 10).
+bounded (docs/theory.md, "Bounded work").
 
 :func:`spectra` tabulates storage, loss, damping and loss tangent over
 frequency for any record with an ``impedance`` view (element, chain or
@@ -65,7 +65,7 @@ class RetardationSpectrum(Views):
 
     References
     ----------
-    SPEC §8 (series elements add compliances; K* = 1/(sC(s)) at s = iω).
+    docs/theory.md, "Fractional Kelvin–Voigt models" (series elements add compliances; K* = 1/(sC(s)) at s = iω).
     """
 
     tau: np.ndarray
@@ -207,7 +207,7 @@ def retardation_spectrum(
 
     References
     ----------
-    SPEC §7–8; C. L. Lawson and R. J. Hanson, Solving Least Squares Problems (1995).
+    docs/theory.md, "Creep test", "Fractional Kelvin–Voigt models"; C. L. Lawson and R. J. Hanson, Solving Least Squares Problems (1995).
     """
     t = np.asarray(t, dtype=float)
     C = np.asarray(C, dtype=float)
@@ -296,7 +296,7 @@ class Spectra:
 
     References
     ----------
-    SPEC §8.
+    docs/theory.md, "Fractional Kelvin–Voigt models".
     """
 
     omega: np.ndarray
@@ -321,7 +321,7 @@ def spectra(model, omega: ArrayLike | None = None) -> Spectra:
 
     References
     ----------
-    SPEC §8.
+    docs/theory.md, "Fractional Kelvin–Voigt models".
     """
     omega = default_omega() if omega is None else np.asarray(omega, dtype=float)
     if omega.ndim != 1 or omega.size == 0:
