@@ -41,7 +41,8 @@ from porolube.coupled.bearing import Scales, SliderBearing, bearing_scales
 from porolube.coupled.rigid import rigid_bearing
 from porolube.coupled.steady import solve_steady
 from porolube.errors import UserInputError
-from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
+# FilmGrid: the annotation of SliderBearing's inherited field, resolved here by the API reference
+from porolube.film.reynolds import FilmGrid, FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.cache import SETUP_CACHE
 from porolube.pad.corner_mesh import corner_mesh, corner_spec
 from porolube.pad.mesh import PadMesh, pad_mesh

@@ -22,7 +22,8 @@ import scipy.sparse as sp
 
 from porolube.coupled.bearing import SliderBearing
 from porolube.errors import UserInputError
-from porolube.film.reynolds import FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
+# FilmGrid: the annotation of SliderBearing's inherited field, resolved here by the API reference
+from porolube.film.reynolds import FilmGrid, FilmProperties, film_grid, film_jacobian, film_residual, fischer_burmeister
 from porolube.pad.darcy import DarcyPad, rigid_porous_pad
 from porolube.pad.mesh import PadMesh, pad_mesh as build_pad_mesh
 

@@ -20,5 +20,6 @@ module             its one job
 ``sweep_table``    a sweep's record, attempt logs and table (CSV, Parquet)
 ``history_case``   the ``[history]`` section and its table files
 ``history_files``  a history run's files: history.csv, snapshots, VTU
+``output_reference`` every output file, key and column: docs/outputs.md, result.json's schema
 =================  ==================================================
 """

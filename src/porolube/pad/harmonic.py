@@ -56,7 +56,7 @@ from numpy.typing import ArrayLike
 from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
-from porolube.pad.modal import FilmProjection, modal_interface, same_weights
+from porolube.pad.modal import FilmProjection, ModalPieces, modal_interface, same_weights
 from porolube.pad.poroviscoelastic import PoroviscoelasticPad
 
 
@@ -127,7 +127,7 @@ class FrequencyPad:
         self.factorizations = 0
         self.solves = 0
         self._scaled: np.ndarray | None = None
-        self._modal: _Modal | None = None
+        self._modal: ModalPieces | None = None
 
     def system(self, s: complex) -> sp.csr_matrix:
         """The full (unreduced) complex pad matrix at ``s`` (module docstring)."""

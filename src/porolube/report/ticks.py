@@ -83,4 +83,4 @@ def unicode_log_labels(fig) -> None:
             axis.set_minor_formatter(formatter(base, labelOnlyBase=False))
 
 
-__all__ = ["unicode_log_labels", "plain_label", "superscript", "UnicodeLogFormatter"]
+__all__ = ["unicode_log_labels", "plain_label", "superscript"]  # and UnicodeLogFormatter, made on first use
