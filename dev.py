@@ -65,7 +65,8 @@ for path, text in ((root / "docs" / "outputs.md", ref.markdown()),
 
 def build_docs(python: str | Path = PY, out: Path = ROOT / "docs" / "_build",
                render: bool = True) -> tuple[int, list[str]]:
-    """Render the output reference (``render``) and build the API reference into ``out/api``.
+    """Render the output reference and case-files.md's quick table (``render``), and build the
+    API reference into ``out/api``.
 
     pdoc (docs/build_api.py; the lightest of the three generators that read NumPy docstrings:
     one package, no configuration, no MkDocs or Sphinx project) renders every module's
@@ -75,6 +76,7 @@ def build_docs(python: str | Path = PY, out: Path = ROOT / "docs" / "_build",
     """
     if render:
         subprocess.run([str(python), "-c", _RENDER, str(ROOT)], check=True, cwd=ROOT)
+        subprocess.run([str(python), str(ROOT / "docs" / "case_keys.py")], check=True, cwd=ROOT)
     api = Path(out) / "api"
     done = subprocess.run([str(python), str(ROOT / "docs" / "build_api.py"), str(api), *API_MODULES], cwd=ROOT,
                           capture_output=True, text=True)

@@ -94,3 +94,31 @@ def test_slug_matches_github():
     assert slug("Fractional Kelvin–Voigt models") == "fractional-kelvinvoigt-models"
     assert slug("Film: modified Reynolds equation") == "film-modified-reynolds-equation"
     assert slug("Choosing the model (`model=\"auto\"`, `elements=\"auto\"`)") == "choosing-the-model-modelauto-elementsauto"
+
+
+def _load(name: str, path: Path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_case_files_quick_table_is_current_and_names_real_keys():
+    """docs/case-files.md's table at the top is the projection of its detailed tables
+    (``python3 dev.py docs`` rewrites it), and every key in it is a key of a case."""
+    from porolube.io.case import Case
+
+    case_keys = _load("case_keys", DOCS / "case_keys.py")
+    page = (DOCS / "case-files.md").read_text(encoding="utf-8")
+    assert case_keys.render(page) == page, "docs/case-files.md's quick table is stale: run python3 dev.py docs"
+    keys = [re.match(r"`([^`]+)`", k).group(1) for k, *_ in case_keys.rows(page)]
+    assert len(keys) > 50 and len(set(keys)) == len(keys)
+    for key in keys:
+        section, _, field = key.replace("[i]", "").partition(".")
+        if not field:
+            assert section in Case.model_fields, key
+            continue
+        fields = Case.model_fields[section].annotation.model_fields
+        assert field.split(".")[0] in fields, key
