@@ -102,7 +102,25 @@ def level_case(case, level: int):
     sets.append(f"name={case.name}")
     with warnings.catch_warnings():  # the run's own case has warned already
         warnings.simplefilter("ignore", InputWarning)
-        return apply_overrides(case, sets)
+        try:
+            return apply_overrides(case, sets)
+        except UserInputError as exc:
+            # a wall cell the case sets may be too small for a coarser level's cell counts (its
+            # cells would grow too fast): that level takes the family's own wall cells instead
+            if level >= 0 or not any(f"numerics.{k}" in str(exc) for k in ("first_dx", "first_dy")):
+                raise
+            kept = [x for x in sets if not x.startswith(("numerics.first_dx=", "numerics.first_dy="))]
+            return apply_overrides(_without(case, ("first_dx", "first_dy")), kept)
+
+
+def _without(case, keys: tuple[str, ...]):
+    """``case`` with the numerics ``keys`` unset (their defaults)."""
+    from porolube.io.case import parse_case
+
+    data = case.to_dict()
+    for k in keys:
+        data.get("numerics", {}).pop(k, None)
+    return parse_case(data)
 
 
 # --------------------------------------------------------------------------- the companion
@@ -173,6 +191,23 @@ def companion_run(case, level: int, *, creep: bool, omega: np.ndarray | None = N
     return Companion(case=c, level=level, seconds=time.perf_counter() - clock, message=message, **out)
 
 
+def companion_estimates(case, steady, impedance, omega) -> dict:
+    """Quick estimates (the explorer's): h_o and the minimum film, and storage and loss over
+    ``omega`` relative to |K*(ω)|, from the steady state and K*(ω) one level coarser; {} where
+    that level cannot be solved.  No fits, no creep: the same rule as :func:`estimate`."""
+    comp = companion_run(case, -1, creep=False, omega=np.asarray(omega))
+    if comp.steady is None or comp.impedance is None:
+        return {}
+    f = _mesh_factor(comp.level)
+    k, kc = np.asarray(impedance), np.asarray(comp.impedance)
+    return {
+        "steady.h_o_m": f * _relative(steady.h_o, comp.steady.h_o),
+        "steady.min_film_m": f * _relative(steady.min_film, comp.steady.min_film),
+        "storage": f * np.abs(k.real - kc.real) / np.abs(k),
+        "loss": f * np.abs(k.imag - kc.imag) / np.abs(k),
+    }
+
+
 def _loosened(case):
     """``case`` with TIME_TOL_FACTOR × its time tolerance (capped at the allowed 0.1)."""
     tol = min(0.1, TIME_TOL_FACTOR * case.numerics.time_tolerance(case.pad.kind))
@@ -209,10 +244,6 @@ def _relative(a: float | np.ndarray, b: float | np.ndarray, scale=None):
 #: Storage and loss are estimated relative to themselves (floored at this fraction of |K*|, so a
 #: part that is exactly zero has a finite estimate).
 PART_FLOOR = 1e-6
-#: A part below this fraction of |K*(ω)| (a loss near a zero crossing, the storage of a dashpot at
-#: high ω) has its estimate reported and warned of, but a target does not hold it: it hardly moves
-#: the impedance.
-NEGLIGIBLE_PART = 1e-2
 
 
 def part_scale(part: np.ndarray, k: np.ndarray) -> np.ndarray:
@@ -248,8 +279,9 @@ class AccuracyReport:
     met : bool or None — every estimate at or below the target (None without a target)
     levels : tuple of dict — the meshes tried by a run refined to a target, coarsest first
     note : str — a limitation of these estimates ("" when there is none)
-    negligible : dict — key → boolean array over ω: where the spectrum's part is below
-        NEGLIGIBLE_PART |K*|, which a target does not hold
+    to_impedance : dict — key → array over ω: |part| / |K*(ω)| (floored), which turns a storage or
+        loss estimate (relative to the part) into the impedance's relative error, by which
+        warnings and targets judge it
     headline : tuple of str — the keys a warning and a target apply to: the steady state, K and
         B, the creep's final compliance, the run's fitted elements and the direct K*(ω) (and the
         reported spectra when they are the direct ones); the others (the one-element fit, a
@@ -265,19 +297,20 @@ class AccuracyReport:
     met: bool | None = None
     levels: tuple = ()
     note: str = ""
-    negligible: dict = field(default_factory=dict)
+    to_impedance: dict = field(default_factory=dict)
     headline: tuple = ()
 
     def is_headline(self, key: str) -> bool:
         return key in self.headline if self.headline else not key.startswith(("fitted.", "fit_one_element."))
 
-    def held(self, key: str):
-        """``key``'s estimate without the entries a target does not hold (NaN there)."""
-        value = self.estimates[key]
-        mask = self.negligible.get(key)
-        if mask is None or np.shape(mask) != np.shape(value):
+    def held(self, key: str, value=None):
+        """``key``'s estimate as warnings and targets judge it: a spectrum's part relative to |K*(ω)|,
+        anything else as it is (``value``: one part of it instead of the whole estimate)."""
+        value = self.estimates[key] if value is None else value
+        factor = self.to_impedance.get(key)
+        if factor is None or np.shape(factor) != np.shape(value):
             return value
-        return np.where(mask, np.nan, np.asarray(value, dtype=float))
+        return np.asarray(value, dtype=float) * factor
 
     def worst(self) -> tuple[str | None, float]:
         """(key, estimate) of the largest estimate, scalars and arrays alike (None, 0 if none);
@@ -310,13 +343,11 @@ class AccuracyReport:
             fit = largest(parts.get("fit", 0.0))
             rest = [np.asarray(p, dtype=float) for n, p in parts.items() if n != "fit"]
             if rest:
-                total = sum(rest)
-                mask = self.negligible.get(key)
-                if mask is not None and np.shape(mask) == np.shape(total):
-                    total = np.where(mask, np.nan, total)  # parts below 1 % of |K*| are not held
+                total = self.held(key, sum(rest))
                 v = largest(total)
                 if v > limit:
-                    numerics.append(f"{key} {_percent(v)}{' (largest over ω)' if np.ndim(total) else ''}")
+                    where = " (largest over ω, relative to |K*|)" if np.ndim(total) else ""
+                    numerics.append(f"{key} {_percent(v)}{where}")
             if fit > limit:
                 departs.append(f"{key} by up to {_percent(fit)}")
         out = []
@@ -425,7 +456,7 @@ def estimate(result, companion: Companion) -> AccuracyReport:
                 parts[key] = value
     _spectra_parts(result, companion, factor, parts, dC_mesh, dC_time)
     est = _totals(parts)
-    negligible = _negligible(result, est)
+    to_impedance = _to_impedance(result, est)
     model = result.model
     mesh = mesh_record(model) if model is not None else {}
     comp: dict[str, Any] = {"level": companion.level, "seconds": companion.seconds}
@@ -442,7 +473,7 @@ def estimate(result, companion: Companion) -> AccuracyReport:
               f"{TIME_TOL_FACTOR:g} x the time tolerance; fitted parameters: the creep's errors through the "
               f"fit's linearisation")
     return AccuracyReport(estimates=est, components=parts, method=method, mesh=mesh, companion=comp, note=note,
-                          negligible=negligible, headline=_headline_keys(result, est))
+                          to_impedance=to_impedance, headline=_headline_keys(result, est))
 
 
 def _headline_keys(result, est: dict) -> tuple[str, ...]:
@@ -458,8 +489,8 @@ def _headline_keys(result, est: dict) -> tuple[str, ...]:
     return tuple(out)
 
 
-def _negligible(result, est: dict) -> dict:
-    """Per spectrum key, where its part is below NEGLIGIBLE_PART |K*(ω)| (see :attr:`AccuracyReport.negligible`)."""
+def _to_impedance(result, est: dict) -> dict:
+    """Per spectrum key, |part| / |K*(ω)| (floored): see :attr:`AccuracyReport.to_impedance`."""
     sources = {}
     if result.harmonic is not None:
         sources["harmonic.direct"] = np.asarray(result.harmonic.direct.impedance)
@@ -472,7 +503,7 @@ def _negligible(result, est: dict) -> dict:
         for part, values in (("storage", k.real), ("loss", k.imag)):
             key = f"{prefix}.{part}_N_per_m2"
             if key in est and np.size(est[key]) == k.size:
-                out[key] = np.abs(values) < NEGLIGIBLE_PART * np.abs(k)
+                out[key] = part_scale(values, k) / np.abs(k)
     return out
 
 
