@@ -288,3 +288,24 @@ def test_method_both_reports_fitted_beside_direct(tmp_path):
         assert abs(fit_k - direct_k) / abs(direct_k) < (1e-2 if f == 1 else 1e-3)
     assert row["stiffness_N_per_m2"] == pytest.approx(result.linear.stiffness, rel=1e-9)
     assert math.isclose(row["h_o_m"], result.steady.h_o, rel_tol=1e-9)
+
+
+def test_progress_lines_name_each_case_by_its_swept_values(tmp_path):
+    """Without a terminal, one line per case: its folder, its swept values as given, status, time."""
+    import functools
+    import io
+
+    from porolube.analysis.sweep import SweepProgress
+
+    path = tmp_path / "two.toml"
+    path.write_text('base = "rigid_nonporous"\nmethod = "harmonic"\nfrequencies_hz = [1]\n'
+                    '[grid]\n"operation.load" = ["500 N/m", "700 N/m"]\n"numerics.nx" = [40]\n')
+    stream = io.StringIO()
+    summary = run_sweep(load_sweep(path), tmp_path / "out", workers=0, figures=False,
+                        progress=functools.partial(SweepProgress, stream=stream))
+    lines = stream.getvalue().splitlines()
+    assert summary.complete == 2 and len(lines) == 2, lines
+    for load in ("500 N/m", "700 N/m"):
+        line = next(x for x in lines if f"operation.load = {load}" in x)
+        assert "(operation.load = " + load + ", numerics.nx = 40) complete in " in line, line
+    assert lines[-1].endswith("(finished 2, failed 0, remaining 0)")

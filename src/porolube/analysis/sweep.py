@@ -58,7 +58,7 @@ from porolube.io.names import at_frequency
 from porolube.io.sweep_table import (ATTEMPTS, CASES, RECORDS, append_json_line, case_folder_name, read_json_lines,
                                      read_records, read_table, table_files)
 
-__all__ = ["case_row", "case_task", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress",
+__all__ = ["case_row", "case_task", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress", "swept_text",
            "sweep_columns", "write_table", "redraw_report", "ROW_FILE", "FINISHED"]
 
 #: The row's file in each case folder (committed with the run files).
@@ -277,6 +277,18 @@ def _usable(record: dict | None, spec) -> bool:
 # --------------------------------------------------------------------------- progress
 
 
+def swept_text(settings: dict | None) -> str:
+    """The swept values of a case as the progress line shows them, e.g.
+    ``" (pad.permeability = 1e-15 m^2, operation.load = 600 N/m)"``; "" for none.
+
+    >>> swept_text({"pad.permeability": "1e-15 m^2", "numerics.nx": 40})
+    ' (pad.permeability = 1e-15 m^2, numerics.nx = 40)'
+    """
+    if not settings:
+        return ""
+    return " (" + ", ".join(f"{k} = {v}" for k, v in settings.items()) + ")"
+
+
 class SweepProgress:
     """Progress across cases: a rich bar on a terminal, one line per case otherwise.
 
@@ -297,7 +309,7 @@ class SweepProgress:
 
             self.bar = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
                                 TextColumn("finished {task.fields[ok]}, failed {task.fields[bad]}, "
-                                           "remaining {task.fields[left]}"),
+                                           "remaining {task.fields[left]}"), TextColumn("{task.fields[last]}"),
                                 TimeElapsedColumn(), console=Console(file=self.stream), transient=False)
 
     @property
@@ -308,7 +320,7 @@ class SweepProgress:
         if self.bar is not None:
             self.bar.__enter__()
             self.task = self.bar.add_task("sweep", total=self.total, completed=self.finished + self.failed,
-                                          ok=self.finished, bad=self.failed, left=self.remaining)
+                                          ok=self.finished, bad=self.failed, left=self.remaining, last="")
         return self
 
     def __exit__(self, *exc):
@@ -323,13 +335,15 @@ class SweepProgress:
             self.failed += 1
         if self.bar is not None:
             self.bar.update(self.task, completed=self.finished + self.failed, ok=self.finished, bad=self.failed,
-                            left=self.remaining)
+                            left=self.remaining, last=f"last:{swept_text(row.get('swept')) or ' ' + outcome.key[:6]} "
+                                                     f"{outcome.status}")
             return
         why = f": {row.get('failed_step')}: {row.get('failure_message')}" if outcome.status != "complete" else ""
         if outcome.status == "error":
             why = f": {(outcome.error or '').strip().splitlines()[-1] if outcome.error else 'error'}"
-        self.stream.write(f"case {case_folder_name(outcome.key)} {outcome.status} in {outcome.seconds:.1f} s{why} "
-                          f"(finished {self.finished}, failed {self.failed}, remaining {self.remaining})\n")
+        self.stream.write(f"case {case_folder_name(outcome.key)}{swept_text(row.get('swept'))} {outcome.status} in "
+                          f"{outcome.seconds:.1f} s{why} (finished {self.finished}, failed {self.failed}, "
+                          f"remaining {self.remaining})\n")
         self.stream.flush()
 
 
@@ -521,8 +535,9 @@ def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, sched
                    "recorded_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")}
             append_json_line(out / RECORDS, row)
             records[outcome.key] = row
-            if bar is not None:
-                bar(outcome, row)
+            if bar is not None:  # the progress line names the case by its swept values
+                point = first.get(outcome.key)
+                bar(outcome, {**row, "swept": dict(point.settings) if point is not None else {}})
 
         try:
             if bar is not None:
