@@ -101,10 +101,25 @@ class CreepFitResult:
         return {"storage": float(np.max(np.abs(self.free.storage / self.fitted.storage - 1)[band])),
                 "loss": float(np.max(np.abs(self.free.loss / self.fitted.loss - 1)[band]))}
 
+    @property
+    def run_note(self) -> str | None:
+        """For a bearing's own creep curve (per unit depth, as ``porolube run`` writes it): which
+        objective and models the run fitted it with, and why this fit may choose otherwise."""
+        if self.data.column != "compliance_m2_per_N":
+            return None
+        same = self.fit.objective.name == "scaled" and self.fit.form == "chain"
+        return ("a bearing's creep curve (per unit depth): porolube run fits it with the scaled objective and "
+                "chains alone (fit_chain, the runs' pinned fits); "
+                + ("this fit did the same" if same else
+                   f"this fit used the {self.fit.objective.name} objective and every model form, so it may choose "
+                   "another model (--objective scaled --model chain repeats the run's fit; docs/fitting.md)"))
+
     def to_dict(self) -> dict:
         """The content of ``fit.json`` (provenance is added by the writer)."""
         k = self.keys
         record = self.fit.to_dict(self.units)
+        if self.run_note:
+            record["notes"] = [*record.get("notes", []), self.run_note]
         t = self.data.time_s[self.data.time_s > 0]
         record["data"] = {
             "column": self.data.column, "source": self.data.source, "n_rows": int(self.n_rows),
@@ -134,6 +149,8 @@ class CreepFitResult:
         if self.data.displacement_column is not None:
             window = (f"data: {self.data.displacement_column} is {self.data.column} times one load step "
                       f"{self.data.load_step:.6g} throughout; fitted from {self.data.column}\n") + window
+        if self.run_note:
+            window += f"note: {self.run_note}\n"
         return (window + self.fit.report(units=self.units) + "\n"
                 f"model-free spectrum ({mf.n_active} of {len(mf)} retardation times{thinned}): over "
                 f"{lo:.3g}-{hi:.3g} rad/s (a decade inside the data band) it differs from the fit by at most {100 * diff['storage']:.3g} % in "
@@ -189,7 +206,8 @@ def fit_creep(
         if left < 10:
             raise UserInputError(f"time window {t0}:{t1} s leaves {left} samples with t > 0; at least 10 are needed")
     fit = fit_model(data.time_s, data.compliance, model, elements, objective=objective, sigma=data.sigma, fix=fix,
-                    bounds=bounds, max_elements=max_elements, progress=progress, loss=loss, f_scale=f_scale)
+                    bounds=bounds, max_elements=max_elements, progress=progress, loss=loss, f_scale=f_scale,
+                    units=data.column)
     positive = data.time_s > 0
     t, C = data.time_s[positive], data.compliance[positive]
     q = fit.residual_factors[positive]

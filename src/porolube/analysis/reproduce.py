@@ -247,7 +247,7 @@ def _fit_two(record: dict, creep: dict | None) -> dict | None:
         return None
     from porolube.rheology.fitting import fit_chain
 
-    return fit_chain(creep["time_s"], creep["compliance_m2_per_N"], 2).to_dict()
+    return fit_chain(creep["time_s"], creep["compliance_m2_per_N"], 2, units="m2/N").to_dict()
 
 
 def read_case(folder: str | Path, seconds: float | None = None, fit_two: bool | None = None) -> CaseRecord:

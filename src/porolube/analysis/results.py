@@ -244,7 +244,7 @@ class RunResult:
             parts.append(f"K = {self._pm('linear.stiffness_N_per_m2', f'{self.linear.stiffness:.4e} N/m²')}, "
                          f"B = {self._pm('linear.damping_Ns_per_m2', f'{self.linear.damping:.4e} N·s/m²')}")
         if self.fit is not None and self.fit.success:
-            parts.append(f"fit: {self.fit.n_elements} element(s)")
+            parts.append(f"fit: {self.fit.n_elements} element(s) ({self.fit.form}, {self.fit.objective.name} objective)")
         if self.harmonic is not None:
             parts.append(f"direct K*(ω) at {self.harmonic.direct.omega.size} frequencies, "
                          f"{'stable' if self.harmonic.stable else 'NOT stable'}")

@@ -287,8 +287,9 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
             r.fail("creep", creep.message, diagnostics={
                 "steps": creep.steps, "rejected_steps": creep.rejected_steps, "t_last_s": float(creep.t[-1])})
         else:
-            r.fields["fit_one"] = r.timed("fit", fit_chain, creep.t, creep.C, 1)
-            fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto")
+            # C(t) per unit depth (m²/N): stiffnesses in N/m², the scaled objective (fit_chain's)
+            r.fields["fit_one"] = r.timed("fit", fit_chain, creep.t, creep.C, 1, units="m2/N")
+            fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto", units="m2/N")
             r.fields["fit"] = fit
             if fit.success:
                 r.fields["spectra"] = r.timed("spectra", tabulate, fit.chain)

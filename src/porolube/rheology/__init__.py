@@ -18,6 +18,7 @@ module                 its one job
 ``selection``          candidates (N × form), criteria and the choice by BIC
 ``monotone``           a noise-aware test that a creep curve does not fall
 ``fitting``            fit_model / fit_chain and the ModelFit record
+``fit_units``          the data's compliance unit → the fitted parameters' units
 ``outliers``           isolated outliers of a sampled curve, from the data alone
 ``observations``       what a test measures: creep, relaxation, oscillation, histories
 ``candidates``         the models a material fit tries, their bounds and starts

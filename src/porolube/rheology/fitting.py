@@ -17,13 +17,14 @@ objective, weighting, search, selection rule and standard errors.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Mapping
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from porolube.errors import UserInputError
+from porolube.rheology.fit_units import UNKNOWN_UNITS, COMPLIANCE_UNITS, FitUnits, fit_units  # noqa: F401
 from porolube.rheology.mittag_leffler import creep_shape
 from porolube.rheology.models import Chain
 from porolube.rheology.monotone import Monotonicity, monotonicity
@@ -38,6 +39,12 @@ from porolube.rheology.spectrum import retardation_spectrum
 
 #: Largest N tried by ``elements="auto"``.
 MAX_ELEMENTS = 4
+#: The objective of :func:`fit_chain` (a bearing run's fits) unless told otherwise, and why.
+BEARING_OBJECTIVE = "scaled"
+BEARING_OBJECTIVE_REASON = (
+    "fit_chain's default, the bearing runs' objective: a simulated creep curve has no measurement noise to "
+    "weigh and its fits are pinned to this one; fit_model and porolube fit default to relative over every model "
+    "form and may choose another model (porolube fit creep.csv --objective scaled --model chain repeats this fit)")
 #: A model with more parameters must lower BIC by more than this to be chosen (parsimony rule).
 DELTA_BIC = 10.0
 #: A fit whose RMS residual (the objective's unit) exceeds this, whose residuals are not
@@ -140,22 +147,6 @@ class Criterion:
                 **{k: _finite(getattr(self, k)) for k in keys}, "rejected": self.rejected, "notes": list(self.notes)}
 
 
-_UNIT_TEXT = {"N_per_m": "N/m", "N_per_m2": "N/m²", "Pa": "Pa", "m_per_N": "m/N", "m2_per_N": "m²/N",
-              "1_per_Pa": "1/Pa", "Ns_per_m": "N·s/m", "Ns_per_m2": "N·s/m²", "Pa_s": "Pa·s"}
-
-
-@dataclass(frozen=True)
-class FitUnits:
-    """Key suffixes of a fit's record: the data's compliance unit decides them (io/names.py)."""
-
-    stiffness: str = "N_per_m"
-    compliance: str = "m_per_N"
-    viscosity: str = "Ns_per_m"
-
-    def text(self) -> dict[str, str]:
-        """Units of each parameter kind as a report prints them."""
-        return {"K": _UNIT_TEXT[self.stiffness], "nu": "s", "alpha": "", "C0": _UNIT_TEXT[self.compliance],
-                "eta": _UNIT_TEXT[self.viscosity]}
 
 
 def _frozen(values) -> np.ndarray:
@@ -194,6 +185,8 @@ class ModelFit:
     loss : str — ``linear`` or a robust loss (:data:`LOSSES`)
     f_scale : float or None — the loss's residual scale (the objective's unit); None if linear
     robust_weights : ndarray or None — the final weights ρ′ of the samples with t > 0
+    units : FitUnits or None — the data's units, as the fit was told them (None: not
+        given; the report then writes the stiffness's unit as 1/[C], that of 1/C)
     """
 
     success: bool
@@ -221,6 +214,7 @@ class ModelFit:
     loss: str = "linear"
     f_scale: float | None = None
     robust_weights: np.ndarray | None = None
+    units: FitUnits | None = None
 
     @property
     def n_elements(self) -> int:
@@ -258,8 +252,13 @@ class ModelFit:
         keep = self.time_s > 0
         return float(np.sqrt(np.mean(self.residuals[keep] ** 2)) / np.max(self.compliance))
 
-    def to_dict(self, units: FitUnits = FitUnits()) -> dict:
-        """A JSON-ready record; elements sorted by ν, ``None`` for unavailable errors."""
+    def to_dict(self, units: FitUnits | None = None) -> dict:
+        """A JSON-ready record; elements sorted by ν, ``None`` for unavailable errors.
+
+        Keys carry the units' suffixes: ``units``, else the data's (:attr:`units`), else those
+        of data in m/N (``K_f_N_per_m``).
+        """
+        units = units or self.units or FitUnits()
         s, c, v = units.stiffness, units.compliance, units.viscosity
         rows: dict[int, dict[str, Parameter]] = {}
         for p in self.params:
@@ -309,13 +308,18 @@ class ModelFit:
         return {"time_s": o.x, "value": o.value, "expected": o.expected, "sigmas": _finite(o.sigmas),
                 "down_weighted": bool(weight is not None and weight < 0.5), "weight": weight}
 
-    def report(self, min_correlation: float = 0.1, units: FitUnits = FitUnits()) -> str:
+    def report(self, min_correlation: float = 0.1, units: FitUnits | None = None) -> str:
         """An lmfit-style text report; correlations below ``min_correlation`` are left out;
-        ``units`` those of the data (N/m for compliance in m/N)."""
-        unit_text = units.text()
+        ``units`` those of the data (default :attr:`units`; N/m for compliance in m/N), and
+        where neither is known the units are written as those of 1/C, C and s/C."""
+        units = units or self.units
+        unit_text = units.text() if units is not None else UNKNOWN_UNITS
         lines = [
             "[[Fit of a creep model]]",
             f"    success          = {self.success}",
+            "    data unit        = " + (f"C in {unit_text['C0']}, so K in {unit_text['K']}" if units is not None else
+                                         "not given: K in 1/[C], the inverse of C's unit (units=\"m/N\", \"m2/N\" "
+                                         "or \"1/Pa\" names it)"),
             f"    message          = {self.message}",
             f"    model            = {self.form}, {self.n_elements} element{'s' if self.n_elements > 1 else ''}",
             f"    selection        = {self.selection}",
@@ -365,7 +369,7 @@ class ModelFit:
                 record = self._outlier_record(o)
                 how = (f"down-weighted by the {self.loss} loss (weight {record['weight']:.2g})"
                        if record["down_weighted"] else "not down-weighted")
-                lines.append(f"    {o.describe(unit=units.text()['C0'])}, {o.sigmas:.3g} sigma: {how}")
+                lines.append(f"    {o.describe(unit=unit_text['C0'])}, {o.sigmas:.3g} sigma: {how}")
         if self.notes:
             lines.append("[[Notes]]")
             lines.extend(f"    {n}" for n in self.notes)
@@ -442,6 +446,7 @@ def fit_model(
     fix: Mapping[str, float] | None = None, bounds: Mapping[str, tuple[float | None, float | None]] | None = None,
     max_elements: int = MAX_ELEMENTS, delta_bic: float = DELTA_BIC, rms_tolerance: float = RMS_TOLERANCE,
     progress: ProgressCallback | None = None, loss: str = "linear", f_scale: float | None = None,
+    units: str | FitUnits | None = None,
 ) -> ModelFit:
     """Fit a creep model (a chain, optionally with a series spring and dashpot) to C(t).
 
@@ -470,6 +475,9 @@ def fit_model(
         starting with theirs
     f_scale : float, optional — the loss's residual scale f (the objective's unit);
         default 1.4826 × the median |r_i| of the previous round
+    units : str, optional — the unit of ``C``: ``"m/N"``, ``"m2/N"`` or ``"1/Pa"`` (or a creep
+        CSV's column name); the report and record name the fitted stiffnesses' unit from it
+        (N/m, N/m², Pa).  Not given, the report writes them as 1/[C].
 
     Returns
     -------
@@ -487,6 +495,7 @@ def fit_model(
     ----------
     docs/theory.md, "Fractional Kelvin–Voigt models", "Fitting".
     """
+    units = fit_units(units)
     t, C, sigma = _check_data(t, C, sigma)
     params = (params if params is not None else Parameters()).fix(fix).bound(bounds)
     forms = _forms(model, params)
@@ -500,7 +509,8 @@ def fit_model(
     outliers = find_outliers(tp, Cp)
     if loss == "linear":
         chosen, candidates, selection, rms_free = _select(tp, Cp, q, params, forms, counts, delta_bic, progress)
-        return _result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance, rms_free, outliers)
+        return replace(_result(t, C, positive, q, chosen, candidates, selection, obj, rms_tolerance, rms_free,
+                               outliers), units=units)
     # iteratively reweighted least squares: weights ρ′((r/f)²); the outliers found start at 0, since
     # with 1/C in the objective a low glitch also has a large Jacobian row (soft_l1 alone does not tame it)
     rho1 = LOSSES[loss]
@@ -517,8 +527,8 @@ def fit_model(
             break
         weights = new
     selection += f"; robust loss {loss} (f_scale {scale:.3g}), {rounds + 1} reweighting round(s)"
-    return _result(t, C, positive, q * np.sqrt(weights), chosen, candidates, selection, obj, rms_tolerance, rms_free,
-                   outliers, loss, scale, weights)
+    return replace(_result(t, C, positive, q * np.sqrt(weights), chosen, candidates, selection, obj, rms_tolerance,
+                           rms_free, outliers, loss, scale, weights), units=units)
 
 
 def _check_loss(loss: str, f_scale: float | None) -> tuple[str, float | None]:
@@ -605,19 +615,29 @@ def _select(tp: np.ndarray, Cp: np.ndarray, q: np.ndarray, params: Parameters, f
 def fit_chain(t: ArrayLike, C: ArrayLike, n: int | str = "auto", *, params: Parameters | None = None,
               fix: Mapping[str, float] | None = None, max_elements: int = MAX_ELEMENTS,
               delta_bic: float = DELTA_BIC, rms_tolerance: float = RMS_TOLERANCE,
-              progress: ProgressCallback | None = None, objective: str = "scaled") -> ModelFit:
+              progress: ProgressCallback | None = None, objective: str | None = None,
+              units: str | FitUnits | None = None) -> ModelFit:
     """Fit a fractional Kelvin–Voigt chain (no series spring or dashpot) to C(t).
 
     The fit of a bearing's creep curve, which starts from C(0) = 0 (docs/theory.md, "Creep test"):
     :func:`fit_model` with ``model="chain"``, ``elements=n`` and, by default, the
-    ``scaled`` objective.  Parameters as for :func:`fit_model`.
+    ``scaled`` objective (:data:`BEARING_OBJECTIVE`: what ``porolube run`` fits with; the fit
+    records why).  :func:`fit_model` and ``porolube fit`` default to ``relative`` and try a
+    series spring and dashpot too, so on the same curve they may choose another model
+    (docs/fitting.md, "Fitting a run's creep curve").  ``units`` names the data's compliance
+    unit (``"m/N"``, ``"m2/N"``, ``"1/Pa"``): without it the report writes the stiffnesses in
+    1/[C].  Parameters as for :func:`fit_model`.
 
     References
     ----------
     docs/theory.md, "Fractional Kelvin–Voigt models", "Fitting".
     """
-    return fit_model(t, C, "chain", n, objective=objective, params=params, fix=fix, max_elements=max_elements,
-                     delta_bic=delta_bic, rms_tolerance=rms_tolerance, progress=progress)
+    fit = fit_model(t, C, "chain", n, objective=objective or "scaled", params=params, fix=fix,
+                    max_elements=max_elements, delta_bic=delta_bic, rms_tolerance=rms_tolerance, progress=progress,
+                    units=units)
+    if objective is None:
+        fit = replace(fit, objective=replace(fit.objective, reason=BEARING_OBJECTIVE_REASON))
+    return fit
 
 
 def _result(t, C, positive, q, chosen: Candidate, candidates: list[Candidate], selection: str, obj: Objective,
