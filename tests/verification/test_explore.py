@@ -286,9 +286,13 @@ def test_page_pins_overlays_band_marker_and_export(page, tmp_path):
     assert "published rigid_nonporous (Table 2)" in page.legend.text
     page.f_min.value, page.f_max.value = 0.01, 100.0
     assert page.current.curves.frequency_hz[[0, -1]] == pytest.approx([0.01, 100.0])
-    assert page.x_range.start == 0.01 and page.references["rigid_nonporous"].frequency_hz[0] == pytest.approx(0.01)
+    # the spectra are drawn against ω (rad/s), the band's f (Hz) on the top axis
+    assert page.x_range.start == pytest.approx(2 * np.pi * 0.01) and page.hz_range.start == 0.01
+    assert page.references["rigid_nonporous"].frequency_hz[0] == pytest.approx(0.01)
+    assert page.spectra.data["omega"][0] == pytest.approx(2 * np.pi * 0.01)
     page.m_lo.value, page.m_hi.value = 1.0, 3.0
-    assert page.boxes[0].left == 1.0 and page.boxes[0].right == 3.0 and "1–3 Hz" in page.marker_note.text
+    assert page.boxes[0].left == pytest.approx(2 * np.pi) and page.boxes[0].right == pytest.approx(6 * np.pi)
+    assert "1–3 Hz" in page.marker_note.text
     page.m_lo.value = 5.0
     assert "marker band: need 0 &lt; from &lt; to" in page.message.text
     page.export()

@@ -43,6 +43,8 @@ __all__ = ["Solver", "ExplorerPage", "PIN_SLOTS", "MARKER_HZ"]
 PIN_SLOTS = 6
 #: The marker band shown at start (Hz): walking to running gait.
 MARKER_HZ = (0.5, 2.0)
+#: ω = 2π f: the spectra are drawn against ω (rad/s), the band and marker are entered in Hz.
+TWO_PI = 2 * np.pi
 
 CURRENT_COLOR = "#1f4e9c"
 GREY = "#b5b5b5"
@@ -191,8 +193,9 @@ def _positive(values: np.ndarray) -> np.ndarray:
 def spectra_columns(curves: Curves | None) -> dict[str, list]:
     """The columns of a spectra source (empty without curves)."""
     if curves is None:
-        return {"f": [], **{col: [] for col, _ in SPECTRA}}
-    return {"f": curves.frequency_hz.tolist(), "storage": _positive(curves.storage).tolist(),
+        return {"omega": [], "f": [], **{col: [] for col, _ in SPECTRA}}
+    return {"omega": (2 * np.pi * curves.frequency_hz).tolist(), "f": curves.frequency_hz.tolist(),
+            "storage": _positive(curves.storage).tolist(),
             "loss": _positive(curves.loss).tolist(), "damping": _positive(curves.damping).tolist(),
             "loss_factor": _positive(curves.loss_factor).tolist()}
 
@@ -281,8 +284,8 @@ class ExplorerPage:
     # ------------------------------------------------------------------ layout
     def _build(self) -> None:
         from bokeh.layouts import column, row
-        from bokeh.models import (BoxAnnotation, Button, ColumnDataSource, CustomJSTickFormatter, Div, MultiChoice,
-                                  NumericInput, RadioButtonGroup, Range1d, Slider)
+        from bokeh.models import (BoxAnnotation, Button, ColumnDataSource, CustomJS, CustomJSTickFormatter, Div,
+                                  LogAxis, MultiChoice, NumericInput, RadioButtonGroup, Range1d, Slider)
 
         d = self.design
         self.kind = RadioButtonGroup(labels=list(PAD_KINDS), active=PAD_KINDS.index(d.kind), name="kind",
@@ -352,24 +355,32 @@ class ExplorerPage:
                               P_fig.line("x", "P", source=self.profiles, line_width=2.5, color=CURRENT_COLOR)]
         self.current_lines, self.pin_lines, self.ref_lines, self.pub_lines = [], [], {}, {}
         self.boxes = []
-        self.x_range = Range1d(self.band.f_min_hz, self.band.f_max_hz)
+        # spectra against ω (rad/s), as in every file, figure and report; f = ω/2π (Hz) on the top axis
+        self.x_range = Range1d(TWO_PI * self.band.f_min_hz, TWO_PI * self.band.f_max_hz)
+        self.hz_range = Range1d(self.band.f_min_hz, self.band.f_max_hz)
+        self.x_range.js_on_change("start", CustomJS(args={"hz": self.hz_range},
+                                                    code="hz.start = cb_obj.start / (2 * Math.PI);"))
+        self.x_range.js_on_change("end", CustomJS(args={"hz": self.hz_range}, code="hz.end = cb_obj.end / (2 * Math.PI);"))
         figs = []
         for col, key in SPECTRA:
             n = quantity(key)
-            fig = self._figure(n.text, quantity("frequency_hz").label, n.label, log=True)
+            fig = self._figure(n.text, quantity("omega_rad_s").label, n.label, log=True)
+            fig.extra_x_ranges = {"hz": self.hz_range}
+            fig.add_layout(LogAxis(x_range_name="hz", axis_label=quantity("frequency_hz").label), "above")
             for i, src in enumerate(self.pin_sources):
-                self.pin_lines.append(fig.line("f", col, source=src, line_width=1.8, line_dash="dashed",
+                self.pin_lines.append(fig.line("omega", col, source=src, line_width=1.8, line_dash="dashed",
                                                color=PIN_COLORS[i % len(PIN_COLORS)], visible=False))
             for i, (nm, src) in enumerate(self.ref_sources.items()):
                 self.ref_lines.setdefault(nm, []).append(fig.line(
-                    "f", col, source=src, line_width=1.6, line_dash="dotted",
+                    "omega", col, source=src, line_width=1.6, line_dash="dotted",
                     color=REFERENCE_COLORS[i % len(REFERENCE_COLORS)], visible=False))
             for i, (nm, src) in enumerate(self.pub_sources.items()):
                 self.pub_lines.setdefault(nm, []).append(fig.line(
-                    "f", col, source=src, line_width=1.6, line_dash="dotdash",
+                    "omega", col, source=src, line_width=1.6, line_dash="dotdash",
                     color=PUBLISHED_COLORS[i % len(PUBLISHED_COLORS)], visible=False))
-            self.current_lines.append(fig.line("f", col, source=self.spectra, line_width=2.5, color=CURRENT_COLOR))
-            box = BoxAnnotation(left=self.marker[0], right=self.marker[1], fill_color="#f2b134", fill_alpha=0.18)
+            self.current_lines.append(fig.line("omega", col, source=self.spectra, line_width=2.5, color=CURRENT_COLOR))
+            box = BoxAnnotation(left=TWO_PI * self.marker[0], right=TWO_PI * self.marker[1], fill_color="#f2b134",
+                                fill_alpha=0.18)
             fig.add_layout(box)
             self.boxes.append(box)
             figs.append(fig)
@@ -488,7 +499,7 @@ class ExplorerPage:
         if u is not None and u.steady is not None:
             attrs |= {"data-h-o": repr(u.h_o_m), "data-min-film": repr(u.min_film_m)}
             est = u.estimates or {}
-            lines.append(f"<b>outlet film h_o = <span class='po-h-o'>{_fmt(u.h_o_m, 1e-6, 'µm')}</span></b>"
+            lines.append(f"<b>computed outlet film h_o = <span class='po-h-o'>{_fmt(u.h_o_m, 1e-6, 'µm')}</span></b>"
                          f"{_pm(est.get('steady.h_o_m'))} · "
                          f"minimum film = <span class='po-min-film'>{_fmt(u.min_film_m, 1e-6, 'µm')}</span>"
                          f"{_pm(est.get('steady.min_film_m'))} · "
@@ -512,7 +523,7 @@ class ExplorerPage:
     def _show_marker(self) -> None:
         lo, hi = self.marker
         for box in self.boxes:
-            box.left, box.right = lo, hi
+            box.left, box.right = TWO_PI * lo, TWO_PI * hi
         curves = self.last_good.curves if self.last_good is not None else None
         self.marker_note.text = html.escape(marker_summary(curves, lo, hi))
 
@@ -581,7 +592,8 @@ class ExplorerPage:
                                             "frequency band: enter two numbers (Hz)")
             return
         self.band = band
-        self.x_range.start, self.x_range.end = band.f_min_hz, band.f_max_hz
+        self.x_range.start, self.x_range.end = TWO_PI * band.f_min_hz, TWO_PI * band.f_max_hz
+        self.hz_range.start, self.hz_range.end = band.f_min_hz, band.f_max_hz
         self._submit()
         self._refresh_references()
         self._on_published(None, None, self.pub_choice.value)

@@ -61,7 +61,8 @@ class Design:
     viscosity_Pa_s : float — lubricant (and pore fluid) viscosity μ (Pa·s)
     pad_height_m : float — pad height H (m)
     inlet_film_m : float — initial inlet film h_i (m)
-    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o (dimensionless)
+    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o,init of the slider's geometry,
+        which sets its tilt m = h_i − h_i/a (dimensionless); not the computed outlet film h_o
     prony_time_scale : float — factor on every Prony time τ_i of the base case (dimensionless)
     mesh : {"coarse", "default"} — mesh level (:data:`MESH_LEVELS`)
 
@@ -290,7 +291,8 @@ CONTROLS: dict[str, Control] = _controls(
     Control("viscosity_Pa_s", "lubricant.viscosity", "viscosity μ", "μ", "Pa·s", 1.0, True, -3.0, 0.5, 0.01),
     Control("pad_height_m", "geometry.pad_height", "pad height H", "H", "mm", 1e-3, False, 1.0, 20.0, 0.05),
     Control("inlet_film_m", "geometry.inlet_film", "inlet film h_i", "h_i", "µm", 1e-6, False, 10.0, 200.0, 1.0),
-    Control("film_ratio", "geometry.film_ratio", "film ratio a = h_i/h_o", "a", "", 1.0, False, 1.1, 5.0, 0.05),
+    Control("film_ratio", "geometry.film_ratio", "tilt: initial film ratio a = h_i/h_o,init", "a", "", 1.0, False,
+            1.1, 5.0, 0.05),
     Control("prony_time_scale", "pad.prony[*].tau", "scale on the Prony times", "τ scale", "×", 1.0, True, -2.0, 2.0,
             0.05),
 )
