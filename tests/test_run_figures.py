@@ -1,6 +1,7 @@
-"""The single-run figures of ``porolube run`` (report/figures.py): ready for a paper (issue 13).
+"""The single-run figures of ``porolube run`` (report/figures.py): ready for a paper.
 
-Each names its case and what differs from the reference; axes carry the per-unit-depth units
+Each names its case and what differs from the reference (in engineering form; in the files'
+metadata, and above the axes in the screen style); axes carry the per-unit-depth units
 of the names table; a fitted spectrum is shaded outside the band its creep data constrain;
 the Darcy flux is on a log colour scale; colour-bar ticks fall on round values; a pad-field
 figure says which time it shows; ``--method harmonic`` draws its spectra.
@@ -43,11 +44,25 @@ def _is_round(step: float) -> bool:
 
 
 def test_every_figure_names_its_case_and_what_differs(rigid_both):
+    """The paper style (the default) draws no title: the caption is the figure's label, which
+    the files' metadata take; the screen style puts it above the axes.  Values in engineering form."""
     result, figs = rigid_both
     caption = case_caption(result.case)
-    assert "operation.load = 700" in caption
+    assert "operation.load = 700 N/m" in caption
     for stem, fig in figs.items():
+        assert fig.get_label() == caption, stem
+        if stem != "pad_fields":
+            assert fig.get_suptitle() == "", stem
+    for stem, fig in run_figures(result, ["creep_fit", "storage_loss"], style="screen").items():
         assert " ".join(caption.split()) in " ".join(fig.get_suptitle().split()), stem  # wrapped to the width
+
+
+def test_captions_write_values_in_engineering_form():
+    case = load_case(CASES / "flexible_porous_k1e-15.toml",
+                     ["pad.youngs_modulus=3e7", "lubricant.viscosity=0.05", "geometry.inlet_film=5e-5"])
+    caption = case_caption(case)
+    assert "pad.youngs_modulus = 30 MPa" in caption and "lubricant.viscosity = 50 mPa·s" in caption
+    assert "geometry.inlet_film = 50 µm" in caption and "e+07" not in caption
 
 
 def test_axes_carry_units_per_unit_depth(rigid_both):

@@ -47,6 +47,17 @@ EXIT_NO_SPACE = 5
 #: --force: what it allows, for every command that writes a folder.
 FORCE_HELP = ("write into a folder that holds another command's files (replacing them) or files porolube did "
               "not write (left beside)")
+STYLE_HELP = ("figures: paper (no titles; the caption in the files' metadata, a run's status in a corner note) or "
+              "screen (the caption above the axes)")
+
+
+def _style(text: str) -> str:
+    """``--style``: one of porolube.report.style.STYLES (checked before anything is computed)."""
+    from porolube.report.style import STYLES
+
+    if text not in STYLES:
+        raise UserInputError(f"--style must be one of {', '.join(STYLES)}, got {text!r}")
+    return text
 
 
 def _warn(text: str) -> None:
@@ -158,6 +169,7 @@ def run_command(
         help="refine the mesh until every headline number's error estimate is at most REL (1%, 0.5 %, 0.01)",
     ),
     force: bool = typer.Option(False, "--force", help=FORCE_HELP),
+    style: str = typer.Option("paper", "--style", help=STYLE_HELP),
 ) -> None:
     """Run a case: steady state, creep test, fits and spectra; write results and plots."""
     from porolube.analysis.run import METHODS, resolve_analyses
@@ -165,6 +177,7 @@ def run_command(
 
     if method is not None and method not in METHODS:
         raise UserInputError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
+    style = _style(style)
     case, case_inputs = _load_case(case_file, settings or [])
     # a case with a [history] runs it unless --method says otherwise (docs/transient.md)
     default = ["history"] if case.history.kind != "none" else ["creep"]
@@ -184,7 +197,8 @@ def run_command(
     if wanted is not None:
         inputs["accuracy"] = accuracy
     with folder_lock(target, option):
-        _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None, accuracy=wanted)
+        _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None, accuracy=wanted,
+                       style=style)
 
 
 def _relative_accuracy(text: str) -> float:
@@ -204,7 +218,7 @@ def _relative_accuracy(text: str) -> float:
     return value
 
 
-def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accuracy=None) -> None:
+def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accuracy=None, style=None) -> None:
     from porolube.analysis.run import run
     from porolube.io.outputs import write_outputs
 
@@ -221,7 +235,7 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accur
     if interrupted:
         target = _beside_a_complete_run(target)
     try:
-        files = write_outputs(result, target, plots=plots)
+        files = write_outputs(result, target, plots=plots, style=style)
     except KeyboardInterrupt:
         # interrupted while drawing the figures: keep the data files, without figures, marked
         from porolube.io.folder import held_signals
@@ -562,15 +576,17 @@ def reproduce_command(
         False, "--case-figures", help="also draw each case's own porolube-run figures in its folder (slower)",
     ),
     force: bool = typer.Option(False, "--force", help=FORCE_HELP),
+    style: str = typer.Option("paper", "--style", help=STYLE_HELP),
 ) -> None:
     """Run every reference configuration of the study; tables, figures and a report beside the published values."""
     from porolube.analysis.reproduce_job import reproduce
     from porolube.io.folder import check_output_folder, folder_lock
 
+    style = _style(style)
     target = check_output_folder(out, kind="reproduce", force=force, warn=_warn)
     _STATE["out"] = target
     with folder_lock(target):
-        status = reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures)
+        status = reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures, style=style)
     raise typer.Exit(status)
 
 

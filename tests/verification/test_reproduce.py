@@ -176,10 +176,11 @@ def test_the_quick_run_says_so_everywhere(study):
     assert md.splitlines()[2].startswith("> **Quick run: 40 × 12 cells")
     for table in ("table_rigid.md", "table_flexible.md"):
         assert "Quick run: " in (out / table).read_text()
+    assert md.count("> **Quick run: ") == 1  # said once, at the top, not in every caption
     for stem in FIGURES:
-        assert "Quick run: " in Image.open(out / f"{stem}.png").text["Title"], stem
+        assert "Quick run: " in Image.open(out / f"{stem}.png").text["Title"], stem  # and in each figure's metadata
         caption = next(line for line in md.splitlines() if line.startswith(f"**Figure {FIGURES.index(stem) + 1}.**"))
-        assert "Quick run: " in caption, stem
+        assert "Quick run: " not in caption, stem
     for section in ("## Parameters", "## Where we differ from the study, and why",
                     "## Evidence of convergence for these settings", "## Quick against default", "## Provenance"):
         assert section in md

@@ -112,7 +112,7 @@ def summary_lines(study, out: str | Path, report_s: float | None = None) -> list
 
 def reproduce(out: str | Path, quick: bool = False, workers: int | None = None,
               say: Callable[..., None] = _print, names: tuple[str, ...] = CONFIGURATIONS,
-              progress: bool | None = None, case_figures: bool = False) -> int:
+              progress: bool | None = None, case_figures: bool = False, style: str | None = None) -> int:
     """Run the study into ``out`` and write its report; returns the exit status (module docstring).
 
     Parameters
@@ -126,6 +126,7 @@ def reproduce(out: str | Path, quick: bool = False, workers: int | None = None,
     case_figures : bool — also draw each case's own ``porolube run`` figures in its folder (about
         ten a case, 1–2 s of CPU each: as much as a rigid case's computation several times over);
         by default the case folders hold the data files and the study's figures cover them
+    style : str, optional — the study's figures: ``paper`` (default) or ``screen``
     """
     from porolube.io.folder import check_output_folder
 
@@ -136,7 +137,7 @@ def reproduce(out: str | Path, quick: bool = False, workers: int | None = None,
             study = run_study(target, quick=quick, workers=n, on_outcome=bar, names=names, plots=case_figures,
                               scheduler=scheduler)
         t0 = time.perf_counter()
-        write_report(study, target, map_fn=functools.partial(map_on, scheduler))
+        write_report(study, target, map_fn=functools.partial(map_on, scheduler), style=style)
         report_s = time.perf_counter() - t0
     for line in summary_lines(study, target, report_s):
         say(line)

@@ -80,13 +80,16 @@ def _errors(result, prefix: str) -> dict | None:
     return {part: acc.estimates.get(f"{prefix}.{part}_N_per_m2") for part in ("storage", "loss")}
 
 
-def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dict[str, bytes]:
+def run_files(result, plots: bool | None = None, vtu: bool | None = None,
+              style: str | None = None) -> dict[str, bytes]:
     """The files of a run, name → bytes (see the module docstring).
 
     Parameters
     ----------
     result : RunResult
     plots, vtu : bool, optional — default: the case's ``output.plots`` and ``output.vtu``
+    style : str, optional — the figures' style, ``paper`` (default) or ``screen``
+        (:mod:`porolube.report.style`)
 
     Returns
     -------
@@ -144,7 +147,7 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None) -> dic
     if plots:
         from porolube.report.figures import run_figure_files
 
-        files |= run_figure_files(result, record["provenance"])  # on two cores where it can
+        files |= run_figure_files(result, record["provenance"], style=style)  # on two cores where it can
     files["result.json"] = json_bytes(record)
     return files
 
@@ -165,7 +168,8 @@ def _vtu_files(result, prov: dict) -> dict[str, bytes]:
     return {}
 
 
-def write_outputs(result, out_dir: str | Path, plots: bool | None = None, vtu: bool | None = None) -> list[Path]:
+def write_outputs(result, out_dir: str | Path, plots: bool | None = None, vtu: bool | None = None,
+                  style: str | None = None) -> list[Path]:
     """Write a run's files into ``out_dir`` as one set, replacing an earlier run's files there.
 
     Parameters
@@ -173,9 +177,10 @@ def write_outputs(result, out_dir: str | Path, plots: bool | None = None, vtu: b
     result : RunResult — complete, partial or failed (each writes what it has)
     out_dir : path — the output folder (created if needed)
     plots, vtu : bool, optional — default: the case's ``output.plots`` and ``output.vtu``
+    style : str, optional — the figures' style: ``paper`` (default) or ``screen``
 
     Returns
     -------
     list of Path — the files written
     """
-    return commit_files(out_dir, run_files(result, plots=plots, vtu=vtu), kind="run")
+    return commit_files(out_dir, run_files(result, plots=plots, vtu=vtu, style=style), kind="run")

@@ -5,7 +5,9 @@ figures by name; :func:`figure_files` renders each as PNG and PDF, with the run'
 provenance in the files' metadata; :func:`run_figure_files` does both, sharing the
 figures between two cores where it can (:mod:`porolube.report.parallel`).  Figures are pyplot-free :class:`matplotlib.figure.Figure`
 objects, so nothing here touches a backend or pyplot's global state.  Every figure
-names its case and the parameters that differ from the reference study (:func:`case_caption`).
+names its case and the parameters that differ from the reference study (:func:`case_caption`,
+values in engineering form): in its files' metadata, and in the ``screen`` style
+(:mod:`porolube.report.style`) above its axes too.
 The line plots' margins are measured from their labels once (:mod:`porolube.report.layout`);
 the maps with colour bars keep matplotlib's constrained layout.
 
@@ -25,7 +27,6 @@ from porolube.report import pad_plots as pp
 from porolube.report import rheology_plots as rp
 from porolube.report.layout import measured_layout
 from porolube.report.ticks import unicode_log_labels
-from porolube.report.titles import suptitle
 
 #: Formats every figure is written in.
 FORMATS = ("png", "pdf")
@@ -66,17 +67,12 @@ def case_caption(case) -> str:
     diff = case_differences(case)
     if not diff:
         return head + " (reference parameters)"
-    shown = ", ".join(f"{key} = {_short(v)}" for key, v in list(diff.items())[:4])
+    from porolube.io.sweep_file import key_unit
+    from porolube.report.style import quantity_text
+
+    shown = ", ".join(f"{key} = {quantity_text(v, key_unit(key))}" for key, v in list(diff.items())[:4])
     more = f" and {len(diff) - 4} more" if len(diff) > 4 else ""
     return f"{head}; differs from the reference: {shown}{more}"
-
-
-def _short(v) -> str:
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    if isinstance(v, (list, tuple)):
-        return "[…]"
-    return str(v)
 
 
 def _figure(figsize, layout=None):
@@ -146,7 +142,7 @@ def _pad_fields(result, caption):
     s = result.steady
     return pp.pad_fields_figure(
         pad_fields(result.model.bearing.pad, s.pad_state), _figure((8, 8.5), layout="constrained"),
-        title=f"{caption}\nthe steady state at W = {s.load:g} N/m (t = 0, before the load step)",
+        title=(f"{caption}\n" if caption else "") + f"the steady state at W = {s.load:g} N/m (t = 0, before the load step)",
         when="steady state at W (t = 0)")
 
 
@@ -248,7 +244,7 @@ def figure_stems(result) -> list[str]:
     return stems
 
 
-def run_figures(result, stems=None) -> dict:
+def run_figures(result, stems=None, style: str | None = None) -> dict:
     """The figures of a run, by file stem.
 
     profiles (P and h), pore_pressure (a rigid porous pad), film_vs_rigid and pad_fields
@@ -260,20 +256,26 @@ def run_figures(result, stems=None) -> dict:
     ----------
     result : RunResult
     stems : iterable of str, optional — draw only these of :func:`figure_stems` (default: all)
+    style : str, optional — ``paper`` (default: no title; the caption is the figure's label and
+        metadata) or ``screen`` (the caption above the axes); :mod:`porolube.report.style`
 
     Returns
     -------
     dict — stem → matplotlib Figure
     """
+    from porolube.report.style import check_style, title as style_title
+
     caption = case_caption(result.case)
+    screen = check_style(style) == "screen"
     wanted = figure_stems(result)
     if stems is not None:
         chosen = set(stems)
         wanted = [s for s in wanted if s in chosen]
     figs: dict = {}
     for name in wanted:
-        fig = figs[name] = _FIGURES[name][0](result, caption)
-        title = suptitle(fig, caption, fontsize="small") if name != "pad_fields" else None
+        fig = figs[name] = _FIGURES[name][0](result, caption if screen else "")
+        title = style_title(fig, caption, style) if name != "pad_fields" else None
+        fig.set_label(caption)
         unicode_log_labels(fig)  # "10⁻³" as text: mathtext labels cost more than the rest of a figure
         if fig.get_layout_engine() is None:
             measured_layout(fig, title)  # fixed margins, measured once: no layout solved while drawing
@@ -298,9 +300,9 @@ def figure_files(figures: dict, provenance: dict | None = None) -> dict[str, byt
     text = ", ".join(f"{k}={prov[k]}" for k in ("version", "git_revision", "input_sha256", "date_utc") if k in prov)
     files = {}
     for stem, fig in figures.items():
-        title = " ".join(fig.get_suptitle().split()) or stem
+        title = fig.get_label() or " ".join(fig.get_suptitle().split()) or stem
         png_meta = {"Title": title, "Software": f"porolube {prov.get('version', '')}".strip(), "Source": text,
-                    "Comment": text}
+                    "Comment": text, "Description": title}
         pdf_meta = {"Title": title, "Creator": f"porolube {prov.get('version', '')}".strip(), "Subject": text}
         files[f"{stem}.png"] = figure_bytes(fig, "png", png_meta)
         # the layout solved for the PNG holds for the PDF too (the same figure size): keep it
@@ -317,7 +319,8 @@ def _import_backends() -> None:
     import matplotlib.figure  # noqa: F401
 
 
-def run_figure_files(result, provenance: dict | None = None, workers: int | None = None) -> dict[str, bytes]:
+def run_figure_files(result, provenance: dict | None = None, workers: int | None = None,
+                     style: str | None = None) -> dict[str, bytes]:
     """``figure_files(run_figures(result), provenance)``, drawn on two cores where it can.
 
     Parameters
@@ -327,6 +330,7 @@ def run_figure_files(result, provenance: dict | None = None, workers: int | None
     workers : int, optional — 1: draw in this process; default: share the figures with a
         forked process where :func:`porolube.report.parallel.can_fork` (Linux, a
         single-threaded caller, two cores), else draw here
+    style : str, optional — ``paper`` (default) or ``screen`` (:func:`run_figures`)
 
     Returns
     -------
@@ -337,7 +341,7 @@ def run_figure_files(result, provenance: dict | None = None, workers: int | None
     stems = figure_stems(result)
 
     def draw(part):
-        return figure_files(run_figures(result, part), provenance)
+        return figure_files(run_figures(result, part, style), provenance)
 
     if workers == 1:
         files = draw(stems)

@@ -82,6 +82,25 @@ def plot_creep(result, ax=None):
     return ax
 
 
+#: The model-free spectrum is drawn where it differs from the fitted model by more than this
+#: (relative): elsewhere its dashed line would lie under the solid one, unseen but in the legend.
+SHOWN_DIFFERENCE = 0.02
+
+
+def _where_it_differs(free: np.ndarray, model: np.ndarray) -> np.ndarray:
+    """``free`` where it is positive and more than :data:`SHOWN_DIFFERENCE` from ``model``; NaN elsewhere."""
+    free, model = np.asarray(free, dtype=float), np.asarray(model, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        apart = np.abs(free / model - 1) > SHOWN_DIFFERENCE
+    return np.where((free > 0) & apart, free, np.nan)
+
+
+def _dashed(ax, x, y, label: str, **kw) -> None:
+    """A dashed model-free curve, in the legend only if any of it is drawn."""
+    shown = bool(np.any(np.isfinite(y)))
+    ax.loglog(x, y, "--", label=label if shown else "_hidden", **kw)
+
+
 def plot_creep_loglog(result, ax=None):
     """Data, model and model-free spectrum on log–log axes (early times and flow show here)."""
     ax = _axes(ax)
@@ -91,7 +110,9 @@ def plot_creep_loglog(result, ax=None):
     ax.loglog(t[i], C[i], "o", ms=2.5, mfc="none", color="C0", label=_data_label(i.size, t.size), rasterized=True)
     tt = _dense_times(t)
     ax.loglog(tt, result.fit.chain.compliance(tt), color="C3", label=_model_label(result))
-    ax.loglog(tt, result.model_free.compliance(tt), "--", color="0.4", lw=1, label="model-free spectrum")
+    model = result.fit.chain.compliance(tt)
+    _dashed(ax, tt, _where_it_differs(result.model_free.compliance(tt), model), "model-free spectrum "
+            f"(where > {100 * SHOWN_DIFFERENCE:g} % apart)", color="0.4", lw=1)
     ax.set_xlabel(label("time_s"))
     ax.set_ylabel(label(result.keys["data"]))
     ax.legend(loc="upper left", fontsize="small")
@@ -118,8 +139,10 @@ def plot_residuals(result, ax=None):
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel(label("time_s"))
     ax.set_ylabel(ylabel)
-    ax.set_title(f"{name} objective: RMS residual {fit.rms_residual:.3g}; relative RMS "
-                 f"{100 * fit.relative_rms:.3g} %", fontsize="medium")
+    # the numbers in a corner of the axes, not as a title
+    ax.text(0.995, 0.97, f"{name} objective: RMS residual {fit.rms_residual:.3g}; relative RMS "
+            f"{100 * fit.relative_rms:.3g} %", transform=ax.transAxes, ha="right", va="top", fontsize="small",
+            color="0.3")
     _plain_log_labels(ax, "x")
     return ax
 
@@ -139,8 +162,9 @@ def plot_storage_loss(result, ax=None):
     k = result.keys
     ax.loglog(w, f.storage, color="C0", label=f"storage K′, {_model_label(result)}")
     ax.loglog(w, f.loss, color="C3", label=f"loss K″, {_model_label(result)}")
-    ax.loglog(w, np.where(m.storage > 0, m.storage, np.nan), "--", color="C0", alpha=0.7, label="storage K′, model-free")
-    ax.loglog(w, np.where(m.loss > 0, m.loss, np.nan), "--", color="C3", alpha=0.7, label="loss K″, model-free")
+    apart = f"(where > {100 * SHOWN_DIFFERENCE:g} % apart)"
+    _dashed(ax, w, _where_it_differs(m.storage, f.storage), f"storage K′, model-free {apart}", color="C0", alpha=0.7)
+    _dashed(ax, w, _where_it_differs(m.loss, f.loss), f"loss K″, model-free {apart}", color="C3", alpha=0.7)
     _shade(ax, result)
     ax.set_xlabel(label("omega_rad_s"))
     ax.set_ylabel(label(k["storage"]).replace("storage K′", "stiffness"))
@@ -154,8 +178,8 @@ def plot_damping(result, ax=None):
     ax = _axes(ax)
     w = result.omega
     ax.loglog(w, result.fitted.damping, color="C2", label=_model_label(result))
-    ax.loglog(w, np.where(result.free.damping > 0, result.free.damping, np.nan), "--", color="C2", alpha=0.7,
-              label="model-free")
+    _dashed(ax, w, _where_it_differs(result.free.damping, result.fitted.damping),
+            f"model-free (where > {100 * SHOWN_DIFFERENCE:g} % apart)", color="C2", alpha=0.7)
     _shade(ax, result)
     ax.set_xlabel(label("omega_rad_s"))
     ax.set_ylabel(label(result.keys["damping"]))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import base64
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -208,7 +209,7 @@ def _figures_section(figures: list[str], note: str, src) -> list[str]:
              "B(ω) of every configuration, and the load curves. Every axis is labelled per unit depth of bearing; "
              "each figure is also a PDF beside this page.", ""]
     for i, stem in enumerate(figures, 1):
-        caption = FIGURE_CAPTIONS.get(stem, stem) + (f" *{note}.*" if note else "")
+        caption = FIGURE_CAPTIONS.get(stem, stem)  # a quick run is said once, at the top of the page
         lines += [f"### Figure {i}: {stem.replace('_', ' ')}", "", f"![Figure {i}]({src(stem)})", "",
                   f"**Figure {i}.** {caption} [PDF]({stem}.pdf)", ""]
     return lines
@@ -216,6 +217,12 @@ def _figures_section(figures: list[str], note: str, src) -> list[str]:
 
 def _pct(v: float) -> str:
     return f"{100 * v:+.1f} %".replace("-", "−")
+
+
+def _alpha_span(rigid: list[dict]) -> str:
+    """The rigid fits' α in words: "α = 1 (on its bound)" when every fit ends there, else |1 − α| ≤ …."""
+    worst = max(abs(1 - r["alpha"]) for r in rigid)
+    return "α = 1 in every case (the fit ends on its bound)" if worst == 0 else f"|1 − α| ≤ {worst:.1g}"
 
 
 def _span(values) -> str:
@@ -257,7 +264,7 @@ def _differences_section(study) -> list[str]:
             "because the 2 % step follows the secant, not the tangent, stiffness (docs/validation.md, \"Creep of the "
             "rigid cases\"). We have no explanation for the study's longer time constants within the described model.",
             "",
-            f"2. **Rigid α.** Ours: |1 − α| ≤ {max(abs(1 - r['alpha']) for r in rigid):.1g}; the study's 0.988 … 0.993. "
+            f"2. **Rigid α.** Ours: {_alpha_span(rigid)}; the study's 0.988 … 0.993. "
             "A rigid pad has no memory: for small steps its creep is exactly Kelvin–Voigt, α = 1 (docs/theory.md, \"Closed-form checks\"; asserted "
             "for all five rigid cases in tests/verification/test_rigid_creep.py).",
             "",
@@ -472,12 +479,13 @@ def report_markdown(study, figures: list[str], src=None) -> str:
         "with the creep test and its fractional Kelvin–Voigt fits, the direct impedance K*(ω) and the load curve "
         "h_o(W), and sets its numbers beside the published ones (P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) "
         "041703).", "",
-        "Contents: [Parameters](#parameters-spec-2) · [Tables](#tables-ours-beside-the-studys) · [Figures](#figures) · "
+        "Contents: [Parameters](#parameters) · [Tables](#tables-ours-beside-the-studys) · [Figures](#figures) · "
         "[Differences](#where-we-differ-from-the-study-and-why) · "
         "[Convergence](#evidence-of-convergence-for-these-settings) · [Quick against default](#quick-against-default)"
         " · [Provenance](#provenance)", "",
     ]
-    lines = (head + _parameters_section(study) + _tables_section(study, note) + _figures_section(figures, note, src)
+    # a quick run is said once, at the top: not again above the tables or under every figure
+    lines = (head + _parameters_section(study) + _tables_section(study, "") + _figures_section(figures, note, src)
              + _differences_section(study) + _convergence_section(study) + _bounds_section(study, bounds)
              + _provenance_section(study))
     return "\n".join(lines).rstrip() + "\n"
@@ -489,24 +497,39 @@ _STYLE = ("body{font-family:system-ui,sans-serif;max-width:72em;margin:2em auto;
           "background:#fff6ee}code{font-size:0.9em}")
 
 
+#: An asterisk that is part of a symbol (K*(ω), G* = …), not Markdown emphasis: after a capital
+#: or a prime and before a bracket, a space or punctuation (emphasis closes after a small letter).
+_SYMBOL_ASTERISK = re.compile(r"(?<=[A-Z′″])\*(?=[(\s,.;:)]|$)", flags=re.M)
+
+
+def literal_asterisks(markdown_text: str) -> str:
+    """``markdown_text`` with the asterisks of symbols escaped, so that "K*(ω) … K*(ω)" is not
+    set in italics with its asterisks swallowed.
+
+    >>> print(literal_asterisks("the direct K*(ω), *italic* and **bold** text"))
+    the direct K\\*(ω), *italic* and **bold** text
+    """
+    return _SYMBOL_ASTERISK.sub(r"\\*", markdown_text)
+
+
 def report_html(markdown_text: str, title: str = "porolube reproduce") -> str:
     """One HTML page from the report's Markdown (python-markdown, ``tables`` and ``toc`` extensions)."""
     import markdown
 
-    body = markdown.markdown(markdown_text, extensions=["tables", "toc"], output_format="html")
+    body = markdown.markdown(literal_asterisks(markdown_text), extensions=["tables", "toc"], output_format="html")
     return (f"<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{title}</title>\n"
             f"<style>{_STYLE}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n")
 
 
-def render_figure(stem: str, study, note: str, provenance: dict) -> dict[str, bytes]:
+def render_figure(stem: str, study, note: str, provenance: dict, style: str | None = None) -> dict[str, bytes]:
     """PNG and PDF bytes of one study figure (≈ 1–2 s of CPU, mostly tick-label layout)."""
     from porolube.report.figures import figure_files
     from porolube.report.reproduce_figures import build_figure
 
-    return figure_files({stem: build_figure(stem, study, note)}, provenance)
+    return figure_files({stem: build_figure(stem, study, note, style)}, provenance)
 
 
-def render_figures(study, note: str, provenance: dict, map_fn=None) -> dict[str, bytes]:
+def render_figures(study, note: str, provenance: dict, map_fn=None, style: str | None = None) -> dict[str, bytes]:
     """PNG and PDF bytes of every study figure.
 
     ``map_fn(fn, stems, **shared)`` maps :func:`render_figure` over the figure stems (the
@@ -514,17 +537,18 @@ def render_figures(study, note: str, provenance: dict, map_fn=None) -> dict[str,
     """
     from porolube.report.reproduce_figures import FIGURES
 
-    kwargs = {"study": study, "note": note, "provenance": provenance}
+    kwargs = {"study": study, "note": note, "provenance": provenance, "style": style}
     parts = (map_fn(render_figure, FIGURES, **kwargs) if map_fn is not None
              else [render_figure(stem, **kwargs) for stem in FIGURES])
     return {name: data for part in parts for name, data in part.items()}
 
 
-def study_files(study, map_fn=None) -> dict[str, bytes]:
+def study_files(study, map_fn=None, style: str | None = None) -> dict[str, bytes]:
     """Every file of the study's folder (tables, figures, report), name → bytes.
 
     ``map_fn``: how the figures are drawn (see :func:`render_figures`; the study's job draws
-    them in parallel on its cluster); None draws them here.
+    them in parallel on its cluster); None draws them here.  ``style``: the figures' style,
+    ``paper`` (default) or ``screen`` (:mod:`porolube.report.style`).
     """
     from porolube.io.provenance import provenance
     from porolube.report.reproduce_figures import FIGURES
@@ -535,7 +559,7 @@ def study_files(study, map_fn=None) -> dict[str, bytes]:
     head = f"<!-- {study.settings} -->\n" + (f"**{note}.**\n\n" if note else "")
     files["table_rigid.md"] = (head + rigid_markdown(rigid_rows(study)) + "\n").encode("utf-8")
     files["table_flexible.md"] = (head + flexible_markdown(flexible_rows(study)) + "\n").encode("utf-8")
-    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), map_fn)
+    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), map_fn, style)
     figures = list(FIGURES)
     md = report_markdown(study, figures)
     files["report.md"] = md.encode("utf-8")
@@ -547,11 +571,11 @@ def study_files(study, map_fn=None) -> dict[str, bytes]:
     return files
 
 
-def write_report(study, out_dir: str | Path, map_fn=None) -> list[Path]:
+def write_report(study, out_dir: str | Path, map_fn=None, style: str | None = None) -> list[Path]:
     """Write the study's tables, figures and report into ``out_dir`` as one set (its ``cases/`` stay).
 
-    ``map_fn``: how the figures are drawn (see :func:`render_figures`).
+    ``map_fn``: how the figures are drawn (see :func:`render_figures`); ``style``: theirs.
     """
     from porolube.io.folder import commit_files
 
-    return commit_files(out_dir, study_files(study, map_fn), kind="reproduce")
+    return commit_files(out_dir, study_files(study, map_fn, style), kind="reproduce")

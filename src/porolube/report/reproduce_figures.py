@@ -20,12 +20,14 @@ docs/reproduce.md; docs/theory.md, "Creep test", "Fractional Kelvin–Voigt mode
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from porolube.io.published import published_chain
 from porolube.io.names import label, name
 
-__all__ = ["study_figures", "build_figure", "FIGURES", "case_colour", "prefixed_label"]
+__all__ = ["study_figures", "build_figure", "FIGURES", "FigureNote", "case_colour", "prefixed_label"]
 
 #: Figure stems in the order the report shows them.
 FIGURES = ("creep_displacement", "compliance_fits", "rigid_storage_loss", "rigid_porous_compliance",
@@ -194,10 +196,24 @@ def plot_storage_loss(axes, cases, which: str = "fit", published: bool = True, d
 
 # --------------------------------------------------------------------------- the figures
 
-def _suptitle(fig, title: str, note: str) -> None:
-    from porolube.report.titles import suptitle
+@dataclass(frozen=True)
+class FigureNote:
+    """What a study figure carries besides its drawing: the quick-run statement in full (the
+    screen style's second title line) and short (the paper style's corner note), and the style."""
 
-    suptitle(fig, title + (f"\n{note}" if note else ""), fontsize="small")
+    text: str = ""
+    short: str = ""
+    style: str = "paper"
+
+
+def _suptitle(fig, title: str, note: "FigureNote | str") -> None:
+    from porolube.report.style import title as style_title
+
+    if not isinstance(note, FigureNote):
+        note = FigureNote(note, note)
+    style_title(fig, title, note.style, note.text if note.style == "screen" else note.short)
+    if note.text:  # the files' metadata hold the quick-run statement in full, whatever the style
+        fig.set_label(" ".join(f"{title}. {note.text}".split()))
 
 
 def fig_creep_displacement(study, note: str):
@@ -426,21 +442,31 @@ _BUILDERS = {
 }
 
 
-def build_figure(stem: str, study, note: str = ""):
-    """One study figure (a stem of :data:`FIGURES`)."""
-    return _BUILDERS[stem](study, note)
+def _note(study, note: str, style: str | None) -> FigureNote:
+    from porolube.report.style import check_style
+
+    short = "quick settings: see the report" if getattr(study, "quick", False) and note else ""
+    return FigureNote(note, short, check_style(style))
 
 
-def study_figures(study, note: str = "") -> dict:
+def build_figure(stem: str, study, note: str = "", style: str | None = None):
+    """One study figure (a stem of :data:`FIGURES`); ``style`` as for :func:`study_figures`."""
+    return _BUILDERS[stem](study, _note(study, note, style))
+
+
+def study_figures(study, note: str = "", style: str | None = None) -> dict:
     """The study's figures by stem (:data:`FIGURES` order).
 
     Parameters
     ----------
     study : Study
-    note : str — a line every figure carries under its title (the quick-run statement)
+    note : str — the quick-run statement: under the title in the ``screen`` style, a short
+        corner note in the ``paper`` style (the report states it in full, once)
+    style : str, optional — ``paper`` (default: no titles; the title is the files' metadata) or
+        ``screen`` (:mod:`porolube.report.style`)
 
     Returns
     -------
     dict — stem → matplotlib Figure
     """
-    return {stem: _BUILDERS[stem](study, note) for stem in FIGURES}
+    return {stem: _BUILDERS[stem](study, _note(study, note, style)) for stem in FIGURES}

@@ -65,7 +65,9 @@ def plot_residuals(fit, ax=None):
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel("residual (% of max C)")
-    ax.set_title(f"weighted RMS residual {100 * fit.rms_residual:.3g} % of max C", fontsize="medium")
+    # the number in a corner of the axes, not as a title
+    ax.text(0.995, 0.96, f"weighted RMS residual {100 * fit.rms_residual:.3g} % of max C", transform=ax.transAxes,
+            ha="right", va="top", fontsize="small", color="0.3")
     return ax
 
 

@@ -253,11 +253,41 @@ def _present(table: dict, columns: Sequence[str]) -> list[str]:
     return [c for c in columns if c in table and any(v is not None for v in table[c])]
 
 
+#: Panels in a row and each panel's size (in): two a row, so a figure fits a page's text width.
+PANELS_A_ROW = 2
+PANEL_IN = (3.45, 2.9)
+
+
 def _caption(table: dict, design: dict) -> str:
+    """The second title line: which sweep, how many cases, and how many did not complete."""
     n = len(table["status"])
     bad = sum(1 for s in table["status"] if s != "complete")
-    head = f"sweep {design.get('name', '')} — base {design.get('base', '')}, method {design.get('method', '')}"
-    return f"{head}; {n} cases" + (f", {bad} not complete (×)" if bad else "")
+    head = f"{design.get('name', '') or 'sweep'}: {n} cases of {design.get('base', '')} ({design.get('method', '')})"
+    return head + (f", {bad} not complete (×)" if bad else "")
+
+
+def _title(stem: str, keys: list[str]) -> str:
+    """The figure's title: what it shows, over which keys."""
+    over = " and ".join(keys)
+    if stem == "sweep_steady":
+        return f"Steady state and linear coefficients over {over}"
+    if stem == "sweep_spectra":
+        return f"Storage, loss, damping and loss factor against {over}"
+    f = stem.removeprefix("sweep_at_").removesuffix("Hz")
+    return f"Storage, loss, damping and loss factor at {f} Hz over {over}"
+
+
+def _grid(fig, n: int):
+    """``n`` panels, :data:`PANELS_A_ROW` a row; the unused ones hidden."""
+    rows = math.ceil(n / PANELS_A_ROW)
+    axs = np.atleast_1d(fig.subplots(rows, min(PANELS_A_ROW, n), squeeze=False)).ravel()
+    for ax in axs[n:]:
+        ax.set_visible(False)
+    return axs
+
+
+def _size(n: int, extra: float = 0.0) -> tuple[float, float]:
+    return (PANEL_IN[0] * min(PANELS_A_ROW, n) + extra, PANEL_IN[1] * math.ceil(n / PANELS_A_ROW) + 0.6)
 
 
 def sweep_figures(table: dict, design: dict) -> dict:
@@ -288,17 +318,15 @@ def sweep_figures(table: dict, design: dict) -> dict:
         first = (varying[0] if varying else design["axes"][0])["keys"][0]
         col = next(k["column"] for k in keys if k["key"] == first)
         x, kind, levels = axis_coordinates(table[col], scale.get(first, "list"))
+        shown = [first]
         if steady:
-            fig = _figure((4.2 * min(4, len(steady)), 3.4 * math.ceil(len(steady) / 4)))
-            axs = np.atleast_1d(fig.subplots(math.ceil(len(steady) / 4), min(4, len(steady)))).ravel()
-            for ax, q in zip(axs, steady):
+            fig = _figure(_size(len(steady)))
+            for ax, q in zip(_grid(fig, len(steady)), steady):
                 plot_line(ax, x, kind, levels, col, {name(q).text: _floats(table[q])}, ok, _wrap(label(q)))
-            for ax in axs[len(steady):]:
-                ax.set_visible(False)
             figs["sweep_steady"] = fig
         if freqs:
-            fig = _figure((16, 3.8))
-            for ax, q in zip(fig.subplots(1, 4), AT_FREQUENCY):
+            fig = _figure(_size(len(AT_FREQUENCY)))
+            for ax, q in zip(_grid(fig, len(AT_FREQUENCY)), AT_FREQUENCY):
                 series = {f"{f:g} Hz": _floats(table[at_frequency(q, f)]) for f in freqs}
                 plot_line(ax, x, kind, levels, col, series, ok, _wrap(label(q)))
             figs["sweep_spectra"] = fig
@@ -308,21 +336,19 @@ def sweep_figures(table: dict, design: dict) -> dict:
         xc = next(k["column"] for k in keys if k["key"] == xk)
         yc = next(k["column"] for k in keys if k["key"] == yk)
         X, Y = KeyAxis.of(table, xc, scale.get(xk, "list")), KeyAxis.of(table, yc, scale.get(yk, "list"))
+        shown = [xk, yk]
         panels = [("sweep_steady", steady)] + [(f"sweep_at_{_ftext(f)}Hz", [at_frequency(q, f) for q in AT_FREQUENCY])
                                                for f in freqs]
         for stem, quantities in panels:
             if not quantities:
                 continue
-            ncol = min(4, len(quantities))
-            fig = _figure((4.6 * ncol, 3.9 * math.ceil(len(quantities) / ncol)))
-            axs = np.atleast_1d(fig.subplots(math.ceil(len(quantities) / ncol), ncol)).ravel()
-            for ax, q in zip(axs, quantities):
+            fig = _figure(_size(len(quantities), extra=0.4))  # the colour bars
+            for ax, q in zip(_grid(fig, len(quantities)), quantities):
                 plot_map(ax, X, Y, _floats(table[q]), ok, q, grid=grid)
-            for ax in axs[len(quantities):]:
-                ax.set_visible(False)
             figs[stem] = fig
     else:
         columns = [(k["key"], k["column"]) for k in keys]
+        shown = [k for k, _ in columns]
         panels = [("sweep_steady", steady)] + [(f"sweep_at_{_ftext(f)}Hz", [at_frequency(q, f) for q in AT_FREQUENCY])
                                                for f in freqs]
         for stem, quantities in panels:
@@ -340,8 +366,10 @@ def sweep_figures(table: dict, design: dict) -> dict:
             figs[stem] = fig
     from porolube.report.titles import suptitle
 
-    for fig in figs.values():
-        suptitle(fig, caption, fontsize="small")
+    for stem, fig in figs.items():
+        text = f"{_title(stem, shown)}\n{caption}"
+        suptitle(fig, text, fontsize="small")
+        fig.set_label(" ".join(text.split()))
     return figs
 
 
