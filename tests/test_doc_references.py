@@ -53,8 +53,7 @@ def leads(doc: Path) -> list[str]:
 
 #: Sections cited before they are written (the error estimates' validation record, being
 #: written beside this check); each must go once docs/validation.md has it.
-PENDING = {("validation.md", "Error estimates: time steps"),
-           ("validation.md", "Mesh convergence across the design space")}
+PENDING = {("validation.md", "Error estimates: time steps")}
 
 LINK = re.compile(r"\]\(((?:[\w./-]*/)?)([\w-]+\.md)#([^)\s]+)\)")
 PLAIN = re.compile(r'docs/([\w-]+\.md), ((?:"[^"\n]+"(?:, )?)+)')
