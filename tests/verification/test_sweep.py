@@ -309,3 +309,22 @@ def test_progress_lines_name_each_case_by_its_swept_values(tmp_path):
         line = next(x for x in lines if f"operation.load = {load}" in x)
         assert "(operation.load = " + load + ", numerics.nx = 40) complete in " in line, line
     assert lines[-1].endswith("(finished 2, failed 0, remaining 0)")
+
+
+def test_the_table_carries_the_error_estimates_of_each_case(tmp_path):
+    """h_o, K, B and storage and loss at each frequency come with their ``_rel_error`` columns,
+    equal to the single run's estimates (result.json's accuracy, interpolated in log ω)."""
+    path = tmp_path / "one.toml"
+    path.write_text('base = "rigid_nonporous"\nmethod = "both"\nfrequencies_hz = [1]\n'
+                    '[grid]\n"operation.load" = ["600 N/m"]\n')
+    assert run_sweep(load_sweep(path), tmp_path / "out", workers=0, figures=False).complete == 1
+    row = _rows(tmp_path / "out")[0]
+    record = json.loads(next((tmp_path / "out" / "cases").glob("*/result.json")).read_text())
+    estimates = record["accuracy"]["estimates"]
+    for column, key in (("h_o_m", "steady.h_o_m"), ("stiffness_N_per_m2", "linear.stiffness_N_per_m2"),
+                        ("damping_Ns_per_m2", "linear.damping_Ns_per_m2")):
+        assert row[column + "_rel_error"] == pytest.approx(estimates[key], rel=1e-12), column
+    spectra = np.genfromtxt(next((tmp_path / "out" / "cases").glob("*/spectra.csv")), delimiter=",", names=True)
+    for part in ("storage", "loss"):
+        expected = np.interp(np.log(2 * np.pi), np.log(spectra["omega_rad_s"]), spectra[f"{part}_N_per_m2_rel_error"])
+        assert row[f"{part}_N_per_m2_at_1Hz_rel_error"] == pytest.approx(expected, rel=1e-9), part

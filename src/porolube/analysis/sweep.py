@@ -54,7 +54,7 @@ import numpy as np
 from porolube.analysis.results import json_ready
 from porolube.analysis.runner import CaseOutcome, CaseTask, run_tasks
 from porolube.errors import UserInputError
-from porolube.io.names import at_frequency
+from porolube.io.names import at_frequency, error_column
 from porolube.io.sweep_table import (ATTEMPTS, CASES, RECORDS, append_json_line, case_folder_name, read_json_lines,
                                      read_records, read_table, table_files)
 
@@ -242,6 +242,9 @@ def sweep_columns(spec, records: dict[str, dict]) -> dict[str, list]:
         at_frequency(q, f) for f in freq for q in AT_FREQUENCY]
     if "creep" in spec.analyses and "harmonic" in spec.analyses:
         out_keys += [at_frequency("fitted_" + q, f) for f in freq for q in AT_FREQUENCY]
+    # the error estimates of the headline numbers and of storage and loss at each frequency
+    out_keys += [error_column(c) for c in ESTIMATED.values()] + [
+        error_column(at_frequency(f"{part}_N_per_m2", f)) for f in freq for part in ("storage", "loss")]
     inputs = spec.columns()
     cols: dict[str, list] = {"case_index": []}
     cols |= {c: [] for c in inputs.values()}

@@ -118,6 +118,7 @@ FILES: tuple[OutputFile, ...] = (
                "and diagnostics", ("case_index", "<key>_<unit>", "status", "h_o_m", "min_film_m",
                                    "stiffness_N_per_m2", "damping_Ns_per_m2", "capacity_N_per_m",
                                    "storage_N_per_m2_at_<f>Hz", "peak_loss_factor", "peak_loss_factor_frequency_hz",
+                                   "h_o_m_rel_error", "storage_N_per_m2_at_<f>Hz_rel_error",
                                    "spectra_route", "failed_step", "failure_message", "diagnostics", "wall_time_s",
                                    "case_hash", "folder")),
     OutputFile("sweep.json", "sweep", "always", "the design: base case, keys, points, frequencies"),
