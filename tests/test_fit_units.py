@@ -57,6 +57,7 @@ def _porolube(*args):
     return subprocess.run([str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=300, cwd=ROOT)
 
 
+@pytest.mark.slow
 def test_run_and_fit_each_say_which_objective_they_used(tmp_path):
     run = _porolube("run", ROOT / "cases" / "rigid_nonporous.toml", "--out", tmp_path / "run", "--no-plots")
     assert run.returncode == 0, run.stderr

@@ -713,7 +713,7 @@ def explore_command(
     if case is None:
         base = reference_case(EXPLORE_CASE)
     elif case.endswith(".toml") or _Path(case).exists():
-        base = _load_case(case, [])
+        base, _ = _load_case(case, [])  # (Case, CaseInputs)
     else:
         base = reference_case(case)
     check_export_folder(export_dir)

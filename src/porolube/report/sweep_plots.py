@@ -94,15 +94,22 @@ def _even(v: np.ndarray) -> bool:
 
 
 def _setup_axis(ax, which: str, kind: str, levels: list, column: str) -> None:
+    """Scale, ticks and label of a swept key's axis; listed values with a unit are written in
+    engineering form on their ticks (30 MPa), and the label is then the key alone."""
+    from porolube.report.style import quantity_text
+
     setter = ax.set_xscale if which == "x" else ax.set_yscale
     ticks = ax.set_xticks if which == "x" else ax.set_yticks
-    (ax.set_xlabel if which == "x" else ax.set_ylabel)(label(column), fontsize="small")
+    n = name(column)
+    units_on_ticks = kind == "category" and bool(n.unit) and all(isinstance(v, (int, float)) for v in levels)
+    (ax.set_xlabel if which == "x" else ax.set_ylabel)(n.text if units_on_ticks else label(column), fontsize="small")
     if kind == "log":
         setter("log")
     elif kind == "category":
         step = max(1, math.ceil(len(levels) / 8))
         idx = list(range(0, len(levels), step))
-        ticks(idx, [_short(levels[i]) for i in idx], fontsize="small")
+        shown = [quantity_text(levels[i], n.unit) if units_on_ticks else _short(levels[i]) for i in idx]
+        ticks(idx, shown, fontsize="small")
 
 
 def _short(v) -> str:
