@@ -107,7 +107,8 @@ class Geometry(_Section):
     length : float — pad length L (m), in [1e-5, 100]
     pad_height : float — pad height H (m), in [1e-4 L, L] (unchecked and unused for a rigid nonporous pad)
     inlet_film : float — initial inlet film thickness h_i (m), in [1e-8, 0.1 L)
-    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o (dimensionless), in (1, 1000],
+    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o,init of the slider's geometry,
+        which fixes its tilt (dimensionless; not the computed outlet film h_o), in (1, 1000],
         with the tilt m = h_i (1 − 1/a) ≥ 1e-6 L
     """
 
@@ -118,7 +119,8 @@ class Geometry(_Section):
     inlet_film: quantity("length", ge=1e-8) = Field(
         40e-6, description="initial inlet film thickness h_i; 10 nm (continuum film) to 0.1 L (thin film)")
     film_ratio: quantity("dimensionless", gt=1, le=1000.0) = Field(
-        2.2, description="initial inlet/outlet ratio a = h_i/h_o; (1, 1000], tilt m = h_i (1 - 1/a) ≥ 1e-6 L")
+        2.2, description="initial inlet/outlet ratio a = h_i/h_o,init (sets the tilt m = h_i (1 - 1/a) ≥ 1e-6 L; "
+                         "not the computed h_o); (1, 1000]")
 
     @model_validator(mode="after")
     def _thin_film(self) -> "Geometry":
