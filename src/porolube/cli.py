@@ -47,6 +47,17 @@ EXIT_NO_SPACE = 5
 #: --force: what it allows, for every command that writes a folder.
 FORCE_HELP = ("write into a folder that holds another command's files (replacing them) or files porolube did "
               "not write (left beside)")
+STYLE_HELP = ("figures: paper (no titles; the caption in the files' metadata, a run's status in a corner note) or "
+              "screen (the caption above the axes)")
+
+
+def _style(text: str) -> str:
+    """``--style``: one of porolube.report.style.STYLES (checked before anything is computed)."""
+    from porolube.report.style import STYLES
+
+    if text not in STYLES:
+        raise UserInputError(f"--style must be one of {', '.join(STYLES)}, got {text!r}")
+    return text
 
 
 def _warn(text: str) -> None:
@@ -158,6 +169,7 @@ def run_command(
         help="refine the mesh until every headline number's error estimate is at most REL (1%, 0.5 %, 0.01)",
     ),
     force: bool = typer.Option(False, "--force", help=FORCE_HELP),
+    style: str = typer.Option("paper", "--style", help=STYLE_HELP),
 ) -> None:
     """Run a case: steady state, creep test, fits and spectra; write results and plots."""
     from porolube.analysis.run import METHODS, resolve_analyses
@@ -165,6 +177,7 @@ def run_command(
 
     if method is not None and method not in METHODS:
         raise UserInputError(f"--method must be one of {', '.join(METHODS)}, got {method!r}")
+    style = _style(style)
     case, case_inputs = _load_case(case_file, settings or [])
     # a case with a [history] runs it unless --method says otherwise (docs/transient.md)
     default = ["history"] if case.history.kind != "none" else ["creep"]
@@ -184,7 +197,8 @@ def run_command(
     if wanted is not None:
         inputs["accuracy"] = accuracy
     with folder_lock(target, option):
-        _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None, accuracy=wanted)
+        _run_and_write(case, analyses, target, inputs, plots=False if no_plots else None, accuracy=wanted,
+                       style=style)
 
 
 def _relative_accuracy(text: str) -> float:
@@ -204,7 +218,7 @@ def _relative_accuracy(text: str) -> float:
     return value
 
 
-def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accuracy=None) -> None:
+def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accuracy=None, style=None) -> None:
     from porolube.analysis.run import run
     from porolube.io.outputs import write_outputs
 
@@ -221,7 +235,7 @@ def _run_and_write(case, analyses, target: Path, inputs: dict, plots=None, accur
     if interrupted:
         target = _beside_a_complete_run(target)
     try:
-        files = write_outputs(result, target, plots=plots)
+        files = write_outputs(result, target, plots=plots, style=style)
     except KeyboardInterrupt:
         # interrupted while drawing the figures: keep the data files, without figures, marked
         from porolube.io.folder import held_signals
@@ -262,7 +276,7 @@ def _beside_a_complete_run(target: Path) -> Path:
     return check_output_folder(target.with_name(target.name + "-interrupted"), kind="run", warn=_warn)
 
 
-# --- fit: creep models fitted to a creep CSV (issue 11) -------------------------------
+# --- fit: creep models fitted to a creep CSV -------------------------------
 from porolube.cli_options import ASCII_NUMBER as _ASCII_NUMBER  # noqa: E402
 from porolube.cli_options import assignments as _assignments, count as _count, number as _number, span as _span  # noqa: E402,E501
 
@@ -494,7 +508,7 @@ def fit_command(
         _fit_and_write(data, options, target, plots=not no_plots)
 
 
-# --- reproduce: the whole reference study (issue 13) ----------------------------------
+# --- reproduce: the whole reference study ----------------------------------------
 @app.command("reproduce")
 def reproduce_command(
     out: str = typer.Option("porolube-reproduce", "--out", metavar="DIR", help="output folder"),
@@ -509,15 +523,17 @@ def reproduce_command(
         False, "--case-figures", help="also draw each case's own porolube-run figures in its folder (slower)",
     ),
     force: bool = typer.Option(False, "--force", help=FORCE_HELP),
+    style: str = typer.Option("paper", "--style", help=STYLE_HELP),
 ) -> None:
     """Run every reference configuration of the study; tables, figures and a report beside the published values."""
     from porolube.analysis.reproduce_job import reproduce
     from porolube.io.folder import check_output_folder, folder_lock
 
+    style = _style(style)
     target = check_output_folder(out, kind="reproduce", force=force, warn=_warn)
     _STATE["out"] = target
     with folder_lock(target):
-        status = reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures)
+        status = reproduce(target, quick=quick, workers=workers, say=_say, case_figures=case_figures, style=style)
     raise typer.Exit(status)
 
 
@@ -551,7 +567,7 @@ def demo_command(
         _run_and_write(case, ("creep",), target, {"reference_case": case_name})
 
 
-# --- sweep: many cases of one design on Dask, resumable (issue 15) -----------------------
+# --- sweep: many cases of one design on Dask, resumable -----------------------------
 @app.command("sweep")
 def sweep_command(
     sweep_file: str = typer.Argument(None, metavar="SWEEP.toml", help="sweep file (see docs/design-example.md)"),
@@ -615,7 +631,7 @@ def sweep_command(
     raise typer.Exit(summary.exit_status)
 
 
-# --- explore: the design explorer in the browser (issue 16) ---------------------------
+# --- explore: the design explorer in the browser ---------------------------------
 #: The explorer's starting design when no --case is given.
 EXPLORE_CASE = "flexible_porous_k1e-15"
 
@@ -644,7 +660,7 @@ def explore_command(
     if case is None:
         base = reference_case(EXPLORE_CASE)
     elif case.endswith(".toml") or _Path(case).exists():
-        base = _load_case(case, [])
+        base, _ = _load_case(case, [])  # (Case, CaseInputs)
     else:
         base = reference_case(case)
     check_export_folder(export_dir)
@@ -719,7 +735,7 @@ THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"
 
 
 def _one_blas_thread_unless_asked() -> None:
-    """One BLAS thread unless the user chose a count (docs/performance.md, "Threads").
+    """One BLAS thread unless the user chose a count (docs/performance.md, "Flexible bearing").
 
     On a 2-core machine that others also load, a multi-threaded BLAS made the flexible pad's
     dense set-up about ten times slower (threads waiting for each other), against at most

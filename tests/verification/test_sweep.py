@@ -126,7 +126,7 @@ def test_two_workers_table_complete_and_closed_form(two_workers):
                                                                       / r["stiffness_N_per_m2"], rel=1e-10)
         assert r["peak_loss_factor"] is None and r["peak_loss_factor_frequency_hz"] is None  # K″/K′ ∝ ω
         assert r["capacity_N_per_m"] is None  # no load curve asked for
-    # more load, thinner film; more permeability, thinner film (SPEC §9)
+    # more load, thinner film; more permeability, thinner film (docs/theory.md, "Findings of the reference study")
     h = np.array([r["h_o_m"] for r in rows]).reshape(3, 3)
     assert np.all(np.diff(h, axis=1) < 0) and np.all(np.diff(h, axis=0) < 0)
     # the CSV holds the same numbers (header on line 1, repr digits) and the design is recorded
@@ -288,3 +288,43 @@ def test_method_both_reports_fitted_beside_direct(tmp_path):
         assert abs(fit_k - direct_k) / abs(direct_k) < (1e-2 if f == 1 else 1e-3)
     assert row["stiffness_N_per_m2"] == pytest.approx(result.linear.stiffness, rel=1e-9)
     assert math.isclose(row["h_o_m"], result.steady.h_o, rel_tol=1e-9)
+
+
+def test_progress_lines_name_each_case_by_its_swept_values(tmp_path):
+    """Without a terminal, one line per case: its folder, its swept values as given, status, time."""
+    import functools
+    import io
+
+    from porolube.analysis.sweep import SweepProgress
+
+    path = tmp_path / "two.toml"
+    path.write_text('base = "rigid_nonporous"\nmethod = "harmonic"\nfrequencies_hz = [1]\n'
+                    '[grid]\n"operation.load" = ["500 N/m", "700 N/m"]\n"numerics.nx" = [40]\n')
+    stream = io.StringIO()
+    summary = run_sweep(load_sweep(path), tmp_path / "out", workers=0, figures=False,
+                        progress=functools.partial(SweepProgress, stream=stream))
+    lines = stream.getvalue().splitlines()
+    assert summary.complete == 2 and len(lines) == 2, lines
+    for load in ("500 N/m", "700 N/m"):
+        line = next(x for x in lines if f"operation.load = {load}" in x)
+        assert "(operation.load = " + load + ", numerics.nx = 40) complete in " in line, line
+    assert lines[-1].endswith("(finished 2, failed 0, remaining 0)")
+
+
+def test_the_table_carries_the_error_estimates_of_each_case(tmp_path):
+    """h_o, K, B and storage and loss at each frequency come with their ``_rel_error`` columns,
+    equal to the single run's estimates (result.json's accuracy, interpolated in log ω)."""
+    path = tmp_path / "one.toml"
+    path.write_text('base = "rigid_nonporous"\nmethod = "both"\nfrequencies_hz = [1]\n'
+                    '[grid]\n"operation.load" = ["600 N/m"]\n')
+    assert run_sweep(load_sweep(path), tmp_path / "out", workers=0, figures=False).complete == 1
+    row = _rows(tmp_path / "out")[0]
+    record = json.loads(next((tmp_path / "out" / "cases").glob("*/result.json")).read_text())
+    estimates = record["accuracy"]["estimates"]
+    for column, key in (("h_o_m", "steady.h_o_m"), ("stiffness_N_per_m2", "linear.stiffness_N_per_m2"),
+                        ("damping_Ns_per_m2", "linear.damping_Ns_per_m2")):
+        assert row[column + "_rel_error"] == pytest.approx(estimates[key], rel=1e-12), column
+    spectra = np.genfromtxt(next((tmp_path / "out" / "cases").glob("*/spectra.csv")), delimiter=",", names=True)
+    for part in ("storage", "loss"):
+        expected = np.interp(np.log(2 * np.pi), np.log(spectra["omega_rad_s"]), spectra[f"{part}_N_per_m2_rel_error"])
+        assert row[f"{part}_N_per_m2_at_1Hz_rel_error"] == pytest.approx(expected, rel=1e-9), part

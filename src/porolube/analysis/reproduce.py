@@ -1,6 +1,6 @@
 """The reference study in one go: every configuration run, read back from its files, compared.
 
-``porolube reproduce`` runs the ten reference configurations of the study (SPEC §1, §2:
+``porolube reproduce`` runs the ten reference configurations of the study (docs/theory.md, "Configurations", "Reference parameters":
 rigid and flexible pads, nonporous and k = 1e-16 … 1e-13 m²), each with the creep test
 and its fits, the direct impedance K*(ω) and the load curve h_o(W), through the runner
 every many-case job uses (:func:`porolube.analysis.runner.run_tasks`).  Each case writes
@@ -22,7 +22,7 @@ Two modes:
 
 References
 ----------
-SPEC §1–§2, §6–§8; issue 13.  P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) 041703.
+docs/theory.md, "Configurations", "Reference parameters", "Steady state", "Creep test", "Fractional Kelvin–Voigt models"; docs/reproduce.md.  P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) 041703.
 """
 from __future__ import annotations
 
@@ -247,7 +247,7 @@ def _fit_two(record: dict, creep: dict | None) -> dict | None:
         return None
     from porolube.rheology.fitting import fit_chain
 
-    return fit_chain(creep["time_s"], creep["compliance_m2_per_N"], 2).to_dict()
+    return fit_chain(creep["time_s"], creep["compliance_m2_per_N"], 2, units="m2/N").to_dict()
 
 
 def read_case(folder: str | Path, seconds: float | None = None, fit_two: bool | None = None) -> CaseRecord:

@@ -18,7 +18,7 @@ partial result.
 
 References
 ----------
-SPEC §6 (steady state), §7 (creep test), §8 (fits and spectra), §10; issue 12.
+docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models" (fits and spectra), "Closed-form checks"; docs/architecture.md.
 """
 from __future__ import annotations
 
@@ -142,7 +142,7 @@ def run(
 
     References
     ----------
-    SPEC §6–§8; module docstring.
+    docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models"; module docstring.
     """
     case = _as_case(case)
     if history is not None:
@@ -293,8 +293,9 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
             r.fail("creep", creep.message, diagnostics={
                 "steps": creep.steps, "rejected_steps": creep.rejected_steps, "t_last_s": float(creep.t[-1])})
         else:
-            r.fields["fit_one"] = r.timed("fit", fit_chain, creep.t, creep.C, 1)
-            fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto")
+            # C(t) per unit depth (m²/N): stiffnesses in N/m², the scaled objective (fit_chain's)
+            r.fields["fit_one"] = r.timed("fit", fit_chain, creep.t, creep.C, 1, units="m2/N")
+            fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto", units="m2/N")
             r.fields["fit"] = fit
             if fit.success:
                 r.fields["spectra"] = r.timed("spectra", tabulate, fit.chain)

@@ -34,7 +34,7 @@ search in log ω; a maximum at the band's end is not a peak and is left empty.
 
 References
 ----------
-Issue 15; SPEC §8 (K*, K′, K″, B = K″/ω).
+README, "Design sweeps"; docs/design-example.md; docs/theory.md, "Fractional Kelvin–Voigt models".
 """
 from __future__ import annotations
 
@@ -54,11 +54,11 @@ import numpy as np
 from porolube.analysis.results import json_ready
 from porolube.analysis.runner import CaseOutcome, CaseTask, run_tasks
 from porolube.errors import UserInputError
-from porolube.io.names import at_frequency
+from porolube.io.names import at_frequency, error_column
 from porolube.io.sweep_table import (ATTEMPTS, CASES, RECORDS, append_json_line, case_folder_name, read_json_lines,
                                      read_records, read_table, table_files)
 
-__all__ = ["case_row", "case_task", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress",
+__all__ = ["case_row", "case_task", "loss_factor_peak", "run_sweep", "SweepSummary", "SweepProgress", "swept_text",
            "sweep_columns", "write_table", "redraw_report", "ROW_FILE", "FINISHED"]
 
 #: The row's file in each case folder (committed with the run files).
@@ -94,7 +94,7 @@ def loss_factor_peak(impedance: Callable[[np.ndarray], np.ndarray], omega: np.nd
 
     References
     ----------
-    SPEC §8 (loss tangent K″/K′).
+    docs/theory.md, "Fractional Kelvin–Voigt models" (loss tangent K″/K′).
     """
     from scipy.optimize import minimize_scalar
 
@@ -167,7 +167,7 @@ def case_row(result, frequencies_hz: Sequence[float] = ()) -> dict:
 
     References
     ----------
-    Module docstring; SPEC §6–§8.
+    Module docstring; docs/theory.md, "Steady state", "Creep test", "Fractional Kelvin–Voigt models".
     """
     from porolube.rheology.spectrum import default_omega
 
@@ -242,6 +242,9 @@ def sweep_columns(spec, records: dict[str, dict]) -> dict[str, list]:
         at_frequency(q, f) for f in freq for q in AT_FREQUENCY]
     if "creep" in spec.analyses and "harmonic" in spec.analyses:
         out_keys += [at_frequency("fitted_" + q, f) for f in freq for q in AT_FREQUENCY]
+    # the error estimates of the headline numbers and of storage and loss at each frequency
+    out_keys += [error_column(c) for c in ESTIMATED.values()] + [
+        error_column(at_frequency(f"{part}_N_per_m2", f)) for f in freq for part in ("storage", "loss")]
     inputs = spec.columns()
     cols: dict[str, list] = {"case_index": []}
     cols |= {c: [] for c in inputs.values()}
@@ -277,6 +280,18 @@ def _usable(record: dict | None, spec) -> bool:
 # --------------------------------------------------------------------------- progress
 
 
+def swept_text(settings: dict | None) -> str:
+    """The swept values of a case as the progress line shows them, e.g.
+    ``" (pad.permeability = 1e-15 m^2, operation.load = 600 N/m)"``; "" for none.
+
+    >>> swept_text({"pad.permeability": "1e-15 m^2", "numerics.nx": 40})
+    ' (pad.permeability = 1e-15 m^2, numerics.nx = 40)'
+    """
+    if not settings:
+        return ""
+    return " (" + ", ".join(f"{k} = {v}" for k, v in settings.items()) + ")"
+
+
 class SweepProgress:
     """Progress across cases: a rich bar on a terminal, one line per case otherwise.
 
@@ -297,7 +312,7 @@ class SweepProgress:
 
             self.bar = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(),
                                 TextColumn("finished {task.fields[ok]}, failed {task.fields[bad]}, "
-                                           "remaining {task.fields[left]}"),
+                                           "remaining {task.fields[left]}"), TextColumn("{task.fields[last]}"),
                                 TimeElapsedColumn(), console=Console(file=self.stream), transient=False)
 
     @property
@@ -308,7 +323,7 @@ class SweepProgress:
         if self.bar is not None:
             self.bar.__enter__()
             self.task = self.bar.add_task("sweep", total=self.total, completed=self.finished + self.failed,
-                                          ok=self.finished, bad=self.failed, left=self.remaining)
+                                          ok=self.finished, bad=self.failed, left=self.remaining, last="")
         return self
 
     def __exit__(self, *exc):
@@ -323,13 +338,15 @@ class SweepProgress:
             self.failed += 1
         if self.bar is not None:
             self.bar.update(self.task, completed=self.finished + self.failed, ok=self.finished, bad=self.failed,
-                            left=self.remaining)
+                            left=self.remaining, last=f"last:{swept_text(row.get('swept')) or ' ' + outcome.key[:6]} "
+                                                     f"{outcome.status}")
             return
         why = f": {row.get('failed_step')}: {row.get('failure_message')}" if outcome.status != "complete" else ""
         if outcome.status == "error":
             why = f": {(outcome.error or '').strip().splitlines()[-1] if outcome.error else 'error'}"
-        self.stream.write(f"case {case_folder_name(outcome.key)} {outcome.status} in {outcome.seconds:.1f} s{why} "
-                          f"(finished {self.finished}, failed {self.failed}, remaining {self.remaining})\n")
+        self.stream.write(f"case {case_folder_name(outcome.key)}{swept_text(row.get('swept'))} {outcome.status} in "
+                          f"{outcome.seconds:.1f} s{why} (finished {self.finished}, failed {self.failed}, "
+                          f"remaining {self.remaining})\n")
         self.stream.flush()
 
 
@@ -521,8 +538,9 @@ def run_sweep(spec, out: str | os.PathLike, *, workers: int | None = None, sched
                    "recorded_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")}
             append_json_line(out / RECORDS, row)
             records[outcome.key] = row
-            if bar is not None:
-                bar(outcome, row)
+            if bar is not None:  # the progress line names the case by its swept values
+                point = first.get(outcome.key)
+                bar(outcome, {**row, "swept": dict(point.settings) if point is not None else {}})
 
         try:
             if bar is not None:

@@ -16,7 +16,7 @@ hold the number the page displays.  The permeability slider's lowest stop is "no
 
 References
 ----------
-SPEC §1 (configurations), §2 (reference parameters), §3 (geometry); issue 16.
+docs/theory.md, "Configurations", "Reference parameters", "Geometry and film thickness"; docs/explore.md.
 """
 from __future__ import annotations
 
@@ -61,13 +61,14 @@ class Design:
     viscosity_Pa_s : float — lubricant (and pore fluid) viscosity μ (Pa·s)
     pad_height_m : float — pad height H (m)
     inlet_film_m : float — initial inlet film h_i (m)
-    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o (dimensionless)
+    film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o,init of the slider's geometry,
+        which sets its tilt m = h_i − h_i/a (dimensionless); not the computed outlet film h_o
     prony_time_scale : float — factor on every Prony time τ_i of the base case (dimensionless)
     mesh : {"coarse", "default"} — mesh level (:data:`MESH_LEVELS`)
 
     References
     ----------
-    SPEC §2; issue 16 §1.
+    docs/theory.md, "Reference parameters"; docs/explore.md.
     """
 
     kind: str
@@ -278,7 +279,7 @@ def _controls(*items: Control) -> dict[str, Control]:
     return {c.field: c for c in items}
 
 
-#: The sliders, by :class:`Design` field (ranges chosen around the reference study, SPEC §2).
+#: The sliders, by :class:`Design` field (ranges chosen around the reference study, docs/theory.md, "Reference parameters").
 CONTROLS: dict[str, Control] = _controls(
     Control("permeability_m2", "pad.permeability", "permeability k", "k", "m²", 1.0, True, -17.25, -12.0, 0.05,
             floor=-17.0),
@@ -290,7 +291,8 @@ CONTROLS: dict[str, Control] = _controls(
     Control("viscosity_Pa_s", "lubricant.viscosity", "viscosity μ", "μ", "Pa·s", 1.0, True, -3.0, 0.5, 0.01),
     Control("pad_height_m", "geometry.pad_height", "pad height H", "H", "mm", 1e-3, False, 1.0, 20.0, 0.05),
     Control("inlet_film_m", "geometry.inlet_film", "inlet film h_i", "h_i", "µm", 1e-6, False, 10.0, 200.0, 1.0),
-    Control("film_ratio", "geometry.film_ratio", "film ratio a = h_i/h_o", "a", "", 1.0, False, 1.1, 5.0, 0.05),
+    Control("film_ratio", "geometry.film_ratio", "tilt: initial film ratio a = h_i/h_o,init", "a", "", 1.0, False,
+            1.1, 5.0, 0.05),
     Control("prony_time_scale", "pad.prony[*].tau", "scale on the Prony times", "τ scale", "×", 1.0, True, -2.0, 2.0,
             0.05),
 )

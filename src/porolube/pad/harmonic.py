@@ -43,7 +43,7 @@ Otherwise (g_i ≠ k_i) every s takes its own complex sparse LU (``method="direc
 
 References
 ----------
-SPEC §5; ABAQUS Theory Manual §4.8 (Prony series in the frequency domain); M. A. Biot,
+docs/theory.md, "Pad equations and boundary conditions"; ABAQUS Theory Manual §4.8 (Prony series in the frequency domain); M. A. Biot,
 J. Appl. Phys. 12 (1941) 155.
 """
 from __future__ import annotations
@@ -56,7 +56,7 @@ from numpy.typing import ArrayLike
 from scipy.sparse.linalg import splu
 
 from porolube.errors import ConvergenceError, UserInputError
-from porolube.pad.modal import FilmProjection, modal_interface, same_weights
+from porolube.pad.modal import FilmProjection, ModalPieces, modal_interface, same_weights
 from porolube.pad.poroviscoelastic import PoroviscoelasticPad
 
 
@@ -70,7 +70,7 @@ def complex_moduli(material, s: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
 
     References
     ----------
-    SPEC §5; module docstring.
+    docs/theory.md, "Pad equations and boundary conditions"; module docstring.
     """
     s = np.asarray(s, dtype=complex)
     pr = material.prony
@@ -127,7 +127,7 @@ class FrequencyPad:
         self.factorizations = 0
         self.solves = 0
         self._scaled: np.ndarray | None = None
-        self._modal: _Modal | None = None
+        self._modal: ModalPieces | None = None
 
     def system(self, s: complex) -> sp.csr_matrix:
         """The full (unreduced) complex pad matrix at ``s`` (module docstring)."""

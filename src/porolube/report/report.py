@@ -1,6 +1,6 @@
 """The study's report: ``report.md`` and ``report.html``, one self-contained page.
 
-The page holds the parameters (SPEC §2), the two tables beside the published values, every
+The page holds the parameters (docs/theory.md, "Reference parameters"), the two tables beside the published values, every
 figure with its caption, for every difference from the study the explanation we have
 (docs/validation.md), the evidence of convergence for the settings used (mesh, wall cell,
 step counts, mass and load balances, fitted against direct spectra), the quick-run bounds
@@ -12,12 +12,13 @@ URIs so that the page opens offline on its own (``report.md`` links the files be
 
 References
 ----------
-Issue 13; docs/validation.md; SPEC §2.
+docs/reproduce.md; docs/validation.md; docs/theory.md, "Reference parameters".
 """
 from __future__ import annotations
 
 import base64
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -170,9 +171,9 @@ def _parameters_section(study) -> list[str]:
         ["Prony times", "τ_i", f"{taus} s"],
         ["permeabilities", "k", "0 (nonporous), 1e-16, 1e-15, 1e-14, 1e-13 m²"],
     ]
-    return ["## Parameters (SPEC §2)", "",
+    return ["## Parameters", "",
             "The study's Tables 1 and 3 as every case here uses them (each case's `case.toml` holds its resolved "
-            "values). The bearing is infinitely long: loads, stiffnesses and damping are per unit depth of bearing "
+            "values; docs/theory.md, \"Reference parameters\"). The bearing is infinitely long: loads, stiffnesses and damping are per unit depth of bearing "
             "(N/m, N/m², N·s/m²); the study's K_f, printed as \"N/m per unit depth\", are the same numbers.", "",
             markdown_table(["quantity", "symbol", "value"], rows), ""]
 
@@ -189,7 +190,7 @@ def _tables_section(study, note: str) -> list[str]:
         "### Rigid pads (the study's Table 2): one element, linear K and B", "",
         rigid_markdown(rigid_rows(study)), "",
         "ν and α are the one-element fit of each computed creep curve (`fit_one_element` in the case's result.json); "
-        "K, B and τ = B/K are the linearised bearing's (SPEC §10).", "",
+        "K, B and τ = B/K are the linearised bearing's (docs/theory.md, \"Rigid pads: closed forms\").", "",
         "### Flexible pads (the study's Table 4): one row per element", "",
         flexible_markdown(flexible_rows(study)), "",
         "\"auto\": the automatic fit (element count by BIC, the run's fit); \"2 el.\": a two-element fit of the same "
@@ -208,7 +209,7 @@ def _figures_section(figures: list[str], note: str, src) -> list[str]:
              "B(ω) of every configuration, and the load curves. Every axis is labelled per unit depth of bearing; "
              "each figure is also a PDF beside this page.", ""]
     for i, stem in enumerate(figures, 1):
-        caption = FIGURE_CAPTIONS.get(stem, stem) + (f" *{note}.*" if note else "")
+        caption = FIGURE_CAPTIONS.get(stem, stem)  # a quick run is said once, at the top of the page
         lines += [f"### Figure {i}: {stem.replace('_', ' ')}", "", f"![Figure {i}]({src(stem)})", "",
                   f"**Figure {i}.** {caption} [PDF]({stem}.pdf)", ""]
     return lines
@@ -216,6 +217,12 @@ def _figures_section(figures: list[str], note: str, src) -> list[str]:
 
 def _pct(v: float) -> str:
     return f"{100 * v:+.1f} %".replace("-", "−")
+
+
+def _alpha_span(rigid: list[dict]) -> str:
+    """The rigid fits' α in words: "α = 1 (on its bound)" when every fit ends there, else |1 − α| ≤ …."""
+    worst = max(abs(1 - r["alpha"]) for r in rigid)
+    return "α = 1 in every case (the fit ends on its bound)" if worst == 0 else f"|1 − α| ≤ {worst:.1g}"
 
 
 def _span(values) -> str:
@@ -257,8 +264,8 @@ def _differences_section(study) -> list[str]:
             "because the 2 % step follows the secant, not the tangent, stiffness (docs/validation.md, \"Creep of the "
             "rigid cases\"). We have no explanation for the study's longer time constants within the described model.",
             "",
-            f"2. **Rigid α.** Ours: |1 − α| ≤ {max(abs(1 - r['alpha']) for r in rigid):.1g}; the study's 0.988 … 0.993. "
-            "A rigid pad has no memory: for small steps its creep is exactly Kelvin–Voigt, α = 1 (SPEC §10; asserted "
+            f"2. **Rigid α.** Ours: {_alpha_span(rigid)}; the study's 0.988 … 0.993. "
+            "A rigid pad has no memory: for small steps its creep is exactly Kelvin–Voigt, α = 1 (docs/theory.md, \"Closed-form checks\"; asserted "
             "for all five rigid cases in tests/verification/test_rigid_creep.py).",
             "",
             f"3. **Rigid h_o.** Δh_o {_span([r['h_o_rel_difference'] for r in rigid])}: ours is larger. For the "
@@ -298,7 +305,7 @@ def _flexible_differences(study) -> list[str]:
     if flex:
         lines += [
             f"5. **Flexible h_o.** Δh_o: nonporous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'nonporous' in k])}, "
-            f"porous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'porous_k' in k])}. SPEC §1: an independent "
+            f"porous {_span([flex[k]['h_o_rel_difference'] for k in flex if 'porous_k' in k])}. As docs/theory.md, \"Configurations\" says, an independent "
             "check of the incompressible reading of the nonporous pad reproduces the study's flexible film thickness "
             "to about 1 %. The flexible pads' mesh is refined geometrically into the glued outlet corner, where "
             "the film closes; its h_o agrees with an independent discretisation to ≈ 0.15 % at the default 80 × 24 "
@@ -335,7 +342,7 @@ def _flexible_differences(study) -> list[str]:
         lines += [
             "7. **The fast porous element (the study's ν₁ ≈ 5–8 µs).** The fastest element of any of our fits has "
             f"ν = {fastest:.3g} s. " + "; ".join(parts) + ". The direct impedance involves neither time stepping "
-            "nor a fit, so the described model (incompressible fluid and grains, SPEC §1, §5) is stiffer at these "
+            "nor a fit, so the described model (incompressible fluid and grains: docs/theory.md, \"Pad equations and boundary conditions\") is stiffer at these "
             "frequencies by the factor shown: the study's fast element, which gives "
             f"{100 * min(shares):.2g}–{100 * max(shares):.2g} % of its chain's static compliance within about 1e-4 s, "
             "cannot arise from it. The early porous creep is converged in the wall cell at the default (C(1e-5 s) → ≈ 3.50e-12 m²/N for "
@@ -354,7 +361,7 @@ def _flexible_differences(study) -> list[str]:
             "8. **Flexible/nonporous static stiffness.** The published chain's K*(0) = "
             f"{theirs:.3g} N/m² is above the published rigid K_f = {pub_rigid.static_stiffness:.3g} N/m², while the "
             "study finds the flexible pad \"far more compliant\" with \"lower storage at low frequency\" than the rigid "
-            f"one (SPEC §9). Ours, {ours:.3g} N/m², is {ours / pub_rigid.static_stiffness:.2g}× the rigid pad's and "
+            f"one (docs/theory.md, \"Findings of the reference study\"). Ours, {ours:.3g} N/m², is {ours / pub_rigid.static_stiffness:.2g}× the rigid pad's and "
             f"agrees with that finding. With its second element's K_f ten times smaller ({els[1]['K_f_N_per_m'] / 10:.3g}"
             f" N/m²) the published chain's K*(0) would be {alt:.3g} N/m², {_pct(alt / ours - 1)} from ours: a misprint "
             "would explain it, but we do not assume one.",
@@ -367,7 +374,7 @@ def _flexible_differences(study) -> list[str]:
                 f"its load capacity {c.capacity:.4g} N/m, where the film closes at the outlet (leakage into the pad "
                 "empties it; docs/validation.md, \"Robustness and no-steady-state errors\": 515 N/m at 40 × 12, "
                 "523 N/m at 80 × 24). The study printed no row for this case; the rigid pad with the same k carries "
-                "the load (SPEC §2: beyond 1e-13 m² the rigid pad cannot).",
+                "the load (docs/theory.md, \"Reference parameters\": beyond 1e-13 m² the rigid pad cannot).",
                 "",
             ]
     lines += [
@@ -472,12 +479,13 @@ def report_markdown(study, figures: list[str], src=None) -> str:
         "with the creep test and its fractional Kelvin–Voigt fits, the direct impedance K*(ω) and the load curve "
         "h_o(W), and sets its numbers beside the published ones (P. A. Smyth and I. Green, ASME J. Tribol. 140 (2018) "
         "041703).", "",
-        "Contents: [Parameters](#parameters-spec-2) · [Tables](#tables-ours-beside-the-studys) · [Figures](#figures) · "
+        "Contents: [Parameters](#parameters) · [Tables](#tables-ours-beside-the-studys) · [Figures](#figures) · "
         "[Differences](#where-we-differ-from-the-study-and-why) · "
         "[Convergence](#evidence-of-convergence-for-these-settings) · [Quick against default](#quick-against-default)"
         " · [Provenance](#provenance)", "",
     ]
-    lines = (head + _parameters_section(study) + _tables_section(study, note) + _figures_section(figures, note, src)
+    # a quick run is said once, at the top: not again above the tables or under every figure
+    lines = (head + _parameters_section(study) + _tables_section(study, "") + _figures_section(figures, note, src)
              + _differences_section(study) + _convergence_section(study) + _bounds_section(study, bounds)
              + _provenance_section(study))
     return "\n".join(lines).rstrip() + "\n"
@@ -489,24 +497,39 @@ _STYLE = ("body{font-family:system-ui,sans-serif;max-width:72em;margin:2em auto;
           "background:#fff6ee}code{font-size:0.9em}")
 
 
+#: An asterisk that is part of a symbol (K*(ω), G* = …), not Markdown emphasis: after a capital
+#: or a prime and before a bracket, a space or punctuation (emphasis closes after a small letter).
+_SYMBOL_ASTERISK = re.compile(r"(?<=[A-Z′″])\*(?=[(\s,.;:)]|$)", flags=re.M)
+
+
+def literal_asterisks(markdown_text: str) -> str:
+    """``markdown_text`` with the asterisks of symbols escaped, so that "K*(ω) … K*(ω)" is not
+    set in italics with its asterisks swallowed.
+
+    >>> print(literal_asterisks("the direct K*(ω), *italic* and **bold** text"))
+    the direct K\\*(ω), *italic* and **bold** text
+    """
+    return _SYMBOL_ASTERISK.sub(r"\\*", markdown_text)
+
+
 def report_html(markdown_text: str, title: str = "porolube reproduce") -> str:
     """One HTML page from the report's Markdown (python-markdown, ``tables`` and ``toc`` extensions)."""
     import markdown
 
-    body = markdown.markdown(markdown_text, extensions=["tables", "toc"], output_format="html")
+    body = markdown.markdown(literal_asterisks(markdown_text), extensions=["tables", "toc"], output_format="html")
     return (f"<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{title}</title>\n"
             f"<style>{_STYLE}</style>\n</head>\n<body>\n{body}\n</body>\n</html>\n")
 
 
-def render_figure(stem: str, study, note: str, provenance: dict) -> dict[str, bytes]:
+def render_figure(stem: str, study, note: str, provenance: dict, style: str | None = None) -> dict[str, bytes]:
     """PNG and PDF bytes of one study figure (≈ 1–2 s of CPU, mostly tick-label layout)."""
     from porolube.report.figures import figure_files
     from porolube.report.reproduce_figures import build_figure
 
-    return figure_files({stem: build_figure(stem, study, note)}, provenance)
+    return figure_files({stem: build_figure(stem, study, note, style)}, provenance)
 
 
-def render_figures(study, note: str, provenance: dict, map_fn=None) -> dict[str, bytes]:
+def render_figures(study, note: str, provenance: dict, map_fn=None, style: str | None = None) -> dict[str, bytes]:
     """PNG and PDF bytes of every study figure.
 
     ``map_fn(fn, stems, **shared)`` maps :func:`render_figure` over the figure stems (the
@@ -514,17 +537,18 @@ def render_figures(study, note: str, provenance: dict, map_fn=None) -> dict[str,
     """
     from porolube.report.reproduce_figures import FIGURES
 
-    kwargs = {"study": study, "note": note, "provenance": provenance}
+    kwargs = {"study": study, "note": note, "provenance": provenance, "style": style}
     parts = (map_fn(render_figure, FIGURES, **kwargs) if map_fn is not None
              else [render_figure(stem, **kwargs) for stem in FIGURES])
     return {name: data for part in parts for name, data in part.items()}
 
 
-def study_files(study, map_fn=None) -> dict[str, bytes]:
+def study_files(study, map_fn=None, style: str | None = None) -> dict[str, bytes]:
     """Every file of the study's folder (tables, figures, report), name → bytes.
 
     ``map_fn``: how the figures are drawn (see :func:`render_figures`; the study's job draws
-    them in parallel on its cluster); None draws them here.
+    them in parallel on its cluster); None draws them here.  ``style``: the figures' style,
+    ``paper`` (default) or ``screen`` (:mod:`porolube.report.style`).
     """
     from porolube.io.provenance import provenance
     from porolube.report.reproduce_figures import FIGURES
@@ -535,7 +559,7 @@ def study_files(study, map_fn=None) -> dict[str, bytes]:
     head = f"<!-- {study.settings} -->\n" + (f"**{note}.**\n\n" if note else "")
     files["table_rigid.md"] = (head + rigid_markdown(rigid_rows(study)) + "\n").encode("utf-8")
     files["table_flexible.md"] = (head + flexible_markdown(flexible_rows(study)) + "\n").encode("utf-8")
-    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), map_fn)
+    files |= render_figures(study, note, provenance(input_kind="reproduce study", mode=study.mode), map_fn, style)
     figures = list(FIGURES)
     md = report_markdown(study, figures)
     files["report.md"] = md.encode("utf-8")
@@ -547,11 +571,11 @@ def study_files(study, map_fn=None) -> dict[str, bytes]:
     return files
 
 
-def write_report(study, out_dir: str | Path, map_fn=None) -> list[Path]:
+def write_report(study, out_dir: str | Path, map_fn=None, style: str | None = None) -> list[Path]:
     """Write the study's tables, figures and report into ``out_dir`` as one set (its ``cases/`` stay).
 
-    ``map_fn``: how the figures are drawn (see :func:`render_figures`).
+    ``map_fn``: how the figures are drawn (see :func:`render_figures`); ``style``: theirs.
     """
     from porolube.io.folder import commit_files
 
-    return commit_files(out_dir, study_files(study, map_fn), kind="reproduce")
+    return commit_files(out_dir, study_files(study, map_fn, style), kind="reproduce")
