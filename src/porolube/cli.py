@@ -260,7 +260,7 @@ def _beside_a_complete_run(target: Path) -> Path:
 
 
 # --- fit: creep models fitted to a creep CSV -------------------------------
-from porolube.cli_options import fit_options, material_options, relative_accuracy  # noqa: E402
+from porolube.cli_options import fit_options, material_options, number as _number, relative_accuracy  # noqa: E402,E501
 
 
 def _write_fit_files(target: Path, files: dict[str, bytes]) -> None:

@@ -105,6 +105,19 @@ def test_accuracy_reaches_its_target_from_a_coarse_mesh():
     assert abs(result.linear.stiffness / fine.linear.stiffness - 1) < 0.01
 
 
+def test_a_coarse_run_whose_coarser_level_is_out_of_range_still_estimates_its_creep_and_fit():
+    """At 20 x 6 the level twice as coarse (10 x 3) is below the flexible pad's 12 cells: the
+    creep curve's errors (and through them the fitted parameters' and spectra's) come from the
+    nearer companion instead of going missing without a word."""
+    case = apply_overrides(reference_case("flexible_porous_k1e-15"), ["numerics.nx=20", "numerics.ny=6"])
+    acc = run(case, ("creep",)).accuracy
+    keys = set(acc.estimates)
+    assert {"creep.final_compliance_m2_per_N", "fit.elements[0].K_f_N_per_m2", "spectra.storage_N_per_m2"} <= keys
+    assert acc.companion["level"] == -0.5 and "coarse_level" not in acc.companion
+    assert 0 < acc.estimates["fit.elements[0].K_f_N_per_m2"]
+    assert 0 < acc.estimates["creep.final_compliance_m2_per_N"] < 0.5
+
+
 def _porolube(*args, cwd=None):
     done = subprocess.run([str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=600, cwd=cwd)
     assert "Traceback" not in done.stdout + done.stderr

@@ -212,14 +212,17 @@ def _estimate(r: "_Run", companion=None):
     if companion is None:
         creep = partial.creep is not None and partial.creep.success
         omega = partial.harmonic.direct.omega if partial.harmonic is not None else None
-        companion = acc.companion_run(partial.case, acc.STEADY_LEVEL, creep=False, omega=omega, secant=creep)
-        if companion.case is None:
-            companion = acc.companion_run(partial.case, -acc.STEADY_LEVEL, creep=False, omega=omega, secant=creep)
         # the coarser level: the creep curve's errors, and a second two-level estimate of the rest
         creep_companion = acc.companion_run(partial.case, acc.CREEP_LEVEL, creep=creep, time_error=creep,
                                             omega=omega, secant=creep)
         if creep_companion.case is None:
-            creep_companion = None
+            creep_companion = None  # outside the solvers' ranges: the nearer level gives the creep's errors
+        nearer_creep = creep and creep_companion is None
+        companion = acc.companion_run(partial.case, acc.STEADY_LEVEL, creep=nearer_creep, time_error=nearer_creep,
+                                      omega=omega, secant=creep)
+        if companion.case is None:
+            companion = acc.companion_run(partial.case, -acc.STEADY_LEVEL, creep=nearer_creep,
+                                          time_error=nearer_creep, omega=omega, secant=creep)
     return acc.estimate(partial, companion, creep_companion)
 
 
