@@ -1,0 +1,91 @@
+"""The finite-width rigid slider (2-D Reynolds, Q2 elements) against independent calculations.
+
+* the sine series across the width (porolube.film.width_series: finite differences per
+  term, no shared code) at B/L = 0.5, 1, 2, 4: h_o, K and B within 0.5 % (measured: ~1e-5);
+* the squeeze damping of a linear wedge in closed form, B = 2LW/(mU), for any width
+  (the squeeze and the wedge sources are both uniform, so their pressures are proportional);
+* the half model with its symmetry edge equals the whole-width model;
+* the mass balance: inflow = outflow + side flow;
+* as B/L grows, the per-width load and the mid-width pressure tend to the plane slider's.
+"""
+import numpy as np
+import pytest
+
+from porolube.coupled.rigid_width import finite_rigid_bearing, solve_width_steady, width_linear
+from porolube.film.closed_form import fixed_tilt_slider, wedge_pressure
+from porolube.film.width_series import series_slider
+
+L, MU, U, W_PER_WIDTH = 25e-3, 0.1, 0.02, 600.0
+TILT = 40e-6 * (1.0 - 1.0 / 2.2)
+
+
+def _solve(width, nx=20, nz=10, half=True, load=None):
+    b = finite_rigid_bearing(length=L, width=width, tilt=TILT, viscosity=MU, speed=U, nx=nx, nz=nz, half=half)
+    s = solve_width_steady(b, W_PER_WIDTH * width if load is None else load)
+    return b, s, width_linear(b, s)
+
+
+@pytest.mark.parametrize("aspect", [0.5, 1.0, 2.0, 4.0])
+def test_finite_slider_matches_the_sine_series(aspect):
+    width = aspect * L
+    _, s, lin = _solve(width)
+    ref = series_slider(W_PER_WIDTH * width, TILT, L, width, MU, U)
+    assert abs(s.h_o / ref.h_o - 1) < 5e-3
+    assert abs(lin.stiffness / ref.stiffness - 1) < 5e-3
+    assert abs(lin.damping / ref.damping - 1) < 5e-3
+    # measured on this 20 × 10 half mesh: within 3e-5 of the series for every aspect
+    assert abs(s.h_o / ref.h_o - 1) < 1e-4 and abs(lin.stiffness / ref.stiffness - 1) < 1e-4
+
+
+def test_the_issue_table_of_outlet_films():
+    # the rigid nonporous reference slider at 600 N per metre of width (docs/finite-width.md)
+    for width, h_um in ((0.1, 16.82), (0.05, 15.22), (0.025, 11.97), (0.0125, 7.57)):
+        _, s, _ = _solve(width)
+        assert s.h_o * 1e6 == pytest.approx(h_um, abs=0.006)
+
+
+def test_squeeze_damping_of_a_linear_wedge_is_2LW_over_mU():
+    for width in (0.0125, 0.05):
+        _, s, lin = _solve(width)
+        assert lin.damping == pytest.approx(2 * L * s.load / (TILT * U), rel=1e-9)
+
+
+def test_half_model_equals_the_whole_width_model():
+    _, half, lin_half = _solve(0.025, nx=16, nz=8, half=True)
+    _, full, lin_full = _solve(0.025, nx=16, nz=16, half=False)
+    assert half.h_o == pytest.approx(full.h_o, rel=1e-6)
+    assert lin_half.stiffness == pytest.approx(lin_full.stiffness, rel=1e-6)
+    assert lin_half.damping == pytest.approx(lin_full.damping, rel=1e-9)
+    assert half.side_flow == pytest.approx(full.side_flow, rel=1e-4)
+    assert half.max_pressure == pytest.approx(full.max_pressure, rel=1e-4)
+
+
+def test_mass_balance_and_where_the_peak_sits():
+    _, s, _ = _solve(0.025)
+    assert s.inlet_flow > s.outlet_flow > 0 and s.side_flow > 0
+    assert s.inlet_flow - s.outlet_flow - s.side_flow == pytest.approx(0.0, abs=1e-9 * s.inlet_flow)
+    assert s.max_pressure_z == pytest.approx(0.0125, rel=1e-12)  # the mid-width line
+    assert 0.6 * L < s.max_pressure_x < 0.95 * L
+    assert s.min_film == s.h_o
+
+
+def test_wide_pad_tends_to_the_plane_slider():
+    plane = fixed_tilt_slider(W_PER_WIDTH, TILT, L, MU, U)
+    errors = []
+    for aspect in (4.0, 8.0, 16.0):
+        width = aspect * L
+        _, s, lin = _solve(width, nx=20, nz=16)
+        errors.append(s.h_o / plane.h_o - 1)
+        # at the plane h_o the mid-width pressure approaches the plane one
+        b = finite_rigid_bearing(length=L, width=width, tilt=TILT, viscosity=MU, speed=U, nx=20, nz=16)
+        from porolube.coupled.rigid_width import film_pressure, _mid_section
+
+        state = film_pressure(b, plane.h_o)
+        x, p = _mid_section(b.mesh, b.full_pressure(state.P))
+        gap = np.max(np.abs(p - wedge_pressure(x, plane.h_o, TILT, L, MU, U))) / plane.load * L
+        assert gap < 2.0 / aspect
+    errors = np.abs(errors)
+    assert errors[0] > errors[1] > errors[2]
+    # the side-leakage deficit falls as L/B (the edge zone is O(L) wide): each doubling halves it
+    assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.15)
+    assert errors[1] / errors[2] == pytest.approx(2.0, rel=0.1)
