@@ -335,7 +335,7 @@ def test_overrides_on_raw_data_and_files(tmp_path):
         ("pad..x=1", "--set pad..x: bad key '' (write KEY=VALUE with a dotted ASCII key, e.g. pad.permeability=...)"),
         ("pad.permeability=-1", "pad.permeability: must be ≥ 0 m^2, got -1 (from --set)"),
         ("geometry.lenght=1 mm",
-         "geometry.lenght: unknown key (valid: length, pad_height, inlet_film, film_ratio); "
+         "geometry.lenght: unknown key (valid: length, pad_height, inlet_film, film_ratio, width); "
          "did you mean 'length'? (from --set)"),
         ("numerics.nx=abc", 'numerics.nx: expected an integer, got "abc" (from --set)'),
     ],

@@ -17,7 +17,7 @@ import math
 from typing import Any
 
 from porolube.errors import UserInputError
-from porolube.io.ranges import MAX_FILM_ERROR, Problem, film_nodes, plane_slider_film
+from porolube.io.ranges import MAX_FILM_ERROR, Problem, film_nodes, mean_load, plane_slider_film
 
 __all__ = ["film_mesh_problem", "plane_slider_error", "check_film_mesh"]
 
@@ -46,7 +46,7 @@ def film_mesh_problem(case: Any) -> Problem | None:
     The key is ``operation.load``, or the mesh key (``numerics.first_dx`` or ``numerics.nx``)
     when the load is the default and the mesh was changed.
     """
-    W = case.operation.load
+    W = mean_load(case)  # a finite pad's W/B
     heavy = W * (1.0 + case.perturbation.load_fraction)
     x = film_nodes(case)
     for load, which in ((heavy, "W + ΔW"), (W, "W")):

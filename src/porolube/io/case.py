@@ -37,7 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StringConstraints, ValidationError
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, StrictBool, StrictInt, StringConstraints, ValidationError
 from pydantic import field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
@@ -45,10 +45,11 @@ from porolube.errors import InputWarning, UserInputError
 from porolube.io import ranges
 from porolube.io.case_errors import one_line, suggest
 from porolube.io.case_file import parse_toml, read_capped
+from porolube.io.case_width import finite_load, infinite_to_none
 from porolube.io.history_case import History, history_inapplicable
 from porolube.io.overrides import apply_to_data, depth, override_tag, parse_setting
 from porolube.io.provenance import sha256_bytes
-from porolube.io.units import UnitTag, format_quantity, printable, quantity, show_value
+from porolube.io.units import printable, quantity, show_value
 
 __all__ = [
     "Geometry",
@@ -110,6 +111,7 @@ class Geometry(_Section):
     film_ratio : float — initial inlet/outlet film ratio a = h_i/h_o,init of the slider's geometry,
         which fixes its tilt (dimensionless; not the computed outlet film h_o), in (1, 1000],
         with the tilt m = h_i (1 − 1/a) ≥ 1e-6 L
+    width : float or None — pad width B (m); None (absent or "inf") for the plane model
     """
 
     length: quantity("length", ge=1e-5, le=100.0) = Field(
@@ -121,6 +123,9 @@ class Geometry(_Section):
     film_ratio: quantity("dimensionless", gt=1, le=1000.0) = Field(
         2.2, description="initial inlet/outlet ratio a = h_i/h_o,init (sets the tilt m = h_i (1 - 1/a) ≥ 1e-6 L; "
                          "not the computed h_o); (1, 1000]")
+    width: Annotated[quantity("length", gt=0, optional=True), BeforeValidator(infinite_to_none)] = Field(
+        None, description="pad width B across the sliding direction; absent or \"inf\": the plane (infinitely wide) "
+                          "model; finite: operation.load is a force (docs/finite-width.md)")
 
     @model_validator(mode="after")
     def _thin_film(self) -> "Geometry":
@@ -463,6 +468,11 @@ class Case(_Section):
     output: Output = Output()
     history: History = History()
 
+    @model_validator(mode="before")
+    @classmethod
+    def _finite_load(cls, data: Any) -> Any:
+        return finite_load(data)  # a finite pad's load is a force (N)
+
     @model_validator(mode="after")
     def _within_solver_ranges(self) -> "Case":
         # keys that depend on each other: mesh and pad kind, load and film mesh, times and relaxation
@@ -499,11 +509,15 @@ class Case(_Section):
         data = self.model_dump(mode="json")
         if self.history.kind == "none":
             data.pop("history")
+        if self.geometry.width is None:  # a plane case hashes as before the key existed
+            data["geometry"].pop("width")
         return data
 
     def to_toml_text(self) -> str:
         """The case as a TOML file, SI with units written explicitly; reads back to an equal case."""
-        return _toml_text(self)
+        from porolube.io.case_toml import toml_text
+
+        return toml_text(self)
 
 
 # --------------------------------------------------------------------------- reading
@@ -679,52 +693,6 @@ def apply_overrides(case_or_data: Case | Mapping[str, Any], overrides: Sequence[
 
 
 # --------------------------------------------------------------------------- writing and hashing
-
-
-def _toml_scalar(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    return json.dumps(value, ensure_ascii=False)
-
-
-def _toml_value(model: BaseModel, field: str) -> str:
-    """One scalar field as TOML; a quantity as a string with its SI unit."""
-    value = getattr(model, field)
-    tag = next((m for m in type(model).model_fields[field].metadata if isinstance(m, UnitTag)), None)
-    return _toml_scalar(format_quantity(value, tag.dimension) if tag is not None else value)
-
-
-def _inline_table(model: BaseModel) -> str:
-    return "{ " + ", ".join(f"{f} = {_toml_value(model, f)}" for f in type(model).model_fields) + " }"
-
-
-def _toml_text(case: Case) -> str:
-    lines = [
-        f"# porolube case {case.name!r}: SI values with units written out.",
-        "# Quantities may also be written in other units, e.g. \"25 mm\", \"40 um\", \"15 MPa\".",
-        f"name = {_toml_scalar(case.name)}",
-    ]
-    for section in Case.model_fields:
-        if section == "name":
-            continue
-        model = getattr(case, section)
-        if section == "history" and model.kind == "none":
-            continue
-        lines += ["", f"[{section}]"]
-        for field, info in type(model).model_fields.items():
-            value = getattr(model, field)
-            note = f"  # {info.description}" if info.description else ""
-            if value is None:  # TOML has no null: an unset option is left out
-                lines.append(f"# {field} not set ({info.description})")
-            elif isinstance(value, tuple) and value:
-                lines += [f"{field} = [{note}", *(f"  {_inline_table(item)}," for item in value), "]"]
-            elif isinstance(value, tuple):
-                lines.append(f"{field} = []{note}")
-            else:
-                lines.append(f"{field} = {_toml_value(model, field)}{note}")
-    return "\n".join(lines) + "\n"
 
 
 def case_hash(case: Case) -> str:

@@ -27,6 +27,7 @@ __all__ = [
     "first_problem",
     "inapplicable_settings",
     "film_nodes",
+    "mean_load",
     "plane_slider_time",
     "plane_slider_film",
     "creep_end",
@@ -80,6 +81,10 @@ MAX_NX_RIGID_POROUS = 2000
 MAX_VERTICES = {"rigid": 110_000, "flexible": 40_000}
 #: Most pad mesh vertices of a flexible creep test (its modal basis is dense).
 MAX_CREEP_VERTICES = 8_000
+#: Pad width B as a fraction of L (a finite pad): narrower, the film is a narrow-bearing film
+#: whose 0.5 % accuracy the half-width mesh keeps down to here; wider, the plane model is within
+#: 2 % (docs/finite-width.md) and the graded mesh across the width is no longer fine near the side edges.
+MIN_WIDTH_PER_LENGTH, MAX_WIDTH_PER_LENGTH = 0.05, 100.0
 #: End of a flexible creep test when numerics.t_end is unset (s); porolube.coupled.flexible_run uses it.
 FLEXIBLE_T_END = 1e6
 
@@ -127,6 +132,12 @@ def film_nodes(case: Any) -> Any:
     return graded_nodes(0.0, L, num.nx, first, "both")
 
 
+def mean_load(case: Any) -> float:
+    """The load per unit depth (N/m): operation.load, or a finite pad's W/B (its mean over the width)."""
+    width = getattr(case.geometry, "width", None)
+    return case.operation.load if width is None else case.operation.load / width
+
+
 def plane_slider_film(case: Any, load: float) -> float:
     """h_o (m) of the rigid impermeable plane slider at ``load`` (N/m), in closed form."""
     from porolube.film.closed_form import wedge_outlet_film
@@ -143,7 +154,7 @@ def plane_slider_time(case: Any) -> float:
     """
     from porolube.film.closed_form import wedge_stiffness
 
-    g, W = case.geometry, case.operation.load
+    g, W = case.geometry, mean_load(case)
     h = plane_slider_film(case, W)
     damping = 2.0 * g.length * W / (g.tilt * case.operation.speed)
     return damping / wedge_stiffness(h, g.tilt, g.length, case.lubricant.viscosity, case.operation.speed)
@@ -295,18 +306,38 @@ def _permeability(case: Any) -> Problem | None:
     return None
 
 
+def _width(case: Any) -> Problem | None:
+    B, L = case.geometry.width, case.geometry.length
+    if B is None:
+        return None
+    if case.pad.kind != "rigid":
+        return Problem("geometry.width", f"finite widths are available for rigid pads only (pad.kind = \"rigid\"); "
+                                         f"a flexible pad is plane: leave geometry.width out, got {B:g} m")
+    if case.pad.porous:
+        return Problem("geometry.width", f"finite widths are available for rigid nonporous pads only (pad.permeability "
+                                         f"= 0) in this version; a porous pad is plane: leave geometry.width out, got "
+                                         f"{B:g} m")
+    if not MIN_WIDTH_PER_LENGTH * L <= B <= MAX_WIDTH_PER_LENGTH * L:
+        return Problem("geometry.width", f"must be in [{MIN_WIDTH_PER_LENGTH:g}, {MAX_WIDTH_PER_LENGTH:g}] × "
+                                         f"geometry.length = [{MIN_WIDTH_PER_LENGTH * L:g}, {MAX_WIDTH_PER_LENGTH * L:g}] "
+                                         f"m (what the film mesh across the width resolves; wider, use the plane model: "
+                                         f"leave geometry.width out), got {B:g} m")
+    return None
+
+
 def _load_window(case: Any) -> Problem | None:
     from porolube.film.closed_form import wedge_load
 
-    g, W = case.geometry, case.operation.load
+    g, W = case.geometry, mean_load(case)
     mu, U, m, L = case.lubricant.viscosity, case.operation.speed, g.tilt, g.length
+    mean = "" if g.width is None else f" (the mean load W/B of W = {case.operation.load:g} N)"
     # light load: the plane slider's inlet film h_o + m must stay thin against L
     thin = THIN_FILM * L - m
     lightest = wedge_load(thin, m, L, mu, U)
     if not W >= lightest:
         return Problem("operation.load", f"must be ≥ {lightest:.4g} N/m for this geometry, speed and viscosity "
                                          f"(a lighter load lifts the film above {THIN_FILM:g} × geometry.length: "
-                                         f"not a thin film), got {W:g} N/m")
+                                         f"not a thin film), got {W:g} N/m{mean}")
     # heavy load: h_o/m must stay where the solver's closed-form start brackets it (that the
     # case's film mesh resolves the outlet pressure peak is checked before a run solves, by
     # porolube.coupled.film_check: it takes a film solve, which reading a case never runs)
@@ -314,7 +345,7 @@ def _load_window(case: Any) -> Problem | None:
     if not W <= heaviest:
         return Problem("operation.load", f"must be ≤ {heaviest:.4g} N/m for this geometry, speed and viscosity "
                                          f"(the plane slider's outlet film would fall below {MIN_OUTLET_PER_TILT:g} × "
-                                         f"the tilt), got {W:g} N/m")
+                                         f"the tilt), got {W:g} N/m{mean}")
     return None
 
 
@@ -387,7 +418,7 @@ def _newton(case: Any) -> Problem | None:
 
 
 #: The cross-key checks, in the order they are tried (the first problem is reported).
-CHECKS: tuple[Callable[[Any], Problem | None], ...] = (_pad_depth, _mesh, _permeability, _load_window, _strain, _newton, _times)
+CHECKS: tuple[Callable[[Any], Problem | None], ...] = (_width, _pad_depth, _mesh, _permeability, _load_window, _strain, _newton, _times)
 
 
 def first_problem(case: Any) -> Problem | None:

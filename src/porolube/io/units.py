@@ -102,6 +102,7 @@ DIMENSIONS: dict[str, Dimension] = {
         Dimension("pressure", "a pressure or modulus", "Pa", "Pa", "15 MPa"),
         Dimension("viscosity", "a dynamic viscosity", "Pa*s", "Pa*s", "0.1 Pa*s"),
         Dimension("load_per_depth", "a load per unit depth", "N/m", "N/m", "600 N/m"),
+        Dimension("force", "a force", "N", "N", "15 N"),
         Dimension("speed", "a speed", "m/s", "m/s", "0.02 m/s"),
         Dimension("time", "a time", "s", "s", "7.682 s"),
         Dimension("frequency", "a frequency", "Hz", "Hz", "1 Hz"),
