@@ -51,6 +51,7 @@ def folders(tmp_path_factory):
         ("flexible_porous_k1e-13", ("creep",), ["numerics.nx=12", "numerics.ny=4"]),  # no steady state
         ("rigid_porous_k1e-14", ("history",), ["history.kind=step", "history.load=650 N/m", "history.duration=1 s",
                                                "history.time_tol=1e-4"]),
+        ("rigid_nonporous", ("creep",), ["geometry.width=25 mm", "operation.load=15 N"]),  # a finite pad
     ):
         folder = tmp_path_factory.mktemp(case)
         write_outputs(run(load_case(CASES / f"{case}.toml", settings), analyses), folder, plots=False)

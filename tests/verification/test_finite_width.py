@@ -64,7 +64,7 @@ def test_mass_balance_and_where_the_peak_sits():
     _, s, _ = _solve(0.025)
     assert s.inlet_flow > s.outlet_flow > 0 and s.side_flow > 0
     assert s.inlet_flow - s.outlet_flow - s.side_flow == pytest.approx(0.0, abs=1e-9 * s.inlet_flow)
-    assert s.max_pressure_z == pytest.approx(0.0125, rel=1e-12)  # the mid-width line
+    assert s.max_pressure_z == pytest.approx(0.0125, rel=1e-9)  # the mid-width line
     assert 0.6 * L < s.max_pressure_x < 0.95 * L
     assert s.min_film == s.h_o
 
@@ -89,3 +89,23 @@ def test_wide_pad_tends_to_the_plane_slider():
     # the side-leakage deficit falls as L/B (the edge zone is O(L) wide): each doubling halves it
     assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.15)
     assert errors[1] / errors[2] == pytest.approx(2.0, rel=0.1)
+
+
+def test_swift_stieber_on_a_converging_wedge_changes_nothing_and_clips_a_diverging_one():
+    from porolube.coupled.rigid_width import film_pressure
+
+    kw = dict(length=L, width=0.025, tilt=TILT, viscosity=MU, speed=U, nx=12, nz=6)
+    plain = finite_rigid_bearing(**kw)
+    clipped = finite_rigid_bearing(**kw, cavitation="swift_stieber")
+    s0, s1 = solve_width_steady(plain, 15.0), solve_width_steady(clipped, 15.0)
+    assert s1.h_o == pytest.approx(s0.h_o, rel=1e-10)
+    lin0, lin1 = width_linear(plain, s0), width_linear(clipped, s1)
+    assert lin1.stiffness == pytest.approx(lin0.stiffness, rel=1e-8)
+    assert lin1.damping == pytest.approx(lin0.damping, rel=1e-8)
+    # sliding the other way the film diverges: without cavitation the pressure is all sub-ambient,
+    # with Swift–Stieber it is clipped to ambient (P ≥ 0 and P·R = 0 at every free node)
+    reverse = finite_rigid_bearing(**{**kw, "speed": -U}, cavitation="swift_stieber")
+    state = film_pressure(reverse, s0.h_o)
+    assert state.P.min() >= -1e-9 * s0.max_pressure and state.load < 1e-9 * 15.0
+    sub = film_pressure(finite_rigid_bearing(**{**kw, "speed": -U}), s0.h_o)
+    assert sub.load == pytest.approx(-15.0, rel=1e-10)

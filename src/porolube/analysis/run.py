@@ -150,6 +150,13 @@ def run(
     if analyses is None:
         analyses = ("history",) if case.history.kind != "none" else ("creep",)
     analyses = resolve_analyses(analyses)
+    if case.geometry.width is not None:  # a finite pad: the steady state and K, B (docs/finite-width.md)
+        from porolube.coupled.width_model import finite_analyses
+
+        analyses, estimate = finite_analyses(analyses), False
+        if accuracy is not None or case.numerics.accuracy is not None:
+            raise UserInputError("numerics.accuracy: a finite pad (geometry.width set) has no error estimates yet, so "
+                                 "no accuracy can be asked of it; leave numerics.accuracy (and --accuracy) out")
     if "history" in analyses and case.history.kind == "none":
         raise UserInputError("history: the case has no [history] (set history.kind, or pass history=...)")
     if "history" in analyses:
@@ -284,7 +291,7 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
     r.fields["linear"] = linear
     if "history" in analyses:
         _history_step(r, model, case, steady, progress)
-    needs_spectra = "creep" in analyses
+    needs_spectra = "creep" in analyses and not getattr(model, "finite_width", False)  # finite: steady, K, B
     if needs_spectra:
         creep = r.timed("creep", model.creep, steady, progress, linear)
         r.fields["creep"] = creep

@@ -176,9 +176,11 @@ def case_row(result, frequencies_hz: Sequence[float] = ()) -> dict:
     if s is not None:
         outputs |= {"h_o_m": float(s.h_o), "min_film_m": float(s.min_film)}
     h = result.harmonic
+    width = result.case.geometry.width  # a finite pad's totals, per unit width here (docs/finite-width.md)
     if result.linear is not None:
-        outputs |= {"stiffness_N_per_m2": float(result.linear.stiffness),
-                    "damping_Ns_per_m2": float(result.linear.damping)}
+        per = 1.0 if width is None else width
+        outputs |= {"stiffness_N_per_m2": float(result.linear.stiffness) / per,
+                    "damping_Ns_per_m2": float(result.linear.damping) / per}
     elif h is not None and hasattr(h.system, "coefficients"):  # a rigid pad: K and B of the same system
         outputs["stiffness_N_per_m2"], outputs["damping_Ns_per_m2"] = h.system.coefficients()
     if result.load_curve is not None:

@@ -229,7 +229,12 @@ MODELS: dict[str, type[_BearingModelBase]] = {m.kind: m for m in (RigidModel, Fl
 
 
 def model_for(case, **options) -> _BearingModelBase:
-    """The :data:`MODELS` entry for ``case.pad.kind``, built from the case."""
+    """The :data:`MODELS` entry for ``case.pad.kind``, built from the case (a finite-width pad:
+    :class:`porolube.coupled.width_model.FiniteRigidModel`)."""
+    if getattr(case.geometry, "width", None) is not None:
+        from porolube.coupled.width_model import FiniteRigidModel
+
+        return FiniteRigidModel.from_case(case, **options)
     try:
         cls = MODELS[case.pad.kind]
     except KeyError:

@@ -331,24 +331,47 @@ def _edge_flows(bearing: FiniteRigidBearing, P: np.ndarray, h_o: float) -> tuple
     return -sym * float(w_in @ out), sym * float(w_out @ out), sym * float(w_side @ out)
 
 
-def _mid_section(fm: FilmMesh2D, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(x, P) along the mid-width line z = B/2, sorted in x."""
-    z_mid = 0.5 * fm.width
-    on = np.flatnonzero(np.abs(fm.dof_z - z_mid) < 1e-9 * fm.width)
-    order = np.argsort(fm.dof_x[on])
-    return fm.dof_x[on][order], P[on][order]
+def _probe(fm: FilmMesh2D, P: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The Q2 pressure field at points (x, z) (Pa)."""
+    return fm.basis.probes(np.vstack([np.ravel(x), np.ravel(z)])) @ P
+
+
+def _mid_section(fm: FilmMesh2D, P: np.ndarray, n: int = 401) -> tuple[np.ndarray, np.ndarray]:
+    """(x, P) along the mid-width line z = B/2 at ``n`` points (the Q2 field sampled; a half model's
+    symmetry edge)."""
+    x = np.linspace(0.0, fm.length, n)
+    z = np.full(n, 0.5 * fm.width * (1.0 - 1e-12))  # inside the mesh of a half model
+    return x, _probe(fm, P, x, z)
+
+
+def _pressure_peak(fm: FilmMesh2D, P: np.ndarray) -> tuple[float, float, float]:
+    """(max P, x, z) of the Q2 field: the largest DOF value refined on a 41 × 41 sampling of the
+    cells around it (Pa, m, m)."""
+    i = int(np.argmax(P))
+    x0, z0 = fm.dof_x[i], fm.dof_z[i]
+    xs, zs = np.unique(fm.mesh.p[0]), np.unique(fm.mesh.p[1])
+    def span(v, nodes):
+        j = np.searchsorted(nodes, v)
+        return nodes[max(j - 1, 0)], nodes[min(j + 1, nodes.size - 1)]
+    (xa, xb), (za, zb) = span(x0, xs), span(z0, zs)
+    gx, gz = np.meshgrid(np.linspace(xa, xb, 41), np.linspace(za, zb * (1.0 - 1e-12), 41))
+    values = _probe(fm, P, gx, gz)
+    k = int(np.argmax(values))
+    if values[k] <= P[i]:
+        return float(P[i]), float(x0), float(z0)
+    return float(values[k]), float(gx.ravel()[k]), float(gz.ravel()[k])
 
 
 def _steady_result(bearing, state: _FilmState, h_o: float, iterations: int, history) -> WidthSteadyResult:
     fm = bearing.mesh
     P = bearing.full_pressure(state.P)
     inlet, outlet, side = _edge_flows(bearing, P, h_o)
-    i = int(np.argmax(P))
+    peak, peak_x, peak_z = _pressure_peak(fm, P)
     x, p_mid = _mid_section(fm, P)
     return WidthSteadyResult(
         success=True, message=f"converged in {iterations} Newton iterations in h_o",
         iterations=iterations, residual_history=tuple(history), load=state.load, width=bearing.width, h_o=h_o,
-        min_film=h_o, max_pressure=float(P[i]), max_pressure_x=float(fm.dof_x[i]), max_pressure_z=float(fm.dof_z[i]),
+        min_film=h_o, max_pressure=peak, max_pressure_x=peak_x, max_pressure_z=peak_z,
         inlet_flow=inlet, outlet_flow=outlet, side_flow=side, leakage=0.0,
         x=x, P=p_mid, h=bearing.gap(h_o)(x), P_dofs=P, mesh=fm)
 

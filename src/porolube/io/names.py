@@ -108,6 +108,16 @@ NAMES: dict[str, Name] = _table(
     Name("max_pressure_Pa", "maximum film pressure", "Pa"),
     Name("subambient_length_m", "length of sub-ambient film", "m"),
     Name("capacity_N_per_m", "load capacity", "N/m", per_depth=True),
+    # a finite-width pad (docs/finite-width.md): totals for the pad
+    Name("z_m", "position z across the width", "m"),
+    Name("width_m", "pad width B", "m"),
+    Name("load_N", "load W, the pad's total", "N"),
+    Name("max_pressure_x_m", "x of the maximum film pressure", "m"),
+    Name("max_pressure_z_m", "z of the maximum film pressure, from a side edge", "m"),
+    Name("inlet_flow_m3_per_s", "inlet flow", "m³/s"),
+    Name("outlet_flow_m3_per_s", "outlet flow", "m³/s"),
+    Name("side_flow_m3_per_s", "flow out through the film's side edges", "m³/s"),
+    Name("leakage_m3_per_s", "leakage into the pad", "m³/s"),
     # linear coefficients and spectra
     Name("stiffness_N_per_m2", "stiffness K = −dW/dh_o", "N/m²", per_depth=True),
     Name("damping_Ns_per_m2", "damping B", "N·s/m²", per_depth=True),
@@ -205,7 +215,7 @@ NAMES: dict[str, Name] = _table(
     Name("impedance_loss_N_per_m2", "loss K″ of the direct impedance at the mean load", "N/m²", per_depth=True),
     # fits of what instruments measure (porolube fit): relaxation, oscillation, load histories
     Name("modulus_Pa", "relaxation modulus G", "Pa"),
-    Name("stiffness_N_per_m", "relaxation stiffness K", "N/m"),
+    Name("stiffness_N_per_m", "stiffness K: a relaxation stiffness (a fit), or −dW/dh_o of a finite pad", "N/m"),
     Name("stress_Pa", "stress σ", "Pa"),
     Name("strain", "strain ε"),
     Name("frequency_Hz", "frequency f", "Hz"),

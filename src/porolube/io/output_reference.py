@@ -67,8 +67,10 @@ FILES: tuple[OutputFile, ...] = (
                "step and its diagnostics, warnings, timings, the inputs as typed and the resolved case, provenance "
                "(keys: below; JSON Schema: `porolube/data/result.schema.json`)"),
     OutputFile("case.toml", "run", "always", "the resolved case: `porolube run case.toml` runs it again"),
-    OutputFile("profiles.csv", "run", "a steady state", "the film at the steady state",
-               ("x_m", "h_m", "P_Pa")),
+    OutputFile("profiles.csv", "run", "a steady state", "the film at the steady state (a finite pad: along its "
+               "mid-width line)", ("x_m", "h_m", "P_Pa")),
+    OutputFile("film_map.csv", "run", "finite pads", "the film pressure over the pad's whole face, at every node of "
+               "the film mesh (docs/finite-width.md)", ("x_m", "z_m", "h_m", "P_Pa")),
     OutputFile("profiles_vs_rigid.csv", "run", "flexible pads", "the film beside the rigid pad's with the same k",
                ("x_m", "h_m", "P_Pa", "u_y_m", "h_rigid_m", "P_rigid_Pa")),
     OutputFile("creep.csv", "run", "a creep test", "the creep test (`porolube fit` reads it as it is)",
@@ -157,9 +159,12 @@ RESULT_BLOCKS: dict[str, str] = {
                    "130), `message`, `diagnostics` (plain numbers, e.g. the load capacity)",
     "later_failures": "further failed steps, as `failed_step`",
     "steady": "the steady state at W: h_o, minimum film, inlet film, load centre, flows, friction, pressures, "
-              "solver counters",
-    "companions": "flexible pads: `rigid_pad`, the steady state of the rigid pad with the same k",
-    "linear": "the linearised bearing: stiffness K = −dW/dh_o, damping B, τ = B/K",
+              "solver counters; a finite pad (docs/finite-width.md): totals, `load_N`, `width_m`, flows in m³/s "
+              "(`side_flow_m3_per_s`, `leakage_m3_per_s`) and where the maximum pressure sits",
+    "companions": "flexible pads: `rigid_pad`, the steady state of the rigid pad with the same k; finite pads: "
+                  "`plane`, the plane pad at the same mean load W/B",
+    "linear": "the linearised bearing: stiffness K = −dW/dh_o, damping B, τ = B/K (a finite pad: totals, "
+              "`stiffness_N_per_m`, `damping_Ns_per_m`)",
     "creep": "the creep test: ΔW, whether and when C(t) settled, its final value, step counters and, for "
              "flexible pads, the worst mass and load balance",
     "fit": "the run's automatic fit of C(t): form, `elements` (K_f, ν, α and their standard errors), the "
@@ -362,7 +367,9 @@ def result_schema() -> dict:
                               "message": {"type": "string"}, "diagnostics": {"type": "object"}}}
     steady = _step("h_o_m", "load_N_per_m", "min_film_m", "inlet_film_m", "load_centre_m", "inlet_flow_m2_per_s",
                    "outlet_flow_m2_per_s", "leakage_m2_per_s", "friction_N_per_m", "min_pressure_Pa",
-                   "max_pressure_Pa", "subambient_length_m", "max_deflection_m", required=("h_o_m",))
+                   "max_pressure_Pa", "subambient_length_m", "max_deflection_m", "load_N", "width_m",
+                   "max_pressure_x_m", "max_pressure_z_m", "inlet_flow_m3_per_s", "outlet_flow_m3_per_s",
+                   "side_flow_m3_per_s", "leakage_m3_per_s", required=("h_o_m",))
     properties = {
         "schema_version": {"const": 2, "description": RESULT_BLOCKS["schema_version"]},
         "status": {"enum": ["complete", "partial", "failed"], "description": RESULT_BLOCKS["status"]},
@@ -375,8 +382,10 @@ def result_schema() -> dict:
         "later_failures": {"type": "array", "items": failure, "description": RESULT_BLOCKS["later_failures"]},
         "steady": {**steady, "description": RESULT_BLOCKS["steady"]},
         "companions": {"type": "object", "additionalProperties": steady, "description": RESULT_BLOCKS["companions"]},
-        "linear": {**_numbers("stiffness_N_per_m2", "damping_Ns_per_m2", "tau_s",
-                              required=("stiffness_N_per_m2", "damping_Ns_per_m2")),
+        "linear": {**_numbers("stiffness_N_per_m2", "damping_Ns_per_m2", "stiffness_N_per_m", "damping_Ns_per_m",
+                              "tau_s"),
+                   "anyOf": [{"required": ["stiffness_N_per_m2", "damping_Ns_per_m2"]},
+                             {"required": ["stiffness_N_per_m", "damping_Ns_per_m"]}],
                    "description": RESULT_BLOCKS["linear"]},
         "creep": {**_step("delta_W_N_per_m", "load_N_per_m", "t_end_s", "final_compliance_m2_per_N",
                           "max_mass_imbalance", "max_load_imbalance", required=("delta_W_N_per_m", "settled")),

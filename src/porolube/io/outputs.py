@@ -13,6 +13,7 @@ file                           when
 ``result.json``                always (``"status"``: complete, partial or failed)
 ``case.toml``                  always: the resolved case
 ``profiles.csv``               a steady state: x, h, P
+``film_map.csv``               a finite pad: x, z, h, P over the pad's face
 ``profiles_vs_rigid.csv``      a flexible pad: with u_y and the rigid pad's h, P
 ``creep.csv``                  a creep test: t, D, C
 ``creep_balances.csv``         a flexible pad's creep: mass and load balance per step
@@ -103,6 +104,10 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None,
     s = result.steady
     if s is not None:
         files["profiles.csv"] = table_bytes({"x_m": s.x, "h_m": s.h, "P_Pa": s.P})
+        if getattr(s, "P_dofs", None) is not None:  # a finite pad: the whole face (docs/finite-width.md)
+            from porolube.report.width_plots import face_table
+
+            files["film_map.csv"] = table_bytes(face_table(s))
         rigid = result.companions.get("rigid_pad")
         if rigid is not None:
             files["profiles_vs_rigid.csv"] = table_bytes({

@@ -152,6 +152,12 @@ def _pore_pressure(result, caption):
     return fig
 
 
+def _width_pressure(result, caption):
+    from porolube.report.width_plots import width_figure
+
+    return width_figure(result.steady, result.companions.get("plane"), _figure((12, 4.5), layout="constrained"))
+
+
 def _creep(result, caption):
     """The creep compliance of a creep test without a fitted chain."""
     fig = _figure((6.5, 4.5))
@@ -210,6 +216,7 @@ _FIGURES = {
     "damping": (_damping, 2.0), "creep": (_creep, 2.0), "spectra_direct": (_spectra_direct, 4.0),
     "harmonic_comparison": (_harmonic_comparison, 5.5), "load_curve": (_load_curve, 2.5),
     "history": (_history, 3.0), "history_loop": (_history_loop, 2.5), "history_snapshots": (_history_snapshots, 3.0),
+    "width_pressure": (_width_pressure, 4.0),
 }
 
 
@@ -217,6 +224,8 @@ def figure_stems(result) -> list[str]:
     """The stems of the figures :func:`run_figures` draws for ``result``, in order (none drawn)."""
     stems = []
     s = result.steady
+    if s is not None and hasattr(s, "P_dofs"):  # a finite-width pad (docs/finite-width.md)
+        return ["width_pressure"]
     if s is not None:
         stems.append("profiles")
         if result.companions.get("rigid_pad") is not None:
