@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/bench_finite_width.py                 # timing of the square pad, 7 repeats
     .venv/bin/python benchmarks/bench_finite_width.py --command       # `porolube run` of it, whole process, 5 repeats
     .venv/bin/python benchmarks/bench_finite_width.py --tables        # the validation and B/L tables (~1 min)
+    .venv/bin/python benchmarks/bench_finite_width.py --permeability "1e-14 m^2" --repeats 3   # a porous square pad
 
 The timing runs :func:`porolube.run` on ``examples/finite_width/square_pad.toml`` (a 25 mm
 square rigid nonporous pad at 15 N: the 2-D film on its default mesh, the load-controlled
@@ -33,11 +34,11 @@ L, MU, U = 25e-3, 0.1, 0.02
 TILT = 40e-6 * (1.0 - 1.0 / 2.2)
 
 
-def bench(repeats: int) -> float:
+def bench(repeats: int, permeability: str | None = None) -> float:
     from porolube import run
     from porolube.io.case import load_case
 
-    case = load_case(SQUARE)
+    case = load_case(SQUARE, [] if permeability is None else [f"pad.permeability={permeability}"])
     run(case)
     times = []
     for _ in range(repeats):
@@ -45,7 +46,7 @@ def bench(repeats: int) -> float:
         r = run(case)
         times.append(time.perf_counter() - t0)
     med = statistics.median(times)
-    print(f"porolube.run(square_pad): median {med:.3f} s, min {min(times):.3f}, max {max(times):.3f} "
+    print(f"porolube.run(square_pad{'' if permeability is None else ', k = ' + permeability}): median {med:.3f} s, min {min(times):.3f}, max {max(times):.3f} "
           f"({repeats} repeats); h_o = {r.steady.h_o * 1e6:.5f} µm, K = {r.linear.stiffness:.6e} N/m, "
           f"B = {r.linear.damping:.6e} N·s/m; target ≤ {TARGET_S:g} s")
     return med
@@ -132,9 +133,13 @@ def main() -> int:
     p.add_argument("--repeats", type=int, default=7)
     p.add_argument("--command", action="store_true")
     p.add_argument("--tables", action="store_true")
+    p.add_argument("--permeability", help="time a porous square pad instead, e.g. '1e-14 m^2' (no target)")
     args = p.parse_args()
     if args.tables:
         tables()
+        return 0
+    if args.permeability:
+        bench(args.repeats, args.permeability)
         return 0
     med = command(min(args.repeats, 5)) if args.command else bench(args.repeats)
     return 0 if med <= TARGET_S else 1

@@ -4,8 +4,9 @@
   pad's totals (load in N, K in N/m, B in N·s/m, where the maximum pressure sits, the side
   flow), the film map and its figure; the numbers equal the in-process run and the sine
   series (docs/validation.md, "Finite-width rigid slider");
-* a bad width, a per-depth load on a finite pad, a finite flexible or porous pad, or an
-  analysis a finite pad does not have yet is one line naming the key, exit 2;
+* a bad width, a per-depth load on a finite pad, a finite flexible pad, or an analysis a
+  finite pad does not have yet is one line naming the key, exit 2;
+* a porous finite pad runs, and what leaks into it balances the film's flows;
 * a plane case is unchanged: same hash, no width in its written case.toml;
 * a sweep over geometry.width runs and its rows equal single runs.
 """
@@ -77,8 +78,6 @@ def test_run_api_and_the_example_case_agree():
     (["geometry.width=25mm", "operation.load=600N/m"], "operation.load: a finite pad"),
     (["geometry.width=25mm", "operation.load=15N", "pad.kind=flexible"],
      "geometry.width: finite widths are available for rigid pads only"),
-    (["geometry.width=25mm", "operation.load=15N", "pad.permeability=1e-15 m^2"],
-     "geometry.width: finite widths are available for rigid nonporous pads only"),
 ])
 def test_bad_widths_and_loads_are_one_line_exit_2(settings, start, tmp_path):
     args = [a for s in settings for a in ("--set", s)]
@@ -115,3 +114,13 @@ def test_a_sweep_over_the_width(tmp_path):
         assert row["h_o_m"] == pytest.approx(single.steady.h_o, rel=1e-12)
         # the table's stiffness and damping are per unit depth: a finite pad's totals over its width
         assert row["stiffness_N_per_m2"] == pytest.approx(single.linear.stiffness / row["geometry.width_m"], rel=1e-12)
+
+
+def test_a_porous_finite_pad_runs_and_leaks(tmp_path):
+    out = tmp_path / "out"
+    done = porolube_cli("run", SQUARE, "--set", "pad.permeability=1e-14 m^2", "--no-plots", "--out", out)
+    assert done.returncode == 0, done.stderr
+    s = json.loads((out / "result.json").read_text())["steady"]
+    assert s["leakage_m3_per_s"] > 0 and s["h_o_m"] < 11.9696e-6
+    assert s["inlet_flow_m3_per_s"] == pytest.approx(
+        s["outlet_flow_m3_per_s"] + s["side_flow_m3_per_s"] + s["leakage_m3_per_s"], rel=1e-9)

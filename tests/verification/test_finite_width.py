@@ -109,3 +109,56 @@ def test_swift_stieber_on_a_converging_wedge_changes_nothing_and_clips_a_divergi
     assert state.P.min() >= -1e-9 * s0.max_pressure and state.load < 1e-9 * 15.0
     sub = film_pressure(finite_rigid_bearing(**{**kw, "speed": -U}), s0.h_o)
     assert sub.load == pytest.approx(-15.0, rel=1e-10)
+
+
+# --------------------------------------------------------------------------- a rigid porous pad of finite width
+
+
+def test_3d_darcy_pad_against_its_closed_form_mode():
+    # P = sin(πx/L) sin(πz/B) on the top face, drained sides, impermeable bottom: the pore
+    # pressure is P cosh(κ(y + H))/cosh(κH), κ = π√(1/L² + 1/B²), so the leakage into the
+    # pad is (k/μ) κ tanh(κH) ∫∫ P dA = (k/μ) κ tanh(κH) 4LB/π²
+    from porolube.film.reynolds2d import film_mesh_2d
+    from porolube.pad.darcy3d import darcy_pad_3d
+
+    B, H, k = 0.025, 6.25e-3, 1e-14
+    fm = film_mesh_2d(L, B, 12, 6)
+    pad = darcy_pad_3d(fm, H, k, MU, ny=4)
+    x, z = fm.dof_x[fm.free], fm.dof_z[fm.free]
+    leak = 2.0 * np.sum(pad.dtn @ (np.sin(np.pi * x / L) * np.sin(np.pi * z / B)))
+    kappa = np.pi * np.hypot(1 / L, 1 / B)
+    assert leak == pytest.approx(k / MU * kappa * np.tanh(kappa * H) * 4 * L * B / np.pi**2, rel=1e-4)  # 1.7e-5
+    assert np.allclose(pad.dtn, pad.dtn.T) and np.linalg.eigvalsh(pad.dtn).min() > 0
+
+
+def _porous(k, width=0.025, nx=8, nz=4, half=True, ny=3):
+    b = finite_rigid_bearing(length=L, width=width, tilt=TILT, viscosity=MU, speed=U, nx=nx, nz=nz, half=half,
+                             permeability=k, pad_height=6.25e-3, ny=ny)
+    s = solve_width_steady(b, W_PER_WIDTH * width)
+    return b, s, width_linear(b, s)
+
+
+def test_porous_finite_pad_conserves_mass_through_the_film_and_the_pad():
+    b, s, lin = _porous(1e-14)
+    assert s.leakage > 0 and s.side_flow > 0
+    assert s.inlet_flow - s.outlet_flow - s.side_flow - s.leakage == pytest.approx(0.0, abs=1e-10 * s.inlet_flow)
+    # what enters the pad through the film leaves through its drained side faces
+    pad = b.pad
+    p = pad.pore_pressure(s.P_dofs[b.mesh.free])
+    drained = np.setdiff1d(np.arange(pad.basis.N), np.concatenate([pad.top, pad.free]))
+    assert -2.0 * np.sum((pad.stiffness @ p)[drained]) == pytest.approx(s.leakage, rel=1e-8)
+    # the pad lets lubricant escape: a thinner film than the impermeable pad's
+    _, s0, _ = _solve(0.025, nx=8, nz=4)
+    assert s.h_o < s0.h_o
+
+
+def test_porous_half_model_equals_the_whole_width_model_and_tends_to_the_impermeable_pad():
+    _, half, lin_half = _porous(1e-14, nx=6, nz=3)
+    _, full, lin_full = _porous(1e-14, nx=6, nz=6, half=False)
+    assert half.h_o == pytest.approx(full.h_o, rel=1e-6)
+    assert half.leakage == pytest.approx(full.leakage, rel=1e-4)
+    assert lin_half.stiffness == pytest.approx(lin_full.stiffness, rel=1e-6)
+    assert lin_half.damping == pytest.approx(lin_full.damping, rel=1e-6)
+    _, tight, lin_tight = _porous(1e-26, nx=6, nz=3)  # slip φ = √k/α = 1e-12 m
+    _, s0, lin0 = _solve(0.025, nx=6, nz=3)
+    assert tight.h_o == pytest.approx(s0.h_o, rel=1e-6) and lin_tight.stiffness == pytest.approx(lin0.stiffness, rel=1e-5)

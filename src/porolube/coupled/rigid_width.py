@@ -39,6 +39,8 @@ __all__ = ["FiniteRigidBearing", "finite_rigid_bearing", "finite_rigid_bearing_f
 
 #: Cells across the half width when the case does not say (numerics.nx sets the cells along x).
 DEFAULT_NZ = 24
+#: Most Q2 cells along x of a porous finite pad's film (its condensed pad is dense on the film's DOFs).
+POROUS_CELLS_X = 12
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,8 +87,9 @@ class FiniteRigidBearing:
 
 def finite_rigid_bearing(*, length: float, width: float, tilt: float, viscosity: float, speed: float,
                          nx: int = 40, nz: int = DEFAULT_NZ, half: bool = True, cavitation: str = "none",
-                         permeability: float = 0.0, slip_coefficient: float = 0.1) -> FiniteRigidBearing:
-    """Build a finite-width rigid impermeable pad from plain numbers (SI).
+                         permeability: float = 0.0, slip_coefficient: float = 0.1, pad_height: float = 6.25e-3,
+                         ny: int = 4) -> FiniteRigidBearing:
+    """Build a finite-width rigid pad, impermeable or porous, from plain numbers (SI).
 
     Parameters
     ----------
@@ -96,15 +99,25 @@ def finite_rigid_bearing(*, length: float, width: float, tilt: float, viscosity:
     nx, nz : int — Q2 cells along x and across the modelled width
     half : bool — solve the half 0 ≤ z ≤ B/2 with a symmetry edge (True) or the whole width
     cavitation : str — "none" or "swift_stieber"
-    permeability : float — k (m²); a porous finite pad is not available yet, so it must be 0
-    slip_coefficient : float — α_BJ (unused for k = 0)
+    permeability : float — k (m²); 0 for an impermeable pad
+    slip_coefficient : float — Beavers–Joseph α_BJ (unused for k = 0)
+    pad_height : float — H (m), the porous pad's depth (unused for k = 0)
+    ny : int — Hex2 cells through a porous pad's depth (:mod:`porolube.pad.darcy3d`)
     """
-    if permeability > 0:
-        raise UserInputError("geometry.width: a finite-width porous rigid pad is not available yet "
-                             "(finite widths work for rigid nonporous pads; leave geometry.width out for a porous one)")
-    return FiniteRigidBearing(mesh=film_mesh_2d(length, width, nx, nz, half=half),
-                              film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=0.0),
-                              tilt=tilt, length=length, width=width, cavitation=cavitation)
+    if permeability < 0:
+        raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
+    if slip_coefficient <= 0:
+        raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
+    mesh = film_mesh_2d(length, width, nx, nz, half=half)
+    porous = permeability > 0
+    pad = None
+    if porous:
+        from porolube.pad.darcy3d import darcy_pad_3d
+
+        pad = darcy_pad_3d(mesh, pad_height, permeability, viscosity, ny=ny)
+    slip = float(np.sqrt(permeability) / slip_coefficient) if porous else 0.0
+    return FiniteRigidBearing(mesh=mesh, film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=slip),
+                              tilt=tilt, length=length, width=width, cavitation=cavitation, pad=pad)
 
 
 def finite_rigid_bearing_from_case(case, *, half: bool = True, nx: int | None = None,
@@ -119,22 +132,31 @@ def finite_rigid_bearing_from_case(case, *, half: bool = True, nx: int | None = 
         raise UserInputError("geometry.width: the case is a plane (infinitely wide) pad; set a finite width")
     if case.pad.kind != "rigid":
         raise UserInputError("geometry.width: finite widths are available for rigid pads only (pad.kind = \"rigid\")")
-    cells_x = width_cells_x(num.nx) if nx is None else nx
+    porous = case.pad.permeability > 0
+    cells_x = width_cells_x(num.nx, porous) if nx is None else nx
     cells_z = width_cells_z(cells_x, g.width / g.length) if nz is None else nz
     return finite_rigid_bearing(length=g.length, width=g.width, tilt=g.tilt, viscosity=case.lubricant.viscosity,
                                 speed=case.operation.speed, nx=cells_x, nz=cells_z, half=half,
                                 cavitation=num.cavitation, permeability=case.pad.permeability,
-                                slip_coefficient=case.pad.slip_coefficient)
+                                slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
+                                ny=width_cells_y(num.ny))
 
 
-def width_cells_x(nx: int) -> int:
+def width_cells_x(nx: int, porous: bool = False) -> int:
     """Q2 cells along x for a case's ``numerics.nx`` (linear cells of the plane film): nx/5, at least 8.
 
     A Q2 cell has three nodes along x and the film's error falls as the fourth power of the
     cell size there (docs/validation.md, "Finite-width rigid slider"), so nx/5 Q2 cells are
-    far finer than the plane film's nx linear cells.
+    far finer than the plane film's nx linear cells.  A porous pad's film has at most
+    :data:`POROUS_CELLS_X` (its 3-D pad is condensed onto every film DOF, a dense matrix).
     """
-    return max(8, int(round(nx / 5)))
+    cells = max(8, int(round(nx / 5)))
+    return min(cells, POROUS_CELLS_X) if porous else cells
+
+
+def width_cells_y(ny: int) -> int:
+    """Hex2 cells through a porous finite pad's depth for a case's ``numerics.ny`` (Q1 cells of the plane pad): ny/6, at least 3."""
+    return max(3, int(round(ny / 6)))
 
 
 def width_cells_z(cells_x: int, aspect: float) -> int:
@@ -150,7 +172,7 @@ class _FilmState:
     """The film solved at one h_o: pressures, the Jacobian and the load's derivatives."""
 
     P: np.ndarray  # free DOFs
-    J: sp.csc_matrix
+    J: sp.csc_matrix | np.ndarray
     dR_dh: np.ndarray
     dR_dhdot: np.ndarray
     load: float
@@ -159,10 +181,27 @@ class _FilmState:
 
 
 def _operator(bearing: FiniteRigidBearing, forms: FilmForms):
-    A = forms.A
+    """The film's operator on its free DOFs: sparse, or dense with a porous pad's S added."""
     if bearing.pad is not None:
-        A = A + bearing.pad.dtn
-    return sp.csc_matrix(A)
+        return forms.A.toarray() + bearing.pad.dtn
+    return sp.csc_matrix(forms.A)
+
+
+def _factor(J):
+    """A ``solve(rhs)`` for J, sparse (SuperLU) or dense (LAPACK)."""
+    if sp.issparse(J):
+        return spla.splu(sp.csc_matrix(J)).solve
+    import scipy.linalg as la
+
+    lu = la.lu_factor(J, check_finite=False)
+    return lambda rhs: la.lu_solve(lu, rhs, check_finite=False)
+
+
+def _diag_scale(d: np.ndarray, A, shift: np.ndarray):
+    """diag(d) A + diag(shift), sparse or dense as A."""
+    if sp.issparse(A):
+        return sp.csc_matrix(sp.diags(d) @ A + sp.diags(shift))
+    return d[:, None] * A + np.diag(shift)
 
 
 def film_pressure(bearing: FiniteRigidBearing, h_o: float, P0: np.ndarray | None = None,
@@ -176,7 +215,7 @@ def film_pressure(bearing: FiniteRigidBearing, h_o: float, P0: np.ndarray | None
     forms = bearing.forms(h_o)
     A = _operator(bearing, forms)
     sym = bearing.mesh.symmetry_factor
-    P = spla.spsolve(A, forms.b)
+    P = _factor(A)(forms.b)
     it = 1
     dR_dh = forms.dA @ P - forms.db
     J, dR_dhdot = A, forms.mass
@@ -189,15 +228,15 @@ def film_pressure(bearing: FiniteRigidBearing, h_o: float, P0: np.ndarray | None
             psi, da, db = fischer_burmeister(P / p_s, R / r_s)
             if np.max(np.abs(psi)) <= tol and it > 1:
                 break
-            J = sp.csc_matrix(sp.diags(db / r_s) @ A + sp.diags(da / p_s))
-            P = P - spla.spsolve(J, psi)
+            J = _diag_scale(db / r_s, A, da / p_s)
+            P = P - _factor(J)(psi)
         else:
             raise NoSteadyStateError(f"finite-width film: the Swift–Stieber complementarity did not converge in "
                                      f"{max_iter} semismooth Newton steps at h_o = {h_o:.4e} m",
                                      diagnostics={"h_o_m": h_o})
         R = A @ P - forms.b
         psi, da, db = fischer_burmeister(P / p_s, R / r_s)
-        J = sp.csc_matrix(sp.diags(db / r_s) @ A + sp.diags(da / p_s))
+        J = _diag_scale(db / r_s, A, da / p_s)
         dR_dh = (db / r_s) * (forms.dA @ P - forms.db)
         dR_dhdot = (db / r_s) * forms.mass
     return _FilmState(P=P, J=J, dR_dh=dR_dh, dR_dhdot=dR_dhdot, load=sym * float(forms.mass @ P), iterations=it,
@@ -207,10 +246,9 @@ def film_pressure(bearing: FiniteRigidBearing, h_o: float, P0: np.ndarray | None
 def _load_derivatives(bearing: FiniteRigidBearing, state: _FilmState, h_o: float) -> tuple[float, float]:
     """(K, B): −dW/dh_o (N/m) and −∂W/∂ḣ_o (N·s/m) from the exact Jacobian."""
     sym = bearing.mesh.symmetry_factor
-    weights = state.weights
-    lu = spla.splu(state.J)
-    k = sym * float(weights @ lu.solve(state.dR_dh))
-    b = sym * float(weights @ lu.solve(state.dR_dhdot))
+    solve = _factor(state.J)
+    k = sym * float(state.weights @ solve(state.dR_dh))
+    b = sym * float(state.weights @ solve(state.dR_dhdot))
     return k, b
 
 
@@ -372,7 +410,8 @@ def _steady_result(bearing, state: _FilmState, h_o: float, iterations: int, hist
         success=True, message=f"converged in {iterations} Newton iterations in h_o",
         iterations=iterations, residual_history=tuple(history), load=state.load, width=bearing.width, h_o=h_o,
         min_film=h_o, max_pressure=peak, max_pressure_x=peak_x, max_pressure_z=peak_z,
-        inlet_flow=inlet, outlet_flow=outlet, side_flow=side, leakage=0.0,
+        inlet_flow=inlet, outlet_flow=outlet, side_flow=side,
+        leakage=0.0 if bearing.pad is None else fm.symmetry_factor * float(np.sum(bearing.pad.dtn @ state.P)),
         x=x, P=p_mid, h=bearing.gap(h_o)(x), P_dofs=P, mesh=fm)
 
 

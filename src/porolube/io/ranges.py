@@ -81,7 +81,7 @@ MAX_NX_RIGID_POROUS = 2000
 MAX_VERTICES = {"rigid": 110_000, "flexible": 40_000}
 #: Most pad mesh vertices of a flexible creep test (its modal basis is dense).
 MAX_CREEP_VERTICES = 8_000
-#: Pad width B as a fraction of L (a finite pad): narrower, the film is a narrow-bearing film
+#: Pad width B as a fraction of L (a finite rigid pad): narrower, the film is a narrow-bearing film
 #: whose 0.5 % accuracy the half-width mesh keeps down to here; wider, the plane model is within
 #: 2 % (docs/finite-width.md) and the graded mesh across the width is no longer fine near the side edges.
 MIN_WIDTH_PER_LENGTH, MAX_WIDTH_PER_LENGTH = 0.05, 100.0
@@ -313,10 +313,6 @@ def _width(case: Any) -> Problem | None:
     if case.pad.kind != "rigid":
         return Problem("geometry.width", f"finite widths are available for rigid pads only (pad.kind = \"rigid\"); "
                                          f"a flexible pad is plane: leave geometry.width out, got {B:g} m")
-    if case.pad.porous:
-        return Problem("geometry.width", f"finite widths are available for rigid nonporous pads only (pad.permeability "
-                                         f"= 0) in this version; a porous pad is plane: leave geometry.width out, got "
-                                         f"{B:g} m")
     if not MIN_WIDTH_PER_LENGTH * L <= B <= MAX_WIDTH_PER_LENGTH * L:
         return Problem("geometry.width", f"must be in [{MIN_WIDTH_PER_LENGTH:g}, {MAX_WIDTH_PER_LENGTH:g}] × "
                                          f"geometry.length = [{MIN_WIDTH_PER_LENGTH * L:g}, {MAX_WIDTH_PER_LENGTH * L:g}] "
