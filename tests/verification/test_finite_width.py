@@ -162,3 +162,24 @@ def test_porous_half_model_equals_the_whole_width_model_and_tends_to_the_imperme
     _, tight, lin_tight = _porous(1e-26, nx=6, nz=3)  # slip φ = √k/α = 1e-12 m
     _, s0, lin0 = _solve(0.025, nx=6, nz=3)
     assert tight.h_o == pytest.approx(s0.h_o, rel=1e-6) and lin_tight.stiffness == pytest.approx(lin0.stiffness, rel=1e-5)
+
+
+def test_the_error_estimates_of_a_finite_run_bound_the_true_error():
+    # the accuracy block of a finite run: two levels, fourth order for h_o and K; against the
+    # sine series the estimate is 1.1-1.2 times the true error at B/L = 0.5, 1, 4 (effectivity)
+    from pathlib import Path
+
+    import porolube
+    from porolube.io.case import load_case
+
+    square = Path(__file__).resolve().parents[2] / "examples" / "finite_width" / "square_pad.toml"
+    for width in (0.0125, 0.1):
+        r = porolube.run(load_case(square, [f"geometry.width={width}", f"operation.load={600 * width}"]))
+        ref = series_slider(600 * width, TILT, L, width, MU, U)
+        for key, ours, theirs in (("steady.h_o_m", r.steady.h_o, ref.h_o),
+                                  ("linear.stiffness_N_per_m", r.linear.stiffness, ref.stiffness)):
+            true = abs(ours / theirs - 1)
+            assert true <= r.accuracy.estimates[key] <= 3 * true, key
+        assert set(r.accuracy.estimates) >= {"steady.max_pressure_Pa", "steady.side_flow_m3_per_s",
+                                             "linear.damping_Ns_per_m"}
+        assert not r.warnings

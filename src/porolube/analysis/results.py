@@ -241,8 +241,13 @@ class RunResult:
         if s is not None:
             parts.append(f"h_o = {self._pm('steady.h_o_m', f'{s.h_o * 1e6:.4f} µm')}")
         if self.linear is not None:
-            parts.append(f"K = {self._pm('linear.stiffness_N_per_m2', f'{self.linear.stiffness:.4e} N/m²')}, "
-                         f"B = {self._pm('linear.damping_Ns_per_m2', f'{self.linear.damping:.4e} N·s/m²')}")
+            finite = getattr(self.case.geometry, "width", None) is not None  # a finite pad's totals
+            k, b, ku, bu = (("stiffness_N_per_m", "damping_Ns_per_m", "N/m", "N·s/m") if finite else
+                            ("stiffness_N_per_m2", "damping_Ns_per_m2", "N/m²", "N·s/m²"))
+            if finite:
+                parts.append(f"W = {s.load:.4g} N on a pad {self.case.geometry.width * 1e3:.4g} mm wide")
+            parts.append(f"K = {self._pm(f'linear.{k}', f'{self.linear.stiffness:.4e} {ku}')}, "
+                         f"B = {self._pm(f'linear.{b}', f'{self.linear.damping:.4e} {bu}')}")
         if self.fit is not None and self.fit.success:
             parts.append(f"fit: {self.fit.n_elements} element(s) ({self.fit.form}, {self.fit.objective.name} objective)")
         if self.harmonic is not None:

@@ -153,7 +153,7 @@ def run(
     if case.geometry.width is not None:  # a finite pad: the steady state and K, B (docs/finite-width.md)
         from porolube.coupled.width_model import finite_analyses
 
-        analyses, estimate = finite_analyses(analyses), False
+        analyses = finite_analyses(analyses)
         if accuracy is not None or case.numerics.accuracy is not None:
             raise UserInputError("numerics.accuracy: a finite pad (geometry.width set) has no error estimates yet, so "
                                  "no accuracy can be asked of it; leave numerics.accuracy (and --accuracy) out")
@@ -215,6 +215,10 @@ def _estimate(r: "_Run", companion=None):
     from porolube.analysis import accuracy as acc
 
     partial = r.result()
+    if getattr(partial.model, "finite_width", False):  # a finite pad's own mesh family
+        from porolube.analysis.width_accuracy import width_estimate
+
+        return width_estimate(partial)
     creep_companion = None
     if companion is None:
         creep = partial.creep is not None and partial.creep.success

@@ -120,8 +120,8 @@ def finite_rigid_bearing(*, length: float, width: float, tilt: float, viscosity:
                               tilt=tilt, length=length, width=width, cavitation=cavitation, pad=pad)
 
 
-def finite_rigid_bearing_from_case(case, *, half: bool = True, nx: int | None = None,
-                                   nz: int | None = None) -> FiniteRigidBearing:
+def finite_rigid_bearing_from_case(case, *, half: bool = True, nx: int | None = None, nz: int | None = None,
+                                   ny: int | None = None) -> FiniteRigidBearing:
     """The :class:`FiniteRigidBearing` of a case with ``geometry.width`` set (SI floats).
 
     Cells: :func:`width_cells_x` Q2 cells along x, and across the half width ``numerics.nx``/2
@@ -139,7 +139,7 @@ def finite_rigid_bearing_from_case(case, *, half: bool = True, nx: int | None = 
                                 speed=case.operation.speed, nx=cells_x, nz=cells_z, half=half,
                                 cavitation=num.cavitation, permeability=case.pad.permeability,
                                 slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
-                                ny=width_cells_y(num.ny))
+                                ny=width_cells_y(num.ny) if ny is None else ny)
 
 
 def width_cells_x(nx: int, porous: bool = False) -> int:

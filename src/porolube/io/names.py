@@ -328,6 +328,7 @@ RECORD_NAMES: dict[str, Name] = _table(
         ("coarse_level", "the second, coarser companion's level (its creep tests give the time-step part)"),
         ("nx", "cells along x"),
         ("ny", "cells through y"),
+        ("nz", "cells across the modelled width (a finite pad)"),
         ("vertices", "pad mesh vertices"),
         ("elements", "pad mesh cells"),
         ("film_nodes", "film nodes (the pad's top vertices)"),

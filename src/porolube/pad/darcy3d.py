@@ -53,6 +53,9 @@ class DarcyPad3D:
     stiffness : sparse — the Darcy matrix A = (k/μ) ∫ ∇φ_i·∇φ_j (m³/(Pa·s))
     top : ndarray — pad DOFs of the film's free DOFs, in the film's order
     dtn : ndarray — S on the film's free DOFs (m³/(Pa·s)), L = S P
+    free : ndarray — the pad's DOFs with an unknown pore pressure (neither drained nor on the film)
+    interior_solve : callable — the factorised interior block's solve
+    cells_y : int — Hex2 cells through the depth
     """
 
     basis: Basis
@@ -62,6 +65,7 @@ class DarcyPad3D:
     dtn: np.ndarray
     free: np.ndarray
     interior_solve: object
+    cells_y: int = 0
 
     def pore_pressure(self, P_free: np.ndarray) -> np.ndarray:
         """Pore pressure at every pad DOF for film pressures ``P_free`` on the film's free DOFs (Pa)."""
@@ -113,4 +117,4 @@ def darcy_pad_3d(film_mesh, height: float, permeability: float, viscosity: float
     A_it = A[free][:, top]
     dtn = A[top][:, top].toarray() - (A[top][:, free] @ lu.solve(A_it.toarray()))
     return DarcyPad3D(basis=basis, conductance=g, stiffness=A, top=top, dtn=0.5 * (dtn + dtn.T), free=free,
-                      interior_solve=lu.solve)
+                      interior_solve=lu.solve, cells_y=ny)

@@ -1,0 +1,69 @@
+"""Error estimates of a finite-width run's headline numbers (docs/theory.md, "Error estimates"; docs/finite-width.md).
+
+The plane runs' two-level estimate (:mod:`porolube.analysis.accuracy`) on the finite pad's own
+mesh family: the same solves on a companion with every cell twice as large (half the Q2
+cells along x and across the width, and through a porous pad's depth), and the run's error
+
+    e ≈ F_s |Q − Q_c| / (ρ − 1),   ρ = 2^p,  F_s = 1.25,
+
+with p the order each number is measured to converge at (docs/validation.md, "Finite-width
+rigid slider"): 4 for h_o, K and B (functionals of the Q2 film), 3 for the peak pressure
+(sampled from the Q2 field: 2.9 measured), 2 for the flows (edge reactions: 2.1–2.3 measured).  The estimates go into ``result.json["accuracy"]`` under the
+same keys as the numbers (``steady.h_o_m``, ``linear.stiffness_N_per_m``, …).
+
+References
+----------
+P. J. Roache, J. Fluids Eng. 116 (1994) 405–413 (F_s); docs/theory.md, "Error estimates".
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from porolube.analysis.accuracy import SAFETY, AccuracyReport
+from porolube.analysis.estimate_parts import relative
+
+__all__ = ["width_estimate", "KEYS"]
+
+#: The headline numbers estimated: (result.json key, record, attribute, order under cell halving).
+KEYS = (("steady.h_o_m", "steady", "h_o", 4), ("steady.min_film_m", "steady", "min_film", 4),
+        ("steady.max_pressure_Pa", "steady", "max_pressure", 3),
+        ("steady.side_flow_m3_per_s", "steady", "side_flow", 2), ("steady.leakage_m3_per_s", "steady", "leakage", 2),
+        ("linear.stiffness_N_per_m", "linear", "stiffness", 4), ("linear.damping_Ns_per_m", "linear", "damping", 4))
+
+
+def width_estimate(result) -> AccuracyReport:
+    """The accuracy report of a finite-width run (a RunResult with a FiniteRigidModel) from its coarser companion."""
+    from porolube.coupled.rigid_width import (finite_rigid_bearing_from_case, solve_width_steady, width_linear)
+
+    model = result.model
+    b = model.bearing
+    xs, zs = (int(np.unique(b.mesh.mesh.p[i]).size - 1) for i in (0, 1))
+    ny = getattr(b.pad, "cells_y", None)
+    t0 = time.perf_counter()
+    coarse = finite_rigid_bearing_from_case(model.case, nx=max(2, xs // 2), nz=max(2, zs // 2),
+                                            ny=None if ny is None else max(1, ny // 2))
+    n = model.case.numerics
+    c_steady = solve_width_steady(coarse, result.steady.load, tol=n.newton_tol, max_iter=n.max_newton)
+    c_linear = width_linear(coarse, c_steady)
+    seconds = time.perf_counter() - t0
+    records = {"steady": (result.steady, c_steady), "linear": (result.linear, c_linear)}
+    parts = {}
+    for key, block, attr, order in KEYS:
+        ours, theirs = (getattr(r, attr) for r in records[block])
+        if key == "steady.leakage_m3_per_s" and b.pad is None:
+            continue
+        parts[key] = {"mesh": SAFETY / (2.0**order - 1.0) * relative(ours, theirs)}
+    estimates = {k: v["mesh"] for k, v in parts.items()}
+    cells = {"kind": "finite width: Q2 film" + (", Hex2 pad" if b.pad is not None else ""), "nx": xs, "nz": zs,
+             "film_nodes": int(b.mesh.basis.N)}
+    if ny is not None:
+        cells["ny"] = ny
+    return AccuracyReport(
+        estimates=estimates, components=parts, mesh=cells,
+        companion={"level": -1.0, "seconds": seconds, "nx": max(2, xs // 2), "nz": max(2, zs // 2)},
+        method=(f"two-level: the same solves with every cell twice as large, {SAFETY:g} |Q - Q_c| / (rho - 1) with "
+                "rho = 2^p: p = 4 for h_o, K and B, 3 for the peak pressure, 2 for the flows (measured, "
+                "docs/validation.md)"),
+        headline=tuple(estimates))
