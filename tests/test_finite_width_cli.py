@@ -124,3 +124,11 @@ def test_a_porous_finite_pad_runs_and_leaks(tmp_path):
     assert s["leakage_m3_per_s"] > 0 and s["h_o_m"] < 11.9696e-6
     assert s["inlet_flow_m3_per_s"] == pytest.approx(
         s["outlet_flow_m3_per_s"] + s["side_flow_m3_per_s"] + s["leakage_m3_per_s"], rel=1e-9)
+
+
+def test_a_width_sweep_with_the_harmonic_method_is_refused_up_front(tmp_path):
+    spec = tmp_path / "h.toml"
+    spec.write_text(f'base = "{SQUARE}"\n[grid]\n"geometry.width" = ["12.5 mm", "50 mm"]\n')
+    done = porolube_cli("sweep", spec, "--out", tmp_path / "out", "--workers", "1")
+    assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
+    assert 'method: a finite pad (geometry.width set)' in done.stderr and not (tmp_path / "out").exists()

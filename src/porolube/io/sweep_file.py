@@ -461,6 +461,10 @@ def parse_sweep(data: Mapping[str, Any], source: str = "<dict>", base_dir: str |
             if key in {o.partition("=")[0] for o in overrides}:
                 raise UserInputError(f"{prefix}overrides.{json.dumps(key)}: the key is also swept; set it in one place")
         points = _points(axes, base_data, base_case.name, prefix)
+    if (sf.method != "creep" or sf.load_curve) and any(p.case.geometry.width is not None for p in points):
+        raise UserInputError(f"{prefix}method: a finite pad (geometry.width set) runs the steady state and K, B only "
+                             f"(docs/finite-width.md): give method = \"creep\" and no load_curve, got "
+                             f"{json.dumps(sf.method)}{' with load_curve' if sf.load_curve else ''}")
     notes = tuple(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, UserWarning)))
     name = sf.name or re.sub(r"[^A-Za-z0-9_.+-]", "_", default_name).lstrip("_.+-") or "sweep"
     return SweepSpec(name=name, source=source, source_sha256=sha256, base=sf.base, base_case=base_case,
