@@ -5,6 +5,7 @@ module             its one job
 =================  =======================================================
 ``run``            ``run(case, analyses)``: one entry point for every bearing
 ``results``        RunResult, StepFailure, Timings: the records of a run
+``width_accuracy`` error estimates of a finite-width run (coarser companion)
 ``harmonic``       direct K*(ω), its poles and modes, fitted against direct
 ``fit_creep``      ``fit_creep(data)``: the pipeline behind ``porolube fit``
 ``fit_data``       ``fit_data(files)``: relaxation, oscillation, histories, joint fits

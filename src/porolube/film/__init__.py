@@ -6,5 +6,7 @@ module             its one job
 ``reynolds``       conservative finite volumes, exact Jacobian, load,
                    friction, sub-ambient report, Swift–Stieber
 ``closed_form``    plane inclined slider: W, K, B, P(x), q, friction
+``reynolds2d``     2-D film over a finite pad's face: Q2 forms, symmetry edge
+``width_series``   finite rigid slider by a sine series (independent check)
 =================  ==================================================
 """

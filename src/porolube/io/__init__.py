@@ -4,6 +4,8 @@
 module                its one job
 ====================  ==================================================================
 ``case``              TOML case files → a frozen, validated, SI ``Case``
+``case_width``        ``geometry.width``: the plane default, a finite pad's force load
+``case_toml``         a case written back as TOML, units spelled out
 ``case_file``         reading a case file safely (capped, regular files, BOM, TOML)
 ``case_errors``       one-line messages for case-file mistakes
 ``ranges``            what the solvers handle: checks across keys, ignored settings

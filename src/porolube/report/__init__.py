@@ -5,6 +5,7 @@ module                   its one job
 =======================  ==================================================
 ``figures``              a run's figures by name, rendered to PNG and PDF
 ``bearing_plots``        film profiles, against the rigid pad, load curve
+``width_plots``          a finite pad: pressure map, mid-width section vs plane
 ``pad_plots``            pad fields: contour maps, deformed mesh
 ``harmonic_plots``       direct K*(ω): storage, loss, damping; fit vs direct
 ``rheology_plots``       chain fits: data, fit, residuals, K', K'', damping
