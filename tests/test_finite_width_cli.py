@@ -132,3 +132,10 @@ def test_a_width_sweep_with_the_harmonic_method_is_refused_up_front(tmp_path):
     done = porolube_cli("sweep", spec, "--out", tmp_path / "out", "--workers", "1")
     assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
     assert 'method: a finite pad (geometry.width set)' in done.stderr and not (tmp_path / "out").exists()
+
+
+def test_vtu_on_a_porous_finite_pad_is_named_as_ignored():
+    from porolube.errors import InputWarning
+
+    with pytest.warns(InputWarning, match=r"output\.vtu: does not apply \(a finite pad writes no VTU files yet"):
+        load_case(SQUARE, ["pad.permeability=1e-14 m^2", "output.vtu=true"])
