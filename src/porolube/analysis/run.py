@@ -150,6 +150,13 @@ def run(
     if analyses is None:
         analyses = ("history",) if case.history.kind != "none" else ("creep",)
     analyses = resolve_analyses(analyses)
+    if case.geometry.width is not None:  # a finite pad: the steady state and K, B (docs/finite-width.md)
+        from porolube.coupled.width_model import finite_analyses
+
+        analyses = finite_analyses(analyses)
+        if accuracy is not None or case.numerics.accuracy is not None:
+            raise UserInputError("numerics.accuracy: a finite pad (geometry.width set) has no error estimates yet, so "
+                                 "no accuracy can be asked of it; leave numerics.accuracy (and --accuracy) out")
     if "history" in analyses and case.history.kind == "none":
         raise UserInputError("history: the case has no [history] (set history.kind, or pass history=...)")
     if "history" in analyses:
@@ -208,6 +215,10 @@ def _estimate(r: "_Run", companion=None):
     from porolube.analysis import accuracy as acc
 
     partial = r.result()
+    if getattr(partial.model, "finite_width", False):  # a finite pad's own mesh family
+        from porolube.analysis.width_accuracy import width_estimate
+
+        return width_estimate(partial)
     creep_companion = None
     if companion is None:
         creep = partial.creep is not None and partial.creep.success
@@ -287,7 +298,7 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
     r.fields["linear"] = linear
     if "history" in analyses:
         _history_step(r, model, case, steady, progress)
-    needs_spectra = "creep" in analyses
+    needs_spectra = "creep" in analyses and not getattr(model, "finite_width", False)  # finite: steady, K, B
     if needs_spectra:
         creep = r.timed("creep", model.creep, steady, progress, linear)
         r.fields["creep"] = creep
