@@ -45,20 +45,21 @@ def plot_pressure_map(steady, ax):
     ax.set_xlabel("x (mm), sliding direction")
     ax.set_ylabel("z (mm), across the width")
     ax.set_aspect("equal")
-    ax.set_title(f"W = {steady.load:.4g} N, B = {steady.width * 1e3:.4g} mm, h_o = {steady.h_o * 1e6:.4f} µm",
-                 fontsize="medium")
     return ax
 
 
 def plot_mid_section(steady, plane, ax):
     """P(x) along the mid-width line beside the plane pad's P(x) at the same mean load W/B (kPa against mm)."""
-    ax.plot(steady.x * 1e3, steady.P * 1e-3, color="C0", label=f"finite pad, mid-width (h_o = {steady.h_o * 1e6:.3f} µm)")
+    ax.plot(steady.x * 1e3, steady.P * 1e-3, color="C0", label=f"finite pad, W = {steady.load:.4g} N, B = {steady.width * 1e3:.4g} mm: "
+            f"mid-width (h_o = {steady.h_o * 1e6:.3f} µm)")
     if plane is not None:
         ax.plot(plane.x * 1e3, plane.P * 1e-3, color="C1", ls="--",
                 label=f"plane pad, W/B = {plane.load:.4g} N/m (h_o = {plane.h_o * 1e6:.3f} µm)")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("film pressure P (kPa)")
+    top = max(float(steady.P.max()), float(plane.P.max()) if plane is not None else 0.0) * 1e-3
+    ax.set_ylim(top=1.3 * top)  # room for the legend above the curves
     ax.legend(loc="upper left", fontsize="small")
     return ax
 
