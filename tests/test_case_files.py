@@ -220,7 +220,8 @@ def test_boundary_values_are_allowed():
             "pad.prony[0].tu: unknown key (valid: g, k, tau); did you mean 'tau'? (and 1 more problem)",
         ),
         (with_key("numerics.bogus", 1), "numerics.bogus: unknown key (valid: nx, ny, first_dx, first_dy, t_start, "
-         "t_end, time_tol, newton_tol, max_newton, cavitation, mesh, corner_cell, accuracy)"),
+         "t_end, time_tol, newton_tol, max_newton, cavitation, mesh, corner_cell, accuracy, frequency_min, "
+         "frequency_max)"),
         ({}, "pad: required section missing (it must set kind, permeability)"),
         ({"pad": {"kind": "rigid"}}, "pad.permeability: required key missing"),
         ({"pad": {"kind": "rigd", "permeability": 0}},

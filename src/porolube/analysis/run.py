@@ -312,7 +312,7 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
             fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto", units="m2/N")
             r.fields["fit"] = fit
             if fit.success:
-                r.fields["spectra"] = r.timed("spectra", tabulate, fit.chain)
+                r.fields["spectra"] = r.timed("spectra", tabulate, fit.chain, case.numerics.omega_grid())
                 r.fields["spectra_route"] = ROUTE_FIT
             else:
                 # a chain of positive stiffnesses cannot represent every response (an overshoot,
@@ -323,8 +323,9 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
         creep = r.fields.get("creep")
         fit = r.fields.get("fit")
         try:
-            h = r.timed("harmonic", harmonic_analysis, model, steady, creep=creep if creep is not None
-                        and creep.success else None, fit=fit if fit is not None and fit.success else None)
+            h = r.timed("harmonic", harmonic_analysis, model, steady, omega=case.numerics.omega_grid(),
+                        creep=creep if creep is not None and creep.success else None,
+                        fit=fit if fit is not None and fit.success else None)
         except ConvergenceError as exc:
             r.fail("harmonic", str(exc), diagnostics=exc.diagnostics)
             return

@@ -143,7 +143,9 @@ def _error_columns(result, omega: np.ndarray, frequencies_hz: np.ndarray) -> dic
         values = None if acc is None else acc.estimates.get(f"spectra.{part}_N_per_m2")
         for f, w in zip(frequencies_hz, omega):
             col = error_column(at_frequency(f"{part}_N_per_m2", f))
-            if values is None or spectra is None or np.size(values) != np.size(spectra.omega):
+            band = None if spectra is None else np.asarray(spectra.omega)
+            if (values is None or spectra is None or np.size(values) != np.size(spectra.omega)
+                    or not band.min() * (1 - 1e-9) <= w <= band.max() * (1 + 1e-9)):  # no estimate outside the band
                 out[col] = None
                 continue
             v = np.interp(np.log(w), np.log(np.asarray(spectra.omega)), np.asarray(values, dtype=float))

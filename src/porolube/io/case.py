@@ -30,6 +30,7 @@ docs/theory.md, "Configurations", "Reference parameters", "Geometry and film thi
 from __future__ import annotations
 
 import json
+import math
 import re
 import warnings
 from collections.abc import Mapping, Sequence
@@ -37,6 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, StrictBool, StrictInt, StringConstraints, ValidationError
 from pydantic import field_validator, model_validator
 from pydantic_core import PydanticCustomError
@@ -322,6 +324,8 @@ class Perturbation(_Section):
 
 #: Default relative time-step tolerance per pad kind (see :meth:`Numerics.time_tolerance`).
 DEFAULT_TIME_TOL = {"rigid": 1e-4, "flexible": 1e-3}
+#: The spectra's band where the case sets none: ω (rad/s) (:meth:`Numerics.omega_grid`).
+OMEGA_BAND = (1e-4, 1e6)
 
 
 class Numerics(_Section):
@@ -356,6 +360,9 @@ class Numerics(_Section):
     accuracy : float or None — relative accuracy (0.01 = 1 %) in (0, 0.5] that every headline
         number's error estimate must meet: the mesh and time steps are refined until it is
         (docs/trust.md); unset = the estimates are reported for the mesh given
+    frequency_min, frequency_max : float or None — the band of the spectra and of K*(ω), as
+        frequencies f (Hz, in (0, 1e6]; ω = 2πf); unset = ω from 1e-4 to 1e6 rad/s
+        (:meth:`omega_grid`)
     """
 
     nx: StrictInt = Field(80, ge=1, le=20_000, description="cells along x (film and pad); ≥ 6 rigid, ≥ 12 flexible")
@@ -388,6 +395,10 @@ class Numerics(_Section):
     accuracy: quantity("dimensionless", gt=0, le=0.5, optional=True) = Field(
         None, description="relative accuracy every headline number's error estimate must meet (0.01 = 1 %); "
                           "unset = estimate only, at the mesh given")
+    frequency_min: quantity("frequency", gt=0, le=1e6, optional=True) = Field(
+        None, description="lowest frequency of the spectra and K*(ω) (ω = 2πf); unset = ω = 1e-4 rad/s")
+    frequency_max: quantity("frequency", gt=0, le=1e6, optional=True) = Field(
+        None, description="highest frequency of the spectra and K*(ω) (ω = 2πf); unset = ω = 1e6 rad/s")
 
     def time_tolerance(self, pad_kind: str) -> float:
         """The time-step tolerance in force: ``time_tol`` if set, else the pad kind's default.
@@ -400,10 +411,24 @@ class Numerics(_Section):
             return float(self.time_tol)
         return DEFAULT_TIME_TOL[pad_kind]
 
+    def omega_grid(self) -> np.ndarray:
+        """The spectra's angular frequencies ω (rad/s): 20 a decade, log-spaced, over the band
+        (``frequency_min`` … ``frequency_max`` as ω = 2πf), 1e-4 … 1e6 rad/s where unset (201 points)."""
+        lo = OMEGA_BAND[0] if self.frequency_min is None else 2.0 * math.pi * self.frequency_min
+        hi = OMEGA_BAND[1] if self.frequency_max is None else 2.0 * math.pi * self.frequency_max
+        return np.logspace(math.log10(lo), math.log10(hi), max(21, int(round(20.0 * math.log10(hi / lo))) + 1))
+
     @model_validator(mode="after")
     def _times_ordered(self) -> "Numerics":
         if self.t_end is not None and not self.t_end > self.t_start:
             raise _range_error("t_end", f"must be > t_start = {self.t_start:g} s, got {self.t_end:g} s")
+        lo = OMEGA_BAND[0] / (2.0 * math.pi) if self.frequency_min is None else self.frequency_min
+        hi = OMEGA_BAND[1] / (2.0 * math.pi) if self.frequency_max is None else self.frequency_max
+        if not hi > lo:
+            key = "frequency_max" if self.frequency_max is not None else "frequency_min"
+            raise _range_error(key, f"the band must have frequency_min < frequency_max, got {lo:g} Hz to {hi:g} Hz"
+                                    + (" (unset ends: ω = 1e-4 … 1e6 rad/s)" if None in (self.frequency_min,
+                                                                                       self.frequency_max) else ""))
         return self
 
 
@@ -511,6 +536,9 @@ class Case(_Section):
             data.pop("history")
         if self.geometry.width is None:  # a plane case hashes as before the key existed
             data["geometry"].pop("width")
+        for key in ("frequency_min", "frequency_max"):  # unset: the case hashes as before the keys existed
+            if data["numerics"][key] is None:
+                data["numerics"].pop(key)
         return data
 
     def to_toml_text(self) -> str:
