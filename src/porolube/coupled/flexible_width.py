@@ -1,0 +1,404 @@
+"""A flexible pad of finite width: the 2-D film over the relaxed, steady 3-D pad, load-controlled (docs/finite-width.md).
+
+The steady state of the plane flexible pad (docs/theory.md, "Steady state") in 3-D: the film of
+:mod:`porolube.film.reynolds2d` over the pad of :mod:`porolube.pad.elastic3d`, whose relaxed,
+steady response is condensed onto the film's free DOFs as a compliance C (u_y = C P) and, for a
+porous pad, the leakage operator S (L = S P).  The film thickness is the Q2 field
+
+    h = h_o + m(1 − x/L) − u_y,
+
+and the unknowns are the film pressures at the free DOFs and h_o, with the equations
+
+    R(P, h_o) = A(h) P − b(h) + S P = 0,    2 ∫∫ P dA − W = 0
+
+(a half model; Swift–Stieber cavitation as in the rigid finite pad, by the Fischer–Burmeister
+function).  The exact Jacobian is ∂R/∂P = A + S − D C, ∂R/∂h_o = D 1, with D = ∂R/∂h
+(:func:`porolube.film.reynolds2d_field.thickness_jacobian`), dense on the film's free DOFs.
+Newton runs from the rigid finite pad with the same k, damped by backtracking on the residual
+while the film stays open, and by continuation in the pad's compliance (C scaled by s from 0
+to 1) where the direct solve fails.
+
+The linear coefficients are those of the plane flexible pad (:func:`porolube.coupled.linear.flexible_linear_coefficients`):
+K = −dW/dh_o the relaxed static stiffness along the steady branch (the exact coupled Jacobian),
+and B = −∂W/∂ḣ_o the squeeze damping of the film on the deformed pad held still.
+
+References
+----------
+docs/theory.md, "Steady state", "Pad equations and boundary conditions"; docs/finite-width.md.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as la
+
+from porolube.coupled.bearing import CAVITATION_MODELS
+from porolube.coupled.rigid_width import (WidthLinear, WidthSteadyResult, _mid_section, _pressure_peak, _probe,
+                                          FiniteRigidBearing, solve_width_steady, width_cells_z)
+from porolube.errors import NoSteadyStateError, UserInputError
+from porolube.film.reynolds import FilmProperties, fischer_burmeister
+from porolube.film.reynolds2d import FilmMesh2D, film_mesh_2d
+from porolube.film.reynolds2d_field import film_forms_nodal, thickness_jacobian
+from porolube.pad.elastic3d import ElasticPad3D, elastic_pad_3d
+
+__all__ = ["FiniteFlexibleBearing", "finite_flexible_bearing", "finite_flexible_bearing_from_case",
+           "FlexibleWidthSteadyResult", "solve_flexible_width_steady", "flexible_width_linear", "FLEXIBLE_CELLS_X",
+           "FLEXIBLE_CELLS_Y"]
+
+#: Q2 cells along x of a flexible finite pad's film by default (numerics.nx/5, at most this).
+FLEXIBLE_CELLS_X = 12
+#: Hex2 cells through a flexible finite pad's depth by default.
+FLEXIBLE_CELLS_Y = 4
+#: Newton iterations allowed per compliance-continuation step.
+CONTINUATION_ITERATIONS = 12
+
+
+@dataclass(frozen=True, eq=False)
+class FiniteFlexibleBearing:
+    """A rigid slider of fixed tilt over a relaxed flexible pad of finite width, discretised.
+
+    Attributes
+    ----------
+    mesh : FilmMesh2D — the film's Q2 mesh (a half model by default)
+    film : FilmProperties — μ (Pa·s), U (m/s), slip length φ (m)
+    tilt, length, width : float — m, L and B (m)
+    pad : ElasticPad3D — the condensed 3-D pad (compliance, and a porous pad's leakage operator)
+    cavitation : str — "none" or "swift_stieber"
+    permeability, slip_coefficient, pad_height : float — k (m²), α_BJ, H (m): for the rigid start
+    """
+
+    mesh: FilmMesh2D
+    film: FilmProperties
+    tilt: float
+    length: float
+    width: float
+    pad: ElasticPad3D
+    cavitation: str = "none"
+    permeability: float = 0.0
+    slip_coefficient: float = 0.1
+    pad_height: float = 6.25e-3
+
+    def __post_init__(self) -> None:
+        if self.cavitation not in CAVITATION_MODELS:
+            raise UserInputError(f"numerics.cavitation must be one of {CAVITATION_MODELS}, got {self.cavitation!r}")
+
+    def deflection(self, P_free: np.ndarray, compliance: float = 1.0) -> np.ndarray:
+        """u_y at every film DOF (m; compression negative) for the pressures at the free DOFs."""
+        u = np.zeros(self.mesh.basis.N)
+        u[self.mesh.free] = compliance * (self.pad.compliance @ P_free)
+        return u
+
+    def thickness(self, P_free: np.ndarray, h_o: float, compliance: float = 1.0) -> np.ndarray:
+        """The film thickness at every film DOF (m)."""
+        x = self.mesh.dof_x
+        return h_o + self.tilt * (1.0 - x / self.length) - self.deflection(P_free, compliance)
+
+    def full_pressure(self, P_free: np.ndarray) -> np.ndarray:
+        P = np.zeros(self.mesh.basis.N)
+        P[self.mesh.free] = P_free
+        return P
+
+
+def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosity: float, speed: float,
+                            shear: float, bulk: float, permeability: float = 0.0, slip_coefficient: float = 0.1,
+                            pad_height: float = 6.25e-3, nx: int = FLEXIBLE_CELLS_X, nz: int | None = None,
+                            ny: int = FLEXIBLE_CELLS_Y, half: bool = True,
+                            cavitation: str = "none") -> FiniteFlexibleBearing:
+    """Build a finite flexible pad from plain numbers (SI).
+
+    Parameters
+    ----------
+    length, width, tilt : float — L, B and m (m)
+    viscosity : float — μ (Pa·s)
+    speed : float — U (m/s)
+    shear, bulk : float — the pad's relaxed moduli G∞, K∞ (Pa)
+    permeability : float — k (m²); 0 for the nonporous (incompressible) pad
+    slip_coefficient : float — Beavers–Joseph α_BJ
+    pad_height : float — H (m)
+    nx, nz, ny : int — Q2 cells along x and across the modelled width, Hex2 cells through the depth
+        (nz default :func:`porolube.coupled.rigid_width.width_cells_z`)
+    half : bool — the half model with a symmetry plane (True) or the whole width
+    cavitation : str — "none" or "swift_stieber"
+    """
+    if permeability < 0:
+        raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
+    if slip_coefficient <= 0:
+        raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
+    nz = width_cells_z(nx, width / length) if nz is None else nz
+    mesh = film_mesh_2d(length, width, nx, nz, half=half)
+    pad = elastic_pad_3d(mesh, pad_height, shear=shear, bulk=bulk, permeability=permeability,
+                         viscosity=viscosity, ny=ny)
+    slip = float(np.sqrt(permeability) / slip_coefficient) if permeability > 0 else 0.0
+    return FiniteFlexibleBearing(mesh=mesh, film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=slip),
+                                 tilt=tilt, length=length, width=width, pad=pad, cavitation=cavitation,
+                                 permeability=float(permeability), slip_coefficient=float(slip_coefficient),
+                                 pad_height=float(pad_height))
+
+
+def flexible_cells(case) -> tuple[int, int, int]:
+    """The default (nx, nz, ny) cells of a case's flexible finite pad: numerics.nx/5 Q2 cells along x
+    (at least 8, at most :data:`FLEXIBLE_CELLS_X`), :func:`width_cells_z` across, numerics.ny/6 Hex2
+    cells through the depth (at least 3, at most :data:`FLEXIBLE_CELLS_Y`)."""
+    g, num = case.geometry, case.numerics
+    nx = min(FLEXIBLE_CELLS_X, max(8, int(round(num.nx / 5))))
+    ny = min(FLEXIBLE_CELLS_Y, max(3, int(round(num.ny / 6))))
+    return nx, width_cells_z(nx, g.width / g.length), ny
+
+
+def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None = None, nz: int | None = None,
+                                      ny: int | None = None, stiffening: float = 1.0) -> FiniteFlexibleBearing:
+    """The :class:`FiniteFlexibleBearing` of a flexible case with ``geometry.width`` set (SI floats).
+
+    ``stiffening`` multiplies both moduli (a verification knob: the stiff-pad limit).
+    """
+    from porolube.pad.records import PadMaterial
+
+    g, num = case.geometry, case.numerics
+    if g.width is None or case.pad.kind != "flexible":
+        raise UserInputError("geometry.width: a finite flexible pad needs pad.kind = \"flexible\" and a finite width")
+    material = PadMaterial.from_case(case.pad, case.lubricant.viscosity)
+    if not material.saturated:
+        raise UserInputError("pad.saturated: a finite flexible pad is a saturated pad in this version (a dry pad "
+                             "is not available yet); leave pad.saturated out")
+    d_nx, d_nz, d_ny = flexible_cells(case)
+    nx = d_nx if nx is None else nx
+    nz = (d_nz if nx == d_nx else width_cells_z(nx, g.width / g.length)) if nz is None else nz
+    pr = material.prony
+    return finite_flexible_bearing(
+        length=g.length, width=g.width, tilt=g.tilt, viscosity=case.lubricant.viscosity, speed=case.operation.speed,
+        shear=stiffening * material.shear_modulus * pr.g_inf, bulk=stiffening * material.bulk_modulus * pr.k_inf,
+        permeability=material.permeability, slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
+        nx=nx, nz=nz, ny=d_ny if ny is None else ny, half=half, cavitation=num.cavitation)
+
+
+# --------------------------------------------------------------------------- the coupled system
+
+
+@dataclass(frozen=True, eq=False)
+class _System:
+    """The scaled coupled system at one (P, h_o): residual F and Jacobian J (dense)."""
+
+    F: np.ndarray
+    J: np.ndarray
+    h: np.ndarray      # film thickness at every film DOF (m)
+    A: object          # the film's A(h) on the free DOFs (sparse)
+    mass: np.ndarray   # ∫ φ_i on the free DOFs (m²)
+    load: float        # W carried (N)
+    row_scale: np.ndarray  # the film rows' Fischer–Burmeister factor (1 without cavitation)
+
+
+def _system(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, W: float, scales, compliance: float) -> _System:
+    """F = [R(P, h_o)/r_s (or FB of it); W(P)/W − 1] and its exact Jacobian in (P/p_s, h_o/h_s)."""
+    p_s, r_s, h_s = scales
+    fm, f = b.mesh, b.film
+    free = fm.free
+    h = b.thickness(P, h_o, compliance)
+    if np.min(h) <= 0:
+        raise UserInputError(f"film thickness must stay positive, min h = {np.min(h):.3e} m")
+    forms = film_forms_nodal(fm, h, f.viscosity, f.speed, f.slip_length)
+    A = forms.A[free][:, free].tocsr()
+    D = thickness_jacobian(fm, h, b.full_pressure(P), f.viscosity, f.speed, f.slip_length)[free]
+    R = A @ P - forms.b[free]
+    J_P = A.toarray() - compliance * (D[:, free] @ b.pad.compliance)
+    S = b.pad.dtn
+    if S is not None:
+        R = R + S @ P
+        J_P = J_P + S
+    J_h = np.asarray(D.sum(axis=1)).ravel()
+    mass = forms.mass[free]
+    sym = fm.symmetry_factor
+    load = sym * float(mass @ P)
+    n = P.size
+    J = np.zeros((n + 1, n + 1))
+    if b.cavitation == "swift_stieber":
+        psi, da, db = fischer_burmeister(P / p_s, R / r_s)
+        F_film = psi
+        J[:n, :n] = (db / r_s)[:, None] * J_P * p_s + np.diag(da)
+        J[:n, n] = (db / r_s) * J_h * h_s
+        row = db / r_s
+    else:
+        F_film = R / r_s
+        J[:n, :n] = J_P * (p_s / r_s)
+        J[:n, n] = J_h * (h_s / r_s)
+        row = np.full(n, 1.0 / r_s)
+    J[n, :n] = sym * mass * p_s / W
+    F = np.append(F_film, load / W - 1.0)
+    return _System(F=F, J=J, h=h, A=A, mass=mass, load=load, row_scale=row)
+
+
+def _newton(b, P, h_o, W, scales, compliance, *, tol, max_iter):
+    """Damped Newton on the scaled system; returns (P, h_o, system, iterations, history, ok)."""
+    p_s, _, h_s = scales
+    history: list[float] = []
+    try:
+        s = _system(b, P, h_o, W, scales, compliance)
+    except UserInputError:
+        return P, h_o, None, 0, history, False
+    for it in range(1, max_iter + 1):
+        norm = float(np.max(np.abs(s.F)))
+        history.append(norm)
+        if norm <= tol:
+            return P, h_o, s, it, history, True
+        try:
+            dz = la.solve(s.J, -s.F, check_finite=False)
+        except (la.LinAlgError, ValueError):
+            break
+        dP, dh = dz[:-1] * p_s, dz[-1] * h_s
+        # keep h_o positive, and the film open: backtrack on ‖F‖₂
+        t = 1.0
+        if h_o + dh <= 0:
+            t = 0.5 * h_o / abs(dh)
+        f0 = float(np.linalg.norm(s.F))
+        for _ in range(30):
+            try:
+                trial = _system(b, P + t * dP, h_o + t * dh, W, scales, compliance)
+            except UserInputError:
+                t *= 0.5
+                continue
+            if np.linalg.norm(trial.F) <= (1.0 - 1e-4 * t) * f0 or t < 1e-3:
+                break
+            t *= 0.5
+        else:
+            break
+        P, h_o, s = P + t * dP, h_o + t * dh, trial
+    return P, h_o, s, max_iter, history, False
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True, eq=False)
+class FlexibleWidthSteadyResult(WidthSteadyResult):
+    """The steady state of a finite flexible pad: that of a finite rigid pad (:class:`WidthSteadyResult`;
+    ``h`` is the mid-width section of the deformed film) and:
+
+    strategy : str — "direct" or "compliance continuation"
+    max_deflection : float — the largest compression of the pad's surface, −min u_y (m)
+    u_y_dofs, h_dofs : ndarray — the surface displacement and the film thickness at every film DOF (m)
+    """
+
+    strategy: str = "direct"
+    max_deflection: float = 0.0
+    u_y_dofs: np.ndarray = field(default=None, repr=False)
+    h_dofs: np.ndarray = field(default=None, repr=False)
+
+    def __repr__(self) -> str:
+        return (f"<FlexibleWidthSteadyResult h_o = {self.h_o * 1e6:.4f} µm, W = {self.load:.4g} N, "
+                f"B = {self.width * 1e3:g} mm: {self.message}>")
+
+    def to_dict(self) -> dict:
+        return {**super().to_dict(), "strategy": self.strategy, "max_deflection_m": self.max_deflection}
+
+
+def _edge_flows(b: FiniteFlexibleBearing, P_full: np.ndarray, h: np.ndarray) -> tuple[float, float, float]:
+    """(inlet, outlet, side) flows (m³/s) from the film's reactions at its ambient DOFs
+    (:func:`porolube.coupled.rigid_width._edge_flows`, on the deformed film)."""
+    fm, f = b.mesh, b.film
+    forms = film_forms_nodal(fm, h, f.viscosity, f.speed, f.slip_length)
+    out = -(forms.A @ P_full - forms.b)
+    x, z = fm.dof_x, fm.dof_z
+    tol = 1e-9 * b.length
+    inlet, outlet = x < tol, x > b.length - tol
+    side = (z < tol) | ((z > b.width - tol) if not fm.half else False)
+    w_side = np.where(side, np.where(inlet | outlet, 0.5, 1.0), 0.0)
+    w_in = np.where(inlet, np.where(side, 0.5, 1.0), 0.0)
+    w_out = np.where(outlet, np.where(side, 0.5, 1.0), 0.0)
+    sym = fm.symmetry_factor
+    return -sym * float(w_in @ out), sym * float(w_out @ out), sym * float(w_side @ out)
+
+
+def _result(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, s: _System, iterations: int, history,
+            strategy: str) -> FlexibleWidthSteadyResult:
+    fm = b.mesh
+    P_full = b.full_pressure(P)
+    u_y = b.deflection(P)
+    inlet, outlet, side = _edge_flows(b, P_full, s.h)
+    peak, peak_x, peak_z = _pressure_peak(fm, P_full)
+    x, p_mid = _mid_section(fm, P_full)
+    h_mid = _probe(fm, s.h, x, np.full(x.size, 0.5 * fm.width * (1.0 - 1e-12)))
+    S = b.pad.dtn
+    return FlexibleWidthSteadyResult(
+        success=True, message=f"{strategy}: converged in {iterations} Newton iterations",
+        iterations=iterations, residual_history=tuple(history), load=s.load, width=b.width, h_o=float(h_o),
+        min_film=float(np.min(s.h)), max_pressure=peak, max_pressure_x=peak_x, max_pressure_z=peak_z,
+        inlet_flow=inlet, outlet_flow=outlet, side_flow=side,
+        leakage=0.0 if S is None else fm.symmetry_factor * float(np.sum(S @ P)),
+        x=x, P=p_mid, h=h_mid, P_dofs=P_full, mesh=fm, strategy=strategy,
+        max_deflection=float(max(0.0, -np.min(u_y))), u_y_dofs=u_y, h_dofs=s.h)
+
+
+def rigid_counterpart(b: FiniteFlexibleBearing) -> FiniteRigidBearing:
+    """The finite rigid pad with the same film mesh and k, sharing the porous pad's condensed Darcy flow
+    (the Newton's start, and the stiff-pad limit)."""
+    return FiniteRigidBearing(mesh=b.mesh, film=b.film, tilt=b.tilt, length=b.length, width=b.width,
+                              cavitation=b.cavitation, pad=b.pad.darcy)
+
+
+def solve_flexible_width_steady(b: FiniteFlexibleBearing, load: float, *, tol: float = 1e-10,
+                                max_iter: int = 50) -> FlexibleWidthSteadyResult:
+    """The load-controlled steady state of a finite flexible pad: h_o and P such that the film on the
+    relaxed, steady pad carries ``load`` (N).
+
+    Newton from the rigid finite pad with the same k; where it fails, continuation in the pad's
+    compliance s = 0 → 1 with step halving.
+
+    Raises
+    ------
+    NoSteadyStateError — neither converges (the diagnostics carry the last residual history)
+    """
+    if not (np.isfinite(load) and load > 0):
+        raise UserInputError(f"operation.load must be positive (N), got {load!r}")
+    rigid = solve_width_steady(rigid_counterpart(b), load, tol=max(tol, 1e-12), max_iter=max_iter)
+    P0, h0 = rigid.P_dofs[b.mesh.free], rigid.h_o
+    forms = film_forms_nodal(b.mesh, b.thickness(np.zeros_like(P0), h0, 0.0), b.film.viscosity, b.film.speed,
+                             b.film.slip_length)
+    scales = (max(float(np.max(np.abs(P0))), 1e-30), max(float(np.max(np.abs(forms.b))), 1e-300), h0)
+    P, h_o, s, it, history, ok = _newton(b, P0, h0, load, scales, 1.0, tol=tol, max_iter=max_iter)
+    iterations, strategy = it, "direct"
+    if not ok:
+        strategy = "compliance continuation"
+        P, h_o, c, dc = P0, h0, 0.0, 0.25
+        while c < 1.0:
+            c_try = min(1.0, c + dc)
+            P2, h2, s2, it, history, ok = _newton(b, P, h_o, load, scales, c_try, tol=tol,
+                                                  max_iter=min(max_iter, CONTINUATION_ITERATIONS))
+            iterations += it
+            if ok:
+                c, P, h_o, s = c_try, P2, h2, s2
+                dc = min(2.0 * dc, 0.5)
+            else:
+                dc *= 0.5
+                if dc < 1e-3:
+                    raise NoSteadyStateError(
+                        f"finite flexible pad: no steady state; compliance continuation stalled at s = {c:.3f} "
+                        f"(last |F| = {history[-1] if history else float('nan'):.2e}): the load may exceed the "
+                        "pad's capacity, or the film closes", diagnostics={"residual_history": history,
+                                                                           "compliance_fraction": c, "h_o_m": h_o})
+    return _result(b, P, h_o, s, iterations, history, strategy)
+
+
+def flexible_width_linear(b: FiniteFlexibleBearing, steady: FlexibleWidthSteadyResult) -> WidthLinear:
+    """K = −dW/dh_o along the relaxed steady branch (N/m) and B = −∂W/∂ḣ_o of the film on the deformed pad
+    held still (N·s/m), as the plane flexible pad's (:func:`porolube.coupled.linear.flexible_linear_coefficients`)."""
+    fm = b.mesh
+    P = steady.P_dofs[fm.free]
+    h_s = steady.h_o
+    forms = film_forms_nodal(fm, steady.h_dofs, b.film.viscosity, b.film.speed, b.film.slip_length)
+    scales = (max(float(np.max(np.abs(P))), 1e-30), max(float(np.max(np.abs(forms.b))), 1e-300), h_s)
+    s = _system(b, P, steady.h_o, steady.load, scales, 1.0)
+    n = P.size
+    sym = fm.symmetry_factor
+    # δh_o fixed: J_PP δ(P/p_s) = −J_Ph δ(h_o/h_s); K = −δW/δh_o
+    dP = -la.solve(s.J[:n, :n], s.J[:n, n], check_finite=False) * scales[0] / h_s
+    stiffness = -sym * float(s.mass @ dP)
+    # the pad held still: the film's own Jacobian in P, the squeeze source ∫φ_i per unit ḣ_o
+    if b.cavitation == "swift_stieber":
+        psi, da, db = fischer_burmeister(P / scales[0], (s.A @ P - forms.b[fm.free] +
+                                                         (0.0 if b.pad.dtn is None else b.pad.dtn @ P)) / scales[1])
+        J_film = (db / scales[1])[:, None] * s.A.toarray() + np.diag(da / scales[0])
+        rhs = (db / scales[1]) * s.mass
+    else:
+        J_film, rhs = s.A.toarray(), s.mass
+    damping = sym * float(s.mass @ la.solve(J_film, rhs, check_finite=False))
+    return WidthLinear(stiffness=stiffness, damping=damping)
