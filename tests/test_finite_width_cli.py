@@ -76,8 +76,8 @@ def test_run_api_and_the_example_case_agree():
     (["geometry.width=10m", "operation.load=15N"], "geometry.width: must be in [0.05, 100] × geometry.length"),
     (["geometry.width=25mm"], "operation.load: a finite pad (geometry.width = \"25mm\") carries a force in N"),
     (["geometry.width=25mm", "operation.load=600N/m"], "operation.load: a finite pad"),
-    (["geometry.width=25mm", "operation.load=15N", "pad.kind=flexible"],
-     "geometry.width: finite widths are available for rigid pads only"),
+    (["geometry.width=25mm", "operation.load=15N", "pad.kind=flexible", "pad.saturated=false"],
+     "geometry.width: a finite flexible pad is saturated in this version"),
 ])
 def test_bad_widths_and_loads_are_one_line_exit_2(settings, start, tmp_path):
     args = [a for s in settings for a in ("--set", s)]

@@ -24,13 +24,17 @@ import numpy as np
 from porolube.analysis.accuracy import SAFETY, AccuracyReport
 from porolube.analysis.estimate_parts import relative
 
-__all__ = ["width_estimate", "KEYS"]
+__all__ = ["width_estimate", "KEYS", "FLEXIBLE_KEYS"]
 
 #: The headline numbers estimated: (result.json key, record, attribute, order under cell halving).
 KEYS = (("steady.h_o_m", "steady", "h_o", 4), ("steady.min_film_m", "steady", "min_film", 4),
         ("steady.max_pressure_Pa", "steady", "max_pressure", 3),
         ("steady.side_flow_m3_per_s", "steady", "side_flow", 2), ("steady.leakage_m3_per_s", "steady", "leakage", 2),
         ("linear.stiffness_N_per_m", "linear", "stiffness", 4), ("linear.damping_Ns_per_m", "linear", "damping", 4))
+#: A flexible finite pad's: its glued edges under the film's load make a singular corner, so every
+#: number converges at first order under cell halving (measured, docs/validation.md).
+FLEXIBLE_KEYS = tuple((key, block, attr, 1) for key, block, attr, _ in KEYS) + (
+    ("steady.max_deflection_m", "steady", "max_deflection", 1),)
 
 
 def width_estimate(result) -> AccuracyReport:
@@ -40,19 +44,28 @@ def width_estimate(result) -> AccuracyReport:
     model = result.model
     b = model.bearing
     xs, zs = (int(np.unique(b.mesh.mesh.p[i]).size - 1) for i in (0, 1))
-    ny = getattr(b.pad, "cells_y", None)
+    flexible = getattr(model, "kind", "rigid") == "flexible"
+    ny = b.pad.cells_y if flexible else getattr(b.pad, "cells_y", None)
     t0 = time.perf_counter()
-    coarse = finite_rigid_bearing_from_case(model.case, nx=max(2, xs // 2), nz=max(2, zs // 2),
-                                            ny=None if ny is None else max(1, ny // 2))
     n = model.case.numerics
-    c_steady = solve_width_steady(coarse, result.steady.load, tol=n.newton_tol, max_iter=n.max_newton)
-    c_linear = width_linear(coarse, c_steady)
+    coarse_cells = dict(nx=max(2, xs // 2), nz=max(2, zs // 2), ny=None if ny is None else max(1, ny // 2))
+    if flexible:
+        from porolube.coupled.flexible_width import (finite_flexible_bearing_from_case, flexible_width_linear,
+                                                     solve_flexible_width_steady)
+
+        coarse = finite_flexible_bearing_from_case(model.case, **coarse_cells)
+        c_steady = solve_flexible_width_steady(coarse, result.steady.load, tol=n.newton_tol, max_iter=n.max_newton)
+        c_linear = flexible_width_linear(coarse, c_steady)
+    else:
+        coarse = finite_rigid_bearing_from_case(model.case, **coarse_cells)
+        c_steady = solve_width_steady(coarse, result.steady.load, tol=n.newton_tol, max_iter=n.max_newton)
+        c_linear = width_linear(coarse, c_steady)
     seconds = time.perf_counter() - t0
     records = {"steady": (result.steady, c_steady), "linear": (result.linear, c_linear)}
     parts = {}
-    for key, block, attr, order in KEYS:
+    for key, block, attr, order in (FLEXIBLE_KEYS if flexible else KEYS):
         ours, theirs = (getattr(r, attr) for r in records[block])
-        if key == "steady.leakage_m3_per_s" and b.pad is None:
+        if key == "steady.leakage_m3_per_s" and getattr(b.pad, "dtn", None) is None:
             continue
         parts[key] = {"mesh": SAFETY / (2.0**order - 1.0) * relative(ours, theirs)}
     estimates = {k: v["mesh"] for k, v in parts.items()}
@@ -64,6 +77,7 @@ def width_estimate(result) -> AccuracyReport:
         estimates=estimates, components=parts, mesh=cells,
         companion={"level": -1.0, "seconds": seconds, "nx": max(2, xs // 2), "nz": max(2, zs // 2)},
         method=(f"two-level: the same solves with every cell twice as large, {SAFETY:g} |Q - Q_c| / (rho - 1) with "
-                "rho = 2^p: p = 4 for h_o, K and B, 3 for the peak pressure, 2 for the flows (measured, "
-                "docs/validation.md)"),
+                + ("rho = 2^p: p = 1 for every number of a flexible pad (measured, docs/validation.md)" if flexible else
+                   "rho = 2^p: p = 4 for h_o, K and B, 3 for the peak pressure, 2 for the flows (measured, "
+                   "docs/validation.md)")),
         headline=tuple(estimates))

@@ -50,6 +50,9 @@ __all__ = ["FiniteFlexibleBearing", "finite_flexible_bearing", "finite_flexible_
 FLEXIBLE_CELLS_X = 12
 #: Hex2 cells through a flexible finite pad's depth by default.
 FLEXIBLE_CELLS_Y = 4
+#: The first Q2 cell at the inlet and outlet walls (fraction of L): the glued edges pin u_y = 0 under
+#: the film, so h rises steeply from h_o there (docs/validation.md, "Finite-width flexible pad").
+FIRST_CELL = 1e-3
 #: Newton iterations allowed per compliance-continuation step.
 CONTINUATION_ITERATIONS = 12
 
@@ -103,8 +106,8 @@ class FiniteFlexibleBearing:
 def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosity: float, speed: float,
                             shear: float, bulk: float, permeability: float = 0.0, slip_coefficient: float = 0.1,
                             pad_height: float = 6.25e-3, nx: int = FLEXIBLE_CELLS_X, nz: int | None = None,
-                            ny: int = FLEXIBLE_CELLS_Y, half: bool = True,
-                            cavitation: str = "none") -> FiniteFlexibleBearing:
+                            ny: int = FLEXIBLE_CELLS_Y, half: bool = True, cavitation: str = "none",
+                            first_cell: float = FIRST_CELL) -> FiniteFlexibleBearing:
     """Build a finite flexible pad from plain numbers (SI).
 
     Parameters
@@ -120,13 +123,15 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
         (nz default :func:`porolube.coupled.rigid_width.width_cells_z`)
     half : bool — the half model with a symmetry plane (True) or the whole width
     cavitation : str — "none" or "swift_stieber"
+    first_cell : float — the Q2 cells at the inlet and outlet walls, as a fraction of L
+        (:func:`wall_graded_nodes`)
     """
     if permeability < 0:
         raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
     if slip_coefficient <= 0:
         raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
     nz = width_cells_z(nx, width / length) if nz is None else nz
-    mesh = film_mesh_2d(length, width, nx, nz, half=half)
+    mesh = film_mesh_2d(length, width, nx, nz, half=half, x_nodes=wall_graded_nodes(nx, length, first_cell * length))
     pad = elastic_pad_3d(mesh, pad_height, shear=shear, bulk=bulk, permeability=permeability,
                          viscosity=viscosity, ny=ny)
     slip = float(np.sqrt(permeability) / slip_coefficient) if permeability > 0 else 0.0
@@ -134,6 +139,26 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
                                  tilt=tilt, length=length, width=width, pad=pad, cavitation=cavitation,
                                  permeability=float(permeability), slip_coefficient=float(slip_coefficient),
                                  pad_height=float(pad_height))
+
+
+def wall_graded_nodes(n: int, length: float, first: float) -> np.ndarray:
+    """``n + 1`` cell edges on [0, L] (m), geometric from a cell ``first`` (m) at both walls to the middle
+    (``n`` even; a cosine map where ``first`` is no smaller than the cosine map's own first cell)."""
+    from porolube.film.reynolds2d import edge_nodes
+
+    cosine = edge_nodes(n, length, "both")
+    half = n // 2
+    if n % 2 or first >= cosine[1]:
+        return cosine
+    # first (r^half − 1)/(r − 1) = L/2: the growth ratio r by bisection
+    lo, hi = 1.0 + 1e-12, 100.0
+    for _ in range(200):
+        r = 0.5 * (lo + hi)
+        lo, hi = (r, hi) if first * (r**half - 1.0) / (r - 1.0) < 0.5 * length else (lo, r)
+    sizes = first * r ** np.arange(half)
+    left = np.concatenate([[0.0], np.cumsum(sizes)])
+    left *= 0.5 * length / left[-1]
+    return np.concatenate([left, length - left[-2::-1]])
 
 
 def flexible_cells(case) -> tuple[int, int, int]:
@@ -147,7 +172,8 @@ def flexible_cells(case) -> tuple[int, int, int]:
 
 
 def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None = None, nz: int | None = None,
-                                      ny: int | None = None, stiffening: float = 1.0) -> FiniteFlexibleBearing:
+                                      ny: int | None = None, stiffening: float = 1.0,
+                                      first_cell: float = FIRST_CELL) -> FiniteFlexibleBearing:
     """The :class:`FiniteFlexibleBearing` of a flexible case with ``geometry.width`` set (SI floats).
 
     ``stiffening`` multiplies both moduli (a verification knob: the stiff-pad limit).
@@ -169,7 +195,7 @@ def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None
         length=g.length, width=g.width, tilt=g.tilt, viscosity=case.lubricant.viscosity, speed=case.operation.speed,
         shear=stiffening * material.shear_modulus * pr.g_inf, bulk=stiffening * material.bulk_modulus * pr.k_inf,
         permeability=material.permeability, slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
-        nx=nx, nz=nz, ny=d_ny if ny is None else ny, half=half, cavitation=num.cavitation)
+        nx=nx, nz=nz, ny=d_ny if ny is None else ny, half=half, cavitation=num.cavitation, first_cell=first_cell)
 
 
 # --------------------------------------------------------------------------- the coupled system

@@ -232,6 +232,10 @@ def model_for(case, **options) -> _BearingModelBase:
     """The :data:`MODELS` entry for ``case.pad.kind``, built from the case (a finite-width pad:
     :class:`porolube.coupled.width_model.FiniteRigidModel`)."""
     if getattr(case.geometry, "width", None) is not None:
+        if case.pad.kind == "flexible":  # docs/finite-width.md, "Flexible pads"
+            from porolube.coupled.flexible_width_model import FiniteFlexibleModel
+
+            return FiniteFlexibleModel.from_case(case, **options)
         from porolube.coupled.width_model import FiniteRigidModel
 
         return FiniteRigidModel.from_case(case, **options)

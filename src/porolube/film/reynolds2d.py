@@ -94,7 +94,8 @@ class FilmMesh2D:
         return 2.0 if self.half else 1.0
 
 
-def film_mesh_2d(length: float, width: float, nx: int, nz: int, *, half: bool = True) -> FilmMesh2D:
+def film_mesh_2d(length: float, width: float, nx: int, nz: int, *, half: bool = True,
+                 x_nodes: np.ndarray | None = None) -> FilmMesh2D:
     """A Q2 film mesh of ``nx`` cells along x and ``nz`` across (the half, or the whole width).
 
     Parameters
@@ -102,12 +103,14 @@ def film_mesh_2d(length: float, width: float, nx: int, nz: int, *, half: bool = 
     length, width : float — L and B (m)
     nx, nz : int — cells along x and across the modelled width (≥ 2 each)
     half : bool — model 0 ≤ z ≤ B/2 with a zero-flux symmetry edge at B/2 (True), or the whole width
+    x_nodes : ndarray, optional — the ``nx + 1`` cell edges along x (m), from 0 to L; default
+        :func:`edge_nodes` (a cosine map)
     """
     if nx < 2 or nz < 2:
         raise UserInputError(f"the 2-D film needs at least 2 × 2 cells, got {nx} × {nz}")
     if not (length > 0 and width > 0):
         raise UserInputError("geometry: the length and the width must be positive (m)")
-    x = edge_nodes(nx, length, "both")
+    x = edge_nodes(nx, length, "both") if x_nodes is None else np.asarray(x_nodes, dtype=float)
     z = edge_nodes(nz, 0.5 * width, "start") if half else edge_nodes(nz, width, "both")
     mesh = MeshQuad.init_tensor(x, z)
     basis = Basis(mesh, ElementQuad2(), intorder=6)

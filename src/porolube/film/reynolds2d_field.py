@@ -30,7 +30,7 @@ __all__ = ["film_forms_nodal", "thickness_jacobian"]
 
 
 def _coefficients(w, mu: float, phi: float):
-    h = w["h"].value
+    h = np.asarray(w["h"])
     if np.any(h <= 0):
         raise UserInputError(f"film thickness must stay positive, min h = {np.min(h):.3e} m")
     return _kernels(h, mu, phi)

@@ -310,9 +310,9 @@ def _width(case: Any) -> Problem | None:
     B, L = case.geometry.width, case.geometry.length
     if B is None:
         return None
-    if case.pad.kind != "rigid":
-        return Problem("geometry.width", f"finite widths are available for rigid pads only (pad.kind = \"rigid\"); "
-                                         f"a flexible pad is plane: leave geometry.width out, got {B:g} m")
+    if case.pad.kind == "flexible" and not case.pad.saturated:
+        return Problem("geometry.width", f"a finite flexible pad is saturated in this version (a dry pad is not "
+                                         f"available yet): leave pad.saturated out or geometry.width out, got {B:g} m")
     if not MIN_WIDTH_PER_LENGTH * L <= B <= MAX_WIDTH_PER_LENGTH * L:
         return Problem("geometry.width", f"must be in [{MIN_WIDTH_PER_LENGTH:g}, {MAX_WIDTH_PER_LENGTH:g}] × "
                                          f"geometry.length = [{MIN_WIDTH_PER_LENGTH * L:g}, {MAX_WIDTH_PER_LENGTH * L:g}] "
