@@ -155,8 +155,9 @@ def run(
 
         analyses = finite_analyses(analyses)
         if accuracy is not None or case.numerics.accuracy is not None:
-            raise UserInputError("numerics.accuracy: a finite pad (geometry.width set) has no error estimates yet, so "
-                                 "no accuracy can be asked of it; leave numerics.accuracy (and --accuracy) out")
+            raise UserInputError("numerics.accuracy: refining a finite pad (geometry.width set) to an accuracy is not "
+                                 "available yet (its error estimates are reported); leave numerics.accuracy (and "
+                                 "--accuracy) out")
     if "history" in analyses and case.history.kind == "none":
         raise UserInputError("history: the case has no [history] (set history.kind, or pass history=...)")
     if "history" in analyses:

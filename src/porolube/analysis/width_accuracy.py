@@ -31,10 +31,13 @@ KEYS = (("steady.h_o_m", "steady", "h_o", 4), ("steady.min_film_m", "steady", "m
         ("steady.max_pressure_Pa", "steady", "max_pressure", 3),
         ("steady.side_flow_m3_per_s", "steady", "side_flow", 2), ("steady.leakage_m3_per_s", "steady", "leakage", 2),
         ("linear.stiffness_N_per_m", "linear", "stiffness", 4), ("linear.damping_Ns_per_m", "linear", "damping", 4))
-#: A flexible finite pad's: its glued edges under the film's load make a singular corner, so every
-#: number converges at first order under cell halving (measured, docs/validation.md).
-FLEXIBLE_KEYS = tuple((key, block, attr, 1) for key, block, attr, _ in KEYS) + (
-    ("steady.max_deflection_m", "steady", "max_deflection", 1),)
+#: A flexible finite pad's: its glued outlet edge under the film's load is a singular corner, and the
+#: cells there do not halve with the rest (the wall cells are fixed fractions of L), so no clean
+#: order is seen; p = 2 for every number overestimates the error against a finer mesh by 3–30×
+#: (docs/validation.md, "Finite-width flexible pad").
+FLEXIBLE_ORDER = 2
+FLEXIBLE_KEYS = tuple((key, block, attr, FLEXIBLE_ORDER) for key, block, attr, _ in KEYS) + (
+    ("steady.max_deflection_m", "steady", "max_deflection", FLEXIBLE_ORDER),)
 
 
 def width_estimate(result) -> AccuracyReport:
@@ -77,7 +80,7 @@ def width_estimate(result) -> AccuracyReport:
         estimates=estimates, components=parts, mesh=cells,
         companion={"level": -1.0, "seconds": seconds, "nx": max(2, xs // 2), "nz": max(2, zs // 2)},
         method=(f"two-level: the same solves with every cell twice as large, {SAFETY:g} |Q - Q_c| / (rho - 1) with "
-                + ("rho = 2^p: p = 1 for every number of a flexible pad (measured, docs/validation.md)" if flexible else
+                + (f"rho = 2^p: p = {FLEXIBLE_ORDER} for every number of a flexible pad (conservative, docs/validation.md)" if flexible else
                    "rho = 2^p: p = 4 for h_o, K and B, 3 for the peak pressure, 2 for the flows (measured, "
                    "docs/validation.md)")),
         headline=tuple(estimates))

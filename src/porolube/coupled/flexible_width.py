@@ -53,6 +53,8 @@ FLEXIBLE_CELLS_Y = 4
 #: The first Q2 cell at the inlet and outlet walls (fraction of L): the glued edges pin u_y = 0 under
 #: the film, so h rises steeply from h_o there (docs/validation.md, "Finite-width flexible pad").
 FIRST_CELL = 1e-3
+#: The first Hex2 cell under the surface (fraction of L), geometric below: the same corner.
+FIRST_CELL_Y = 4e-3
 #: Newton iterations allowed per compliance-continuation step.
 CONTINUATION_ITERATIONS = 12
 
@@ -107,7 +109,7 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
                             shear: float, bulk: float, permeability: float = 0.0, slip_coefficient: float = 0.1,
                             pad_height: float = 6.25e-3, nx: int = FLEXIBLE_CELLS_X, nz: int | None = None,
                             ny: int = FLEXIBLE_CELLS_Y, half: bool = True, cavitation: str = "none",
-                            first_cell: float = FIRST_CELL) -> FiniteFlexibleBearing:
+                            first_cell: float = FIRST_CELL, first_dy: float | None = FIRST_CELL_Y) -> FiniteFlexibleBearing:
     """Build a finite flexible pad from plain numbers (SI).
 
     Parameters
@@ -125,6 +127,8 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
     cavitation : str — "none" or "swift_stieber"
     first_cell : float — the Q2 cells at the inlet and outlet walls, as a fraction of L
         (:func:`wall_graded_nodes`)
+    first_dy : float or None — the Hex2 cells at the surface, as a fraction of L
+        (:func:`porolube.pad.elastic3d.surface_graded_depths`); None: a cosine map
     """
     if permeability < 0:
         raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
@@ -133,7 +137,7 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
     nz = width_cells_z(nx, width / length) if nz is None else nz
     mesh = film_mesh_2d(length, width, nx, nz, half=half, x_nodes=wall_graded_nodes(nx, length, first_cell * length))
     pad = elastic_pad_3d(mesh, pad_height, shear=shear, bulk=bulk, permeability=permeability,
-                         viscosity=viscosity, ny=ny)
+                         viscosity=viscosity, ny=ny, first_dy=None if first_dy is None else first_dy * length)
     slip = float(np.sqrt(permeability) / slip_coefficient) if permeability > 0 else 0.0
     return FiniteFlexibleBearing(mesh=mesh, film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=slip),
                                  tilt=tilt, length=length, width=width, pad=pad, cavitation=cavitation,
@@ -173,7 +177,7 @@ def flexible_cells(case) -> tuple[int, int, int]:
 
 def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None = None, nz: int | None = None,
                                       ny: int | None = None, stiffening: float = 1.0,
-                                      first_cell: float = FIRST_CELL) -> FiniteFlexibleBearing:
+                                      first_cell: float = FIRST_CELL, first_dy: float | None = FIRST_CELL_Y) -> FiniteFlexibleBearing:
     """The :class:`FiniteFlexibleBearing` of a flexible case with ``geometry.width`` set (SI floats).
 
     ``stiffening`` multiplies both moduli (a verification knob: the stiff-pad limit).
@@ -195,7 +199,8 @@ def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None
         length=g.length, width=g.width, tilt=g.tilt, viscosity=case.lubricant.viscosity, speed=case.operation.speed,
         shear=stiffening * material.shear_modulus * pr.g_inf, bulk=stiffening * material.bulk_modulus * pr.k_inf,
         permeability=material.permeability, slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
-        nx=nx, nz=nz, ny=d_ny if ny is None else ny, half=half, cavitation=num.cavitation, first_cell=first_cell)
+        nx=nx, nz=nz, ny=d_ny if ny is None else ny, half=half, cavitation=num.cavitation, first_cell=first_cell,
+        first_dy=first_dy)
 
 
 # --------------------------------------------------------------------------- the coupled system

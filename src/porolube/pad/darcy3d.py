@@ -76,7 +76,8 @@ class DarcyPad3D:
         return p
 
 
-def darcy_pad_3d(film_mesh, height: float, permeability: float, viscosity: float, ny: int = 6) -> DarcyPad3D:
+def darcy_pad_3d(film_mesh, height: float, permeability: float, viscosity: float, ny: int = 6,
+                 y_nodes: np.ndarray | None = None) -> DarcyPad3D:
     """Build and condense the 3-D Darcy pad under a film mesh (:class:`porolube.film.reynolds2d.FilmMesh2D`).
 
     Parameters
@@ -86,6 +87,7 @@ def darcy_pad_3d(film_mesh, height: float, permeability: float, viscosity: float
     permeability : float — k (m²), > 0
     viscosity : float — μ (Pa·s)
     ny : int — Hex2 cells through the depth
+    y_nodes : ndarray, optional — the ``ny + 1`` cell edges from −H to 0 (m); default :func:`depth_nodes`
     """
     if not permeability > 0:
         raise UserInputError(f"pad.permeability must be > 0 for a porous pad (m²), got {permeability!r}")
@@ -93,7 +95,7 @@ def darcy_pad_3d(film_mesh, height: float, permeability: float, viscosity: float
         raise UserInputError(f"the pad needs at least one cell through its depth, got {ny}")
     fm = film_mesh
     xs, zs = np.unique(fm.mesh.p[0]), np.unique(fm.mesh.p[1])
-    mesh = MeshHex.init_tensor(xs, depth_nodes(ny, height), zs)
+    mesh = MeshHex.init_tensor(xs, depth_nodes(ny, height) if y_nodes is None else np.asarray(y_nodes, float), zs)
     basis = Basis(mesh, ElementHex2())
     g = permeability / viscosity
     A = (g * _laplace.assemble(basis)).tocsr()

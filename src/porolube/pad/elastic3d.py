@@ -39,7 +39,7 @@ from porolube.errors import UserInputError
 from porolube.pad.darcy3d import DarcyPad3D, darcy_pad_3d, depth_nodes
 from porolube.pad.linalg import solve_columns, symmetric_superlu
 
-__all__ = ["ElasticPad3D", "elastic_pad_3d", "elasticity_matrices", "divergence_matrix", "pad_box_mesh",
+__all__ = ["ElasticPad3D", "elastic_pad_3d", "elasticity_matrices", "divergence_matrix", "pad_box_mesh", "surface_graded_depths",
            "fixed_displacement_dofs"]
 
 
@@ -99,10 +99,25 @@ def divergence_matrix(basis: Basis, basis_q: Basis) -> sp.csr_matrix:
     return sp.coo_matrix((Q.ravel(), (rows, cols)), shape=(basis_q.N, 3 * basis.N)).tocsr()
 
 
-def pad_box_mesh(film_mesh, height: float, ny: int) -> MeshHex:
-    """The pad's hex mesh: the film's grid in x and z extruded through the depth (graded toward the top)."""
+def pad_box_mesh(film_mesh, height: float, ny: int, y_nodes: np.ndarray | None = None) -> MeshHex:
+    """The pad's hex mesh: the film's grid in x and z extruded through the depth (``y_nodes``, default
+    :func:`porolube.pad.darcy3d.depth_nodes`, graded toward the top)."""
     xs, zs = np.unique(film_mesh.mesh.p[0]), np.unique(film_mesh.mesh.p[1])
-    return MeshHex.init_tensor(xs, depth_nodes(ny, height), zs)
+    return MeshHex.init_tensor(xs, depth_nodes(ny, height) if y_nodes is None else np.asarray(y_nodes, float), zs)
+
+
+def surface_graded_depths(ny: int, height: float, first: float) -> np.ndarray:
+    """``ny + 1`` depths from −H to 0 (m), geometric from a cell ``first`` (m) at the surface y = 0
+    (the cosine map of :func:`depth_nodes` where that is finer)."""
+    cosine = depth_nodes(ny, height)
+    if first >= cosine[-1] - cosine[-2]:
+        return cosine
+    lo, hi = 1.0 + 1e-12, 100.0
+    for _ in range(200):  # first (r^ny − 1)/(r − 1) = H: the growth ratio r by bisection
+        r = 0.5 * (lo + hi)
+        lo, hi = (r, hi) if first * (r**ny - 1.0) / (r - 1.0) < height else (lo, r)
+    edges = np.concatenate([[0.0], np.cumsum(first * r ** np.arange(ny))])
+    return np.sort(-height * edges / edges[-1])
 
 
 def fixed_displacement_dofs(basis: Basis, length: float, width: float, height: float, half: bool) -> np.ndarray:
@@ -169,7 +184,7 @@ class ElasticPad3D:
 
 
 def elastic_pad_3d(film_mesh, height: float, *, shear: float, bulk: float, permeability: float,
-                   viscosity: float, ny: int = 4) -> ElasticPad3D:
+                   viscosity: float, ny: int = 4, first_dy: float | None = None) -> ElasticPad3D:
     """Build and condense the steady 3-D pad under a film mesh (:class:`porolube.film.reynolds2d.FilmMesh2D`).
 
     Parameters
@@ -180,6 +195,8 @@ def elastic_pad_3d(film_mesh, height: float, *, shear: float, bulk: float, perme
     permeability : float — k (m²); 0: the undrained, incompressible pad
     viscosity : float — μ of the pore fluid (Pa·s)
     ny : int — Hex2 cells through the depth
+    first_dy : float, optional — the cell at the surface (m), geometric below it
+        (:func:`surface_graded_depths`); default the cosine map of :func:`porolube.pad.darcy3d.depth_nodes`
     """
     if not (shear > 0 and np.isfinite(shear)):
         raise UserInputError(f"pad: the relaxed shear modulus must be positive (Pa), got {shear!r}")
@@ -187,8 +204,9 @@ def elastic_pad_3d(film_mesh, height: float, *, shear: float, bulk: float, perme
         raise UserInputError(f"the pad needs at least one cell through its depth, got {ny}")
     fm = film_mesh
     porous = permeability > 0
-    darcy = darcy_pad_3d(fm, height, permeability, viscosity, ny=ny) if porous else None
-    mesh = darcy.basis.mesh if porous else pad_box_mesh(fm, height, ny)
+    ys = None if first_dy is None else surface_graded_depths(ny, height, first_dy)
+    darcy = darcy_pad_3d(fm, height, permeability, viscosity, ny=ny, y_nodes=ys) if porous else None
+    mesh = darcy.basis.mesh if porous else pad_box_mesh(fm, height, ny, ys)
     basis = darcy.basis if porous else Basis(mesh, ElementHex2())
     film = _film_dofs(basis, fm, height)
     top_uy = 3 * film + 1

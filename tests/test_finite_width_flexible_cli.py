@@ -1,0 +1,66 @@
+"""A finite flexible pad through the installed ``porolube`` command (docs/finite-width.md, "Flexible pads").
+
+* ``porolube run cases/flexible_porous_k1e-15.toml --set geometry.width=25mm --set operation.load=15N``
+  writes h_o, K (N/m) and B (N·s/m) with the outputs of a finite rigid pad, the plane flexible
+  companion and the error estimates; the numbers equal the in-process solve;
+* the creep test's siblings (harmonic, load curve, history) and --accuracy on a finite flexible
+  pad are one line naming the option or key, "not available yet", exit 2.
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from porolube.coupled.flexible_width import (finite_flexible_bearing_from_case, flexible_width_linear,
+                                             solve_flexible_width_steady)
+from porolube.io.case import load_case
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = Path(sys.executable).with_name("porolube")
+CASE = ROOT / "cases" / "flexible_porous_k1e-15.toml"
+FINITE = ("--set", "geometry.width=25mm", "--set", "operation.load=15N")
+
+
+def porolube_cli(*args):
+    return subprocess.run([str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=600)
+
+
+def test_run_writes_the_finite_flexible_pad(tmp_path):
+    out = tmp_path / "out"
+    done = porolube_cli("run", CASE, *FINITE, "--no-plots", "--out", out)
+    assert done.returncode == 0, done.stderr
+    record = json.loads((out / "result.json").read_text())
+    s, lin = record["steady"], record["linear"]
+    case = load_case(CASE, [FINITE[1], FINITE[3]])
+    b = finite_flexible_bearing_from_case(case)
+    r = solve_flexible_width_steady(b, 15.0)
+    ln = flexible_width_linear(b, r)
+    assert s["load_N"] == pytest.approx(15.0, rel=1e-9) and s["width_m"] == 0.025
+    assert s["h_o_m"] == pytest.approx(r.h_o, rel=1e-9)
+    assert lin["stiffness_N_per_m"] == pytest.approx(ln.stiffness, rel=1e-7)
+    assert lin["damping_Ns_per_m"] == pytest.approx(ln.damping, rel=1e-7)
+    assert s["max_deflection_m"] > s["h_o_m"] > 0
+    assert s["inlet_flow_m3_per_s"] == pytest.approx(s["outlet_flow_m3_per_s"] + s["side_flow_m3_per_s"]
+                                                     + s["leakage_m3_per_s"], rel=1e-8)
+    assert record["companions"]["plane"]["load_N_per_m"] == pytest.approx(600.0, rel=1e-10)
+    assert "creep" not in record and "stiffness_N_per_m2" not in lin
+    for key in ("steady.h_o_m", "linear.stiffness_N_per_m", "linear.damping_Ns_per_m"):
+        assert 0 < record["accuracy"]["estimates"][key] < 0.5
+    assert (out / "film_map.csv").read_text().splitlines()[0] == "x_m,z_m,h_m,P_Pa"
+
+
+@pytest.mark.parametrize("args, start", [
+    (("--method", "harmonic"), "geometry.width:"),
+    (("--load-curve",), "geometry.width:"),
+    (("--accuracy", "1%"), "numerics.accuracy:"),
+])
+def test_what_a_finite_flexible_pad_does_not_have_is_refused(args, start, tmp_path):
+    done = porolube_cli("run", CASE, *FINITE, *args, "--no-plots", "--out", tmp_path / "out")
+    assert done.returncode == 2, done.stderr
+    line = done.stderr.strip()
+    assert "\n" not in line and start in line, line
+    assert "not available yet" in line and "Traceback" not in done.stderr
