@@ -33,7 +33,7 @@ KEYS = (("steady.h_o_m", "steady", "h_o", 4), ("steady.min_film_m", "steady", "m
         ("linear.stiffness_N_per_m", "linear", "stiffness", 4), ("linear.damping_Ns_per_m", "linear", "damping", 4))
 #: A flexible finite pad's: its glued outlet edge under the film's load is a singular corner, and the
 #: cells there do not halve with the rest (the wall cells are fixed fractions of L), so no clean
-#: order is seen; p = 2 for every number overestimates the error against a finer mesh by 3–30×
+#: order is seen; p = 2 for every number overestimates the error against a finer mesh about 5×
 #: (docs/validation.md, "Finite-width flexible pad").
 FLEXIBLE_ORDER = 2
 FLEXIBLE_KEYS = tuple((key, block, attr, FLEXIBLE_ORDER) for key, block, attr, _ in KEYS) + (

@@ -34,7 +34,7 @@ import numpy as np
 import scipy.linalg as la
 
 from porolube.coupled.bearing import CAVITATION_MODELS
-from porolube.coupled.rigid_width import (WidthLinear, WidthSteadyResult, _mid_section, _pressure_peak, _probe,
+from porolube.coupled.rigid_width import (WidthLinear, WidthSteadyResult, mid_section, pressure_peak, probe_field,
                                           FiniteRigidBearing, solve_width_steady, width_cells_z)
 from porolube.errors import NoSteadyStateError, UserInputError
 from porolube.film.reynolds import FilmProperties, fischer_burmeister
@@ -345,9 +345,9 @@ def _result(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, s: _System, ite
     P_full = b.full_pressure(P)
     u_y = b.deflection(P)
     inlet, outlet, side = _edge_flows(b, P_full, s.h)
-    peak, peak_x, peak_z = _pressure_peak(fm, P_full)
-    x, p_mid = _mid_section(fm, P_full)
-    h_mid = _probe(fm, s.h, x, np.full(x.size, 0.5 * fm.width * (1.0 - 1e-12)))
+    peak, peak_x, peak_z = pressure_peak(fm, P_full)
+    x, p_mid = mid_section(fm, P_full)
+    h_mid = probe_field(fm, s.h, x, np.full(x.size, 0.5 * fm.width * (1.0 - 1e-12)))
     S = b.pad.dtn
     return FlexibleWidthSteadyResult(
         success=True, message=f"{strategy}: converged in {iterations} Newton iterations",

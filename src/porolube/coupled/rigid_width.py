@@ -455,3 +455,9 @@ def width_linear(bearing: FiniteRigidBearing, steady: WidthSteadyResult) -> Widt
     state = film_pressure(bearing, steady.h_o, steady.P_dofs[bearing.mesh.free])
     k, b = _load_derivatives(bearing, state, steady.h_o)
     return WidthLinear(stiffness=k, damping=b)
+
+
+# public names of the section samplers, shared with the finite flexible pad (coupled/flexible_width.py)
+probe_field = _probe
+mid_section = _mid_section
+pressure_peak = _pressure_peak

@@ -199,3 +199,7 @@ def restrict(forms: FilmForms, free: np.ndarray) -> FilmForms:
     """The forms on the free DOFs only (rows and columns of the pressures that are unknown)."""
     return FilmForms(A=forms.A[free][:, free].tocsr(), b=forms.b[free], dA=forms.dA[free][:, free].tocsr(),
                      db=forms.db[free], mass=forms.mass[free])
+
+
+#: c₃, c₂ and their h-derivatives at given film thicknesses (public, for the film over a deforming pad).
+film_kernels = _kernels

@@ -24,7 +24,7 @@ import scipy.sparse as sp
 from skfem import BilinearForm, LinearForm
 
 from porolube.errors import UserInputError
-from porolube.film.reynolds2d import FilmForms, FilmMesh2D, _kernels
+from porolube.film.reynolds2d import FilmForms, FilmMesh2D, film_kernels
 
 __all__ = ["film_forms_nodal", "thickness_jacobian"]
 
@@ -33,7 +33,7 @@ def _coefficients(w, mu: float, phi: float):
     h = np.asarray(w["h"])
     if np.any(h <= 0):
         raise UserInputError(f"film thickness must stay positive, min h = {np.min(h):.3e} m")
-    return _kernels(h, mu, phi)
+    return film_kernels(h, mu, phi)
 
 
 def film_forms_nodal(fm: FilmMesh2D, h_dofs: np.ndarray, viscosity: float, speed: float,
