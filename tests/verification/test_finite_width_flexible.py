@@ -146,3 +146,20 @@ def test_the_film_sees_the_pads_own_displacement(k):
     assert r.max_deflection > r.h_o  # a soft pad: the deflection is not small
     # mass balance of the film: in = out + sides + leakage
     assert r.inlet_flow == pytest.approx(r.outlet_flow + r.side_flow + r.leakage, rel=1e-8)
+
+
+@pytest.mark.slow
+def test_mesh_convergence_of_h_o_on_the_default_mesh():
+    # the reference porous pad as a 25 mm square pad at 15 N: the estimate's companion, the default
+    # mesh, the default with 1.5× the cells through the depth (docs/validation.md, "Finite-width flexible pad")
+    h = {}
+    for cells in ((6, 4, 2), (12, 8, 4), (12, 8, 6)):
+        b = bearing(1e-15, nx=cells[0], nz=cells[1], ny=cells[2])
+        h[cells] = solve_flexible_width_steady(b, 15.0).h_o
+    default = h[(12, 8, 4)]
+    assert default == pytest.approx(3.117e-6, rel=1e-3)  # the documented value
+    step = abs(default - h[(6, 4, 2)]) / default
+    assert step < 0.08  # halving every cell moves h_o by 6 %
+    deeper = abs(default - h[(12, 8, 6)]) / default
+    assert deeper < 0.01  # the depth resolution: 0.5 %
+    assert 1.25 * step / 3.0 > deeper  # the order-2 estimate bounds what a finer depth changes

@@ -462,7 +462,8 @@ def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
                 out.append((f"numerics.{field}", "a rigid nonporous pad is not meshed through its depth"))
         if differs(case.output, Output, "vtu"):
             out.append(("output.vtu", "a rigid nonporous pad has no pad fields to write"))
-    if getattr(case.geometry, "width", None) is not None and pad.porous and differs(case.output, Output, "vtu"):
+    if getattr(case.geometry, "width", None) is not None and (pad.porous or pad.kind == "flexible") \
+            and differs(case.output, Output, "vtu"):
         out.append(("output.vtu", "a finite pad writes no VTU files yet, docs/finite-width.md"))
     if pad.kind == "rigid":
         for field in ("mesh", "corner_cell"):

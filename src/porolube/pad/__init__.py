@@ -7,6 +7,7 @@ module                 its one job
 ``mesh_defaults``      the default wall and surface cells (pure arithmetic)
 ``darcy``              rigid porous pad: Q1 Laplace, Dirichlet-to-Neumann
 ``darcy3d``            rigid porous pad of finite width: 3-D Hex2 Laplace, condensed
+``elastic3d``          relaxed, steady flexible pad of finite width: 3-D Hex2, compliance
 ``prony``              Prony series: moduli, G*(ω), K*(ω), creep J(t), recursion
 ``records``            pad material, boundary conditions, DOF map, state, results
 ``operators``          the Q2/Q1 operators, assembled once per mesh
