@@ -88,7 +88,7 @@ def elasticity_matrices(basis: Basis) -> tuple[sp.csr_matrix, sp.csr_matrix]:
 def divergence_matrix(basis: Basis, basis_q: Basis) -> sp.csr_matrix:
     """∫ q_i ∇·u (rows: the scalar ``basis_q`` on the same quadrature; columns: vector DOFs 3 j + d)."""
     g, dx = _gradients(basis)
-    q = np.array([basis_q.basis[i][0].value for i in range(basis_q.Nbfun)])
+    q = np.array([np.asarray(basis_q.basis[i][0]) for i in range(basis_q.Nbfun)])
     qe = np.transpose(q, (1, 0, 2)) * dx[:, None, :]  # (e, i, q)
     ge = np.transpose(g, (2, 1, 3, 0))  # (e, d, q, j)
     Q = np.stack([qe @ ge[:, d] for d in range(3)], axis=-1)
