@@ -310,9 +310,9 @@ def _width(case: Any) -> Problem | None:
     B, L = case.geometry.width, case.geometry.length
     if B is None:
         return None
-    if case.pad.kind != "rigid":
-        return Problem("geometry.width", f"finite widths are available for rigid pads only (pad.kind = \"rigid\"); "
-                                         f"a flexible pad is plane: leave geometry.width out, got {B:g} m")
+    if case.pad.kind == "flexible" and not case.pad.saturated:
+        return Problem("geometry.width", f"a finite flexible pad is saturated in this version (a dry pad is not "
+                                         f"available yet): leave pad.saturated out or geometry.width out, got {B:g} m")
     if not MIN_WIDTH_PER_LENGTH * L <= B <= MAX_WIDTH_PER_LENGTH * L:
         return Problem("geometry.width", f"must be in [{MIN_WIDTH_PER_LENGTH:g}, {MAX_WIDTH_PER_LENGTH:g}] × "
                                          f"geometry.length = [{MIN_WIDTH_PER_LENGTH * L:g}, {MAX_WIDTH_PER_LENGTH * L:g}] "
@@ -462,7 +462,8 @@ def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
                 out.append((f"numerics.{field}", "a rigid nonporous pad is not meshed through its depth"))
         if differs(case.output, Output, "vtu"):
             out.append(("output.vtu", "a rigid nonporous pad has no pad fields to write"))
-    if getattr(case.geometry, "width", None) is not None and pad.porous and differs(case.output, Output, "vtu"):
+    if getattr(case.geometry, "width", None) is not None and (pad.porous or pad.kind == "flexible") \
+            and differs(case.output, Output, "vtu"):
         out.append(("output.vtu", "a finite pad writes no VTU files yet, docs/finite-width.md"))
     if pad.kind == "rigid":
         for field in ("mesh", "corner_cell"):
