@@ -51,6 +51,17 @@ def test_run_writes_the_finite_flexible_pad(tmp_path):
     for key in ("steady.h_o_m", "linear.stiffness_N_per_m", "linear.damping_Ns_per_m"):
         assert 0 < record["accuracy"]["estimates"][key] < 0.5
     assert (out / "film_map.csv").read_text().splitlines()[0] == "x_m,z_m,h_m,P_Pa"
+    # its estimates above 2 % advise a finer mesh, not the --accuracy it refuses
+    warning = [line for line in done.stderr.splitlines() if "error estimates above" in line]
+    assert warning and "numerics.nx" in warning[0] and "--accuracy 1%" not in warning[0]
+
+
+def test_numerics_nx_and_ny_refine_the_3d_pad_in_proportion():
+    from porolube.coupled.flexible_width import FLEXIBLE_CELLS_X, FLEXIBLE_CELLS_Y, flexible_cells
+
+    assert flexible_cells(load_case(CASE, [FINITE[1], FINITE[3]]))[::2] == (FLEXIBLE_CELLS_X, FLEXIBLE_CELLS_Y)
+    fine = flexible_cells(load_case(CASE, [FINITE[1], FINITE[3], "numerics.nx=160", "numerics.ny=48"]))
+    assert fine[0] == 2 * FLEXIBLE_CELLS_X and fine[2] == 2 * FLEXIBLE_CELLS_Y
 
 
 @pytest.mark.parametrize("args, start", [

@@ -301,6 +301,8 @@ class AccuracyReport:
         B, the creep's final compliance, the run's fitted elements and the direct K*(ω) (and the
         reported spectra when they are the direct ones); the others (the one-element fit, a
         fitted chain's spectra) are reported only
+    remedy : str — what the warning of an estimate above 2 % advises (``--accuracy``, or a finer
+        mesh where the run cannot refine itself)
     """
 
     estimates: dict
@@ -315,6 +317,7 @@ class AccuracyReport:
     to_impedance: dict = field(default_factory=dict)
     headline: tuple = ()
     secant: float | None = None
+    remedy: str = "run with --accuracy 1% (numerics.accuracy) to refine until they are met (docs/trust.md)"
 
     def is_headline(self, key: str) -> bool:
         return key in self.headline if self.headline else not key.startswith(("fitted.", "fit_one_element."))
@@ -368,8 +371,7 @@ class AccuracyReport:
                 departs.append(f"{key} by up to {_percent(fit)}")
         out = []
         if numerics:
-            out.append(f"numerical error estimates above {_percent(limit)}: {', '.join(numerics)}; run with "
-                       f"--accuracy 1% (numerics.accuracy) to refine until they are met (docs/trust.md)")
+            out.append(f"numerical error estimates above {_percent(limit)}: {', '.join(numerics)}; {self.remedy}")
         if departs:
             out.append(f"the fitted chain departs from the bearing's own K*(ω) inside the band its creep record "
                        f"supports: {', '.join(departs)}; --method both reports the direct K*(ω) as the headline "

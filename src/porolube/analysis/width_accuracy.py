@@ -83,4 +83,6 @@ def width_estimate(result) -> AccuracyReport:
                 + (f"rho = 2^p: p = {FLEXIBLE_ORDER} for every number of a flexible pad (conservative, docs/validation.md)" if flexible else
                    "rho = 2^p: p = 4 for h_o, K and B, 3 for the peak pressure, 2 for the flows (measured, "
                    "docs/validation.md)")),
-        headline=tuple(estimates))
+        headline=tuple(estimates),
+        remedy="refine the mesh (numerics.nx, numerics.ny) to lower them; --accuracy is not available for a "
+               "finite-width pad yet (docs/finite-width.md)")

@@ -46,9 +46,9 @@ __all__ = ["FiniteFlexibleBearing", "finite_flexible_bearing", "finite_flexible_
            "FlexibleWidthSteadyResult", "solve_flexible_width_steady", "flexible_width_linear", "FLEXIBLE_CELLS_X",
            "FLEXIBLE_CELLS_Y"]
 
-#: Q2 cells along x of a flexible finite pad's film by default (numerics.nx/5, at most this).
+#: Q2 cells along x of a flexible finite pad's film at the default numerics.nx = 80 (in proportion to it).
 FLEXIBLE_CELLS_X = 12
-#: Hex2 cells through a flexible finite pad's depth by default.
+#: Hex2 cells through a flexible finite pad's depth at the default numerics.ny = 24 (in proportion to it).
 FLEXIBLE_CELLS_Y = 4
 #: The first Q2 cell at the inlet and outlet walls (fraction of L): the glued edges pin u_y = 0 under
 #: the film, so h rises steeply from h_o there (docs/validation.md, "Finite-width flexible pad").
@@ -166,12 +166,13 @@ def wall_graded_nodes(n: int, length: float, first: float) -> np.ndarray:
 
 
 def flexible_cells(case) -> tuple[int, int, int]:
-    """The default (nx, nz, ny) cells of a case's flexible finite pad: numerics.nx/5 Q2 cells along x
-    (at least 8, at most :data:`FLEXIBLE_CELLS_X`), :func:`width_cells_z` across, numerics.ny/6 Hex2
-    cells through the depth (at least 3, at most :data:`FLEXIBLE_CELLS_Y`)."""
+    """The (nx, nz, ny) cells of a case's flexible finite pad, in proportion to numerics.nx and ny:
+    :data:`FLEXIBLE_CELLS_X` Q2 cells along x at nx = 80 (at least 8, an even count),
+    :func:`width_cells_z` across, :data:`FLEXIBLE_CELLS_Y` Hex2 cells through the depth at ny = 24
+    (at least 3), so that refining numerics.nx, ny refines the 3-D pad too."""
     g, num = case.geometry, case.numerics
-    nx = min(FLEXIBLE_CELLS_X, max(8, int(round(num.nx / 5))))
-    ny = min(FLEXIBLE_CELLS_Y, max(3, int(round(num.ny / 6))))
+    nx = max(8, 2 * int(round(FLEXIBLE_CELLS_X * num.nx / 160)))
+    ny = max(3, int(round(FLEXIBLE_CELLS_Y * num.ny / 24)))
     return nx, width_cells_z(nx, g.width / g.length), ny
 
 
