@@ -30,7 +30,7 @@ from porolube.rheology.models import Chain
 from porolube.rheology.monotone import Monotonicity, monotonicity
 from porolube.rheology.objectives import Objective, choose_objective, residual_factors
 from porolube.rheology.outliers import find_outliers
-from porolube.rheology.parameters import Parameter, Parameters, chain_params, model_params  # noqa: F401
+from porolube.rheology.parameters import Parameter, Parameters, chain_params, correlation_lines, model_params  # noqa: F401
 from porolube.rheology.problem import FORM_NAMES, FORMS, Form
 from porolube.rheology.sampling import log_time_weights, thin  # noqa: F401 (log_time_weights: public here too)
 from porolube.rheology.search import build_problem, distinct, search, spectrum_seeds, spectrum_starts, split_seed  # noqa: F401
@@ -354,15 +354,7 @@ class ModelFit:
                 lines.append(f"{head}  +/- (unavailable){bounds}")
             else:
                 lines.append(f"{head}  +/- {p.stderr:.3g} ({100 * p.stderr / abs(p.value):.3g} %){bounds}")
-        names, pairs = self.correlation_names, []
-        for a in range(len(names)):
-            for b in range(a + 1, len(names)):
-                r = self.correlation[a, b]
-                if np.isfinite(r) and abs(r) >= min_correlation:
-                    pairs.append((abs(r), f"    C({names[a]}, {names[b]}) = {r:+.4f}"))
-        if pairs:
-            lines.append(f"[[Correlations]] (unreported correlations are < {min_correlation:.3f})")
-            lines.extend(text for _, text in sorted(pairs, reverse=True))
+        lines.extend(correlation_lines(self.correlation_names, self.correlation, min_correlation))
         if self.outliers:
             lines.append("[[Outliers]] (isolated samples far from what their neighbours give)")
             for o in self.outliers:

@@ -15,6 +15,7 @@ from porolube.rheology.candidates import Spec
 from porolube.rheology.objectives import RELATIVE_RANGE
 from porolube.rheology.observations import Observation
 from porolube.rheology.outliers import Outlier
+from porolube.rheology.parameters import correlation_lines
 
 #: Relative residuals below this RMS are round-off (data written to 11 digits): the floor of S.
 RMS_FLOOR = 1e-9
@@ -231,15 +232,7 @@ class MaterialFit:
                 lines.append(f"{head} +/- (unavailable)")
             else:
                 lines.append(f"{head} +/- {p.stderr:.3g} ({100 * p.stderr / abs(p.value):.3g} %)")
-        names, pairs = self.correlation_names, []
-        for a in range(len(names)):
-            for b in range(a + 1, len(names)):
-                r = self.correlation[a, b]
-                if np.isfinite(r) and abs(r) >= min_correlation:
-                    pairs.append((abs(r), f"    C({names[a]}, {names[b]}) = {r:+.4f}"))
-        if pairs:
-            lines.append(f"[[Correlations]] (unreported correlations are < {min_correlation:.3f})")
-            lines.extend(text for _, text in sorted(pairs, reverse=True))
+        lines.extend(correlation_lines(self.correlation_names, self.correlation, min_correlation))
         if self.outliers:
             lines.append("[[Outliers]] (isolated values far from what their neighbours give)")
             for i, o in self.outliers:

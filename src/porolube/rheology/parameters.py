@@ -167,3 +167,21 @@ def chain_params(n: int, fix: Mapping[str, float] | None = None) -> Parameters:
     fix : mapping, optional — values to hold, e.g. ``{"alpha_1": 1.0}`` (K: N/m, ν: s, α: -)
     """
     return model_params(n, fix=fix)
+
+
+def correlation_lines(names, correlation, min_correlation: float) -> list[str]:
+    """The report's ``[[Correlations]]`` block (lmfit's form): every pair of ``names`` whose
+    correlation (a square array over them) is at least ``min_correlation`` in size, largest first;
+    no lines when there is none."""
+    import math
+
+    pairs = []
+    for a in range(len(names)):
+        for b in range(a + 1, len(names)):
+            r = float(correlation[a, b])
+            if math.isfinite(r) and abs(r) >= min_correlation:
+                pairs.append((abs(r), f"    C({names[a]}, {names[b]}) = {r:+.4f}"))
+    if not pairs:
+        return []
+    return [f"[[Correlations]] (unreported correlations are < {min_correlation:.3f})",
+            *(text for _, text in sorted(pairs, reverse=True))]
