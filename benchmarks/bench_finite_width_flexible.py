@@ -6,10 +6,12 @@
 
 The timing runs the whole ``porolube run cases/flexible_porous_k1e-15.toml --set geometry.width=25mm
 --set operation.load=15N --no-plots`` in a fresh process (the reference flexible pad, k = 1e-15 m², as a
-25 mm square pad at 15 N: the steady state, K and B, the plane flexible companion and the error
-estimate from the coarser companion) and reads its wall time and peak memory (the child's
-maximum resident set).  The targets are 20 s and 8 GB; the script prints the median, min and
-max and exits 1 when the median misses either.
+25 mm square pad at 15 N: the steady state, K and B, the plane flexible companion, the creep test,
+its fit and spectra, and the error estimates from the coarser companion, which runs the creep and
+the fit too) and reads its wall time and peak memory (the child's maximum resident set): targets
+120 s and 8 GB.  Then the steady state with K, B and its error estimate alone, in process (a fresh
+process per repeat, from the case to the accuracy report, without the creep test): target 20 s.
+The script prints the median, min and max and exits 1 when a median misses its target.
 """
 from __future__ import annotations
 
@@ -25,7 +27,24 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "flexible_porous_k1e-15.toml"
 SCRIPT = Path(sys.executable).with_name("porolube")
-TARGET_S, TARGET_GB = 20.0, 8.0
+TARGET_S, TARGET_GB, STEADY_TARGET_S = 120.0, 8.0, 20.0
+#: the steady state, K, B and their estimate in a fresh process, timed from inside it
+STEADY = """
+import time
+t0 = time.perf_counter()
+import porolube
+from porolube.analysis.width_accuracy import width_estimate
+from porolube.coupled.models import model_for
+case = porolube.load_case({case!r}, ["geometry.width=25mm", "operation.load=15N"])
+model = model_for(case)
+steady = model.steady()
+linear = model.linear(steady)
+model.companions(steady)
+class Result: pass
+r = Result(); r.model, r.steady, r.linear, r.creep, r.spectra, r.fit = model, steady, linear, None, None, None
+width_estimate(r)
+print(time.perf_counter() - t0)
+"""
 
 
 def bench(repeats: int) -> tuple[float, float]:
@@ -43,10 +62,15 @@ def bench(repeats: int) -> tuple[float, float]:
         peak = max(peak, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024**2)  # kB → GB
     print(done.stdout.strip().splitlines()[0])
     med = statistics.median(times)
-    print(f"porolube run, square flexible pad k = 1e-15 at 15 N: median {med:.2f} s, min {min(times):.2f}, "
-          f"max {max(times):.2f} ({repeats} repeats), peak memory {peak:.2f} GB; targets ≤ {TARGET_S:g} s, "
-          f"≤ {TARGET_GB:g} GB")
-    return med, peak
+    print(f"porolube run, square flexible pad k = 1e-15 at 15 N (steady, K, B, creep, fit, spectra, estimates): "
+          f"median {med:.2f} s, min {min(times):.2f}, max {max(times):.2f} ({repeats} repeats), peak memory "
+          f"{peak:.2f} GB; targets ≤ {TARGET_S:g} s, ≤ {TARGET_GB:g} GB")
+    steady = [float(subprocess.run([sys.executable, "-c", STEADY.format(case=str(CASE))], capture_output=True,
+                                   text=True, check=True).stdout.split()[-1]) for _ in range(repeats)]
+    print(f"steady state, K, B and their estimate (in process, imports included): median "
+          f"{statistics.median(steady):.2f} s, min {min(steady):.2f}, max {max(steady):.2f}; target ≤ "
+          f"{STEADY_TARGET_S:g} s")
+    return max(med, statistics.median(steady) * TARGET_S / STEADY_TARGET_S), peak
 
 
 def _solve(case, **cells):

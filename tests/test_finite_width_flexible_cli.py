@@ -1,8 +1,9 @@
 """A finite flexible pad through the installed ``porolube`` command (docs/finite-width.md, "Flexible pads").
 
 * ``porolube run cases/flexible_porous_k1e-15.toml --set geometry.width=25mm --set operation.load=15N``
-  writes h_o, K (N/m) and B (N·s/m) with the outputs of a finite rigid pad, the plane flexible
-  companion and the error estimates; the numbers equal the in-process solve;
+  (on a coarser mesh here) writes h_o, K (N/m) and B (N·s/m) with the outputs of a finite rigid pad,
+  the plane flexible companion, the creep test (C in m/N), its fit and spectra (N/m) and the error
+  estimates of them all; the numbers equal the in-process solve;
 * the creep test's siblings (harmonic, load curve, history) and --accuracy on a finite flexible
   pad are one line naming the option or key, "not available yet", exit 2.
 """
@@ -23,6 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = Path(sys.executable).with_name("porolube")
 CASE = ROOT / "cases" / "flexible_porous_k1e-15.toml"
 FINITE = ("--set", "geometry.width=25mm", "--set", "operation.load=15N")
+COARSE = ("--set", "numerics.nx=40", "--set", "numerics.ny=12")  # 8 x 4 x 3 cells: the CLI path, quickly
 
 
 def porolube_cli(*args):
@@ -31,11 +33,11 @@ def porolube_cli(*args):
 
 def test_run_writes_the_finite_flexible_pad(tmp_path):
     out = tmp_path / "out"
-    done = porolube_cli("run", CASE, *FINITE, "--no-plots", "--out", out)
+    done = porolube_cli("run", CASE, *FINITE, *COARSE, "--no-plots", "--out", out)
     assert done.returncode == 0, done.stderr
     record = json.loads((out / "result.json").read_text())
     s, lin = record["steady"], record["linear"]
-    case = load_case(CASE, [FINITE[1], FINITE[3]])
+    case = load_case(CASE, [FINITE[1], FINITE[3], COARSE[1], COARSE[3]])
     b = finite_flexible_bearing_from_case(case)
     r = solve_flexible_width_steady(b, 15.0)
     ln = flexible_width_linear(b, r)
@@ -47,9 +49,18 @@ def test_run_writes_the_finite_flexible_pad(tmp_path):
     assert s["inlet_flow_m3_per_s"] == pytest.approx(s["outlet_flow_m3_per_s"] + s["side_flow_m3_per_s"]
                                                      + s["leakage_m3_per_s"], rel=1e-8)
     assert record["companions"]["plane"]["load_N_per_m"] == pytest.approx(600.0, rel=1e-10)
-    assert "creep" not in record and "stiffness_N_per_m2" not in lin
-    for key in ("steady.h_o_m", "linear.stiffness_N_per_m", "linear.damping_Ns_per_m"):
+    assert "stiffness_N_per_m2" not in lin
+    creep = record["creep"]
+    assert creep["success"] and creep["delta_W_N"] == pytest.approx(0.3) and creep["final_compliance_m_per_N"] > 0
+    assert record["fit"]["success"] and record["fit"]["static_stiffness_N_per_m"] > 0
+    for key in ("steady.h_o_m", "linear.stiffness_N_per_m", "linear.damping_Ns_per_m",
+                "creep.final_compliance_m_per_N"):
         assert 0 < record["accuracy"]["estimates"][key] < 0.5
+    assert len(record["accuracy"]["estimates"]["spectra.storage_N_per_m"]) == 201
+    assert (out / "creep.csv").read_text().splitlines()[0] == "time_s,displacement_m,compliance_m_per_N"
+    header = (out / "spectra.csv").read_text().splitlines()[0].split(",")
+    assert header[:4] == ["omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m"]
+    assert "storage_N_per_m_rel_error" in header
     assert (out / "film_map.csv").read_text().splitlines()[0] == "x_m,z_m,h_m,P_Pa"
     # its estimates above 2 % advise a finer mesh, not the --accuracy it refuses
     warning = [line for line in done.stderr.splitlines() if "error estimates above" in line]

@@ -9,6 +9,8 @@
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import scipy.sparse.linalg as spla
@@ -19,15 +21,16 @@ from porolube.coupled.flexible_width import (finite_flexible_bearing, flexible_w
 from porolube.coupled.rigid_width import solve_width_steady, width_linear
 from porolube.film.reynolds2d import film_forms, restrict
 from porolube.pad.elastic3d import divergence_matrix, elasticity_matrices
+from porolube.pad.records import PadMaterial
 
 L, H, MU, U = 0.025, 6.25e-3, 0.1, 0.02
 TILT = 40e-6 * (1 - 1 / 2.2)
-G_INF, K_INF = 0.186 * 15e6 / 2.6, 0.186 * 15e6 / 1.2
 
 
 def bearing(k=1e-15, width=0.025, half=True, nx=8, nz=4, ny=2, stiffening=1.0):
-    return finite_flexible_bearing(length=L, width=width, tilt=TILT, viscosity=MU, speed=U,
-                                   shear=stiffening * G_INF, bulk=stiffening * K_INF, permeability=k,
+    material = PadMaterial.reference(k)  # relaxed moduli G∞ = 0.186 × 15 MPa/2.6, K∞ = 0.186 × 15 MPa/1.2
+    material = replace(material, youngs_modulus=stiffening * material.youngs_modulus)
+    return finite_flexible_bearing(length=L, width=width, tilt=TILT, speed=U, material=material,
                                    pad_height=H, nx=nx, nz=nz, ny=ny, half=half)
 
 
@@ -136,7 +139,7 @@ def test_the_film_sees_the_pads_own_displacement(k):
     P = r.P_dofs[b.mesh.free]
     u = b.pad.displacement(P)  # the pad's whole displacement field
     u_top = np.zeros(b.mesh.basis.N)
-    u_top[b.mesh.free] = u[b.pad.top_uy]
+    u_top[b.mesh.free] = u[b.pad.ops.top_uy]
     x = b.mesh.dof_x
     assert np.max(np.abs(r.h_dofs - (r.h_o + TILT * (1 - x / L) - u_top))) < 1e-12 * r.h_o
     # glued edges: no displacement on the film's ambient edges; h = h_o along the outlet

@@ -293,9 +293,10 @@ class RunResult:
         if self.fit is not None or self.fit_one is not None:
             from porolube.rheology.fitting import FitUnits
 
-            # a bearing's compliance is per unit depth (m²/N), so its stiffnesses are N/m²: the
-            # keys `porolube fit` writes for the creep.csv of this run (io.names.fit_keys)
-            units = FitUnits("N_per_m2", "m2_per_N", "Ns_per_m2")
+            # a plane bearing's compliance is per unit depth (m²/N), so its stiffnesses are N/m² (a
+            # finite pad's: m/N and N/m): the keys `porolube fit` writes for this run's creep.csv
+            units = (FitUnits("N_per_m", "m_per_N", "Ns_per_m") if getattr(self.model, "finite_width", False)
+                     else FitUnits("N_per_m2", "m2_per_N", "Ns_per_m2"))
         if self.fit is not None:
             record["fit"] = self.fit.to_dict(units)
         if self.fit_one is not None:

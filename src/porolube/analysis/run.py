@@ -299,7 +299,10 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
     r.fields["linear"] = linear
     if "history" in analyses:
         _history_step(r, model, case, steady, progress)
-    needs_spectra = "creep" in analyses and not getattr(model, "finite_width", False)  # finite: steady, K, B
+    # a finite rigid pad runs its steady state, K and B only (its response is exactly K + iωB)
+    finite = getattr(model, "finite_width", False)
+    needs_spectra = "creep" in analyses and not (finite and model.kind == "rigid")
+    units = "m/N" if finite else "m2/N"  # a finite pad's totals, a plane pad's per unit depth
     if needs_spectra:
         creep = r.timed("creep", model.creep, steady, progress, linear)
         r.fields["creep"] = creep
@@ -308,9 +311,9 @@ def _compute(r: _Run, case, analyses, progress, model_options) -> None:
             r.fail("creep", creep.message, diagnostics={
                 "steps": creep.steps, "rejected_steps": creep.rejected_steps, "t_last_s": float(creep.t[-1])})
         else:
-            # C(t) per unit depth (m²/N): stiffnesses in N/m², the scaled objective (fit_chain's)
-            r.fields["fit_one"] = r.timed("fit", fit_chain, creep.t, creep.C, 1, units="m2/N")
-            fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto", units="m2/N")
+            # C(t) per unit depth (m²/N; a finite pad's m/N): stiffnesses in N/m² (N/m), the scaled objective
+            r.fields["fit_one"] = r.timed("fit", fit_chain, creep.t, creep.C, 1, units=units)
+            fit = r.timed("fit", fit_chain, creep.t, creep.C, "auto", units=units)
             r.fields["fit"] = fit
             if fit.success:
                 r.fields["spectra"] = r.timed("spectra", tabulate, fit.chain, case.numerics.omega_grid())

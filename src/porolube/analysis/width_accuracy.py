@@ -26,6 +26,11 @@ from porolube.analysis.estimate_parts import relative
 
 __all__ = ["width_estimate", "KEYS", "FLEXIBLE_KEYS"]
 
+#: What a finite flexible pad's creep test adds to the estimates (mesh part only: the creep's settled
+#: compliance equals the steady branch's secant to 1e-8, so its time error is negligible there;
+#: docs/validation.md, "Finite-width flexible pad")
+CREEP_KEYS = ("creep.final_compliance_m_per_N", "spectra.storage_N_per_m", "spectra.loss_N_per_m")
+
 #: The headline numbers estimated: (result.json key, record, attribute, order under cell halving).
 KEYS = (("steady.h_o_m", "steady", "h_o", 4), ("steady.min_film_m", "steady", "min_film", 4),
         ("steady.max_pressure_Pa", "steady", "max_pressure", 3),
@@ -63,6 +68,13 @@ def width_estimate(result) -> AccuracyReport:
         coarse = finite_rigid_bearing_from_case(model.case, **coarse_cells)
         c_steady = solve_width_steady(coarse, result.steady.load, tol=n.newton_tol, max_iter=n.max_newton)
         c_linear = width_linear(coarse, c_steady)
+    c_creep = None
+    if flexible and result.creep is not None and result.creep.success:
+        from porolube.coupled.flexible_width_creep import flexible_width_creep
+
+        c_creep = flexible_width_creep(coarse, c_steady, result.creep.delta_W, t_start=n.t_start,
+                                       t_end=float(result.creep.t[-1]) * 10.0, time_tol=n.time_tolerance("flexible"),
+                                       newton_tol=n.newton_tol, max_newton=n.max_newton)
     seconds = time.perf_counter() - t0
     records = {"steady": (result.steady, c_steady), "linear": (result.linear, c_linear)}
     parts = {}
@@ -71,6 +83,8 @@ def width_estimate(result) -> AccuracyReport:
         if key == "steady.leakage_m3_per_s" and getattr(b.pad, "dtn", None) is None:
             continue
         parts[key] = {"mesh": SAFETY / (2.0**order - 1.0) * relative(ours, theirs)}
+    if c_creep is not None and c_creep.success:
+        parts |= _creep_parts(result, c_creep)
     estimates = {k: v["mesh"] for k, v in parts.items()}
     cells = {"kind": "finite width: Q2 film" + (", Hex2 pad" if b.pad is not None else ""), "nx": xs, "nz": zs,
              "film_nodes": int(b.mesh.basis.N)}
@@ -86,3 +100,22 @@ def width_estimate(result) -> AccuracyReport:
         headline=tuple(estimates),
         remedy="refine the mesh (numerics.nx, numerics.ny) to lower them; --accuracy is not available for a "
                "finite-width pad yet (docs/finite-width.md)")
+
+
+def _creep_parts(result, c_creep) -> dict:
+    """The creep's settled compliance and the fitted spectra, from the companion's creep (fitted the same
+    way, tabulated at the same ω; storage and loss relative to |K*|), order 2 as the pad's other numbers."""
+    from porolube.rheology.fitting import fit_chain
+    from porolube.rheology.spectrum import spectra as tabulate
+
+    factor = SAFETY / (2.0**FLEXIBLE_ORDER - 1.0)
+    parts = {CREEP_KEYS[0]: {"mesh": factor * relative(result.creep.C[-1], c_creep.C[-1])}}
+    sp = result.spectra
+    if sp is not None and result.fit is not None and result.fit.success:
+        fit = fit_chain(c_creep.t, c_creep.C, "auto", units="m/N")
+        if fit.success:
+            other = tabulate(fit.chain, sp.omega)
+            k = np.abs(np.asarray(sp.storage) + 1j * np.asarray(sp.loss))
+            for key, ours, theirs in ((CREEP_KEYS[1], sp.storage, other.storage), (CREEP_KEYS[2], sp.loss, other.loss)):
+                parts[key] = {"mesh": factor * relative(np.asarray(ours), np.asarray(theirs), scale=k)}
+    return parts

@@ -43,7 +43,7 @@ from porolube.film.reynolds import face_flux, film_load
 INTEGRATORS = {"auto": None, "bdf3": 3, "bdf2": 2, "euler": 1}
 #: step ratio bounds (BDF2 is zero stable for ω < 1 + √2, BDF3 for ω < 2.553: Z. Li and
 #: H.-L. Liao, arXiv:2201.00527) and the safety factor of the step update
-_MAX_RATIO, _MIN_RATIO, _SAFETY = 2.0, 0.2, 0.9
+MAX_RATIO, MIN_RATIO, STEP_SAFETY = 2.0, 0.2, 0.9
 #: a BDF step shorter than this fraction of t ends the run (the error estimate is then round-off)
 _MIN_STEP_FRACTION = 1e-10
 
@@ -218,7 +218,7 @@ def flexible_creep(
             break
         op, rule = stepper.prepare(dt, min(max_order, n + 1))
         h_base = rule.base(*films[: rule.order])
-        d_pred, P_guess = _predict(ts, ds, Ps, dt, quadratic=bdf)
+        d_pred, P_guess = predict_step(ts, ds, Ps, dt, quadratic=bdf)
         h_pred = h0 + d_pred
 
         def ev(P_, h_, op=op, rule=rule, h_base=h_base):
@@ -247,14 +247,14 @@ def flexible_creep(
         err = 0.0
         if prescribed is None:
             if bdf and n >= rule.order:
-                lte = _bdf_local_error(ts, ds, dt, d_new, rule)
+                lte = bdf_local_error(ts, ds, dt, d_new, rule)
                 err = abs(lte) / (time_tol * max(abs(d_new), np.finfo(float).eps * h0))
             elif not bdf and n >= 1:
                 err = (dt / (dt + ts[-1] - ts[-2])) * abs(d_new - d_pred) / (time_tol * max(abs(d_new), 1e-300))
             if err > 1.0 and (bdf or ladder_ratio**rung > 1e-6):
                 rejected += 1
                 rung -= 1
-                dt_next = dt * max(_MIN_RATIO, _SAFETY * err ** (-1.0 / (rule.order + 1)))
+                dt_next = dt * max(MIN_RATIO, STEP_SAFETY * err ** (-1.0 / (rule.order + 1)))
                 continue
         # accept: advance the pad with the converged pressure (the same affine map)
         stepper.accept(s.P)
@@ -291,10 +291,10 @@ def flexible_creep(
             if n == 0:
                 dt_next = dt  # the BDF starts on two equal steps
             elif n < rule.order:
-                dt_next = _MAX_RATIO * dt  # not yet an error estimate: grow as fast as allowed
+                dt_next = MAX_RATIO * dt  # not yet an error estimate: grow as fast as allowed
             else:
-                growth = _SAFETY * err ** (-1.0 / (rule.order + 1)) if err > 0 else _MAX_RATIO
-                dt_next = dt * min(_MAX_RATIO, max(_MIN_RATIO, growth))
+                growth = STEP_SAFETY * err ** (-1.0 / (rule.order + 1)) if err > 0 else MAX_RATIO
+                dt_next = dt * min(MAX_RATIO, max(MIN_RATIO, growth))
         elif err < ladder_ratio**-2:  # the LTE of backward Euler grows as Δt²
             rung += 1
     c1 = pad.counters
@@ -331,7 +331,7 @@ def flexible_creep(
     )
 
 
-def _bdf_local_error(ts: list, ds: list, dt: float, d_new: float, rule) -> float:
+def bdf_local_error(ts: list, ds: list, dt: float, d_new: float, rule) -> float:
     """Local error of h_o in a BDF step of order k: E·y^{(k+1)}/(k+1)!, the derivative from the
     (k+1)-th divided difference of the last k + 2 values of d = h_o − h_o(t0) (m).
 
@@ -345,7 +345,7 @@ def _bdf_local_error(ts: list, ds: list, dt: float, d_new: float, rule) -> float
     return float(y[-1] * rule.error_factor())
 
 
-def _predict(ts: list, ds: list, Ps: list, dt: float, quadratic: bool) -> tuple[float, np.ndarray]:
+def predict_step(ts: list, ds: list, Ps: list, dt: float, quadratic: bool) -> tuple[float, np.ndarray]:
     """Newton's start for the next step: extrapolation of (d, P) through the last two points
     (linear) or, with ``quadratic`` and three points, the last three."""
     if len(ts) < 2:

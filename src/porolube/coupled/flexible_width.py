@@ -40,11 +40,12 @@ from porolube.errors import NoSteadyStateError, UserInputError
 from porolube.film.reynolds import FilmProperties, fischer_burmeister
 from porolube.film.reynolds2d import FilmMesh2D, film_mesh_2d
 from porolube.film.reynolds2d_field import film_forms_nodal, thickness_jacobian
-from porolube.pad.elastic3d import ElasticPad3D, elastic_pad_3d
+from porolube.pad.poroviscoelastic3d import PoroviscoelasticPad3D
+from porolube.pad.records import PadMaterial
 
 __all__ = ["FiniteFlexibleBearing", "finite_flexible_bearing", "finite_flexible_bearing_from_case",
            "FlexibleWidthSteadyResult", "solve_flexible_width_steady", "flexible_width_linear", "FLEXIBLE_CELLS_X",
-           "FLEXIBLE_CELLS_Y"]
+           "FLEXIBLE_CELLS_Y", "StepTerms", "damped_newton"]
 
 #: Q2 cells along x of a flexible finite pad's film at the default numerics.nx = 80 (in proportion to it).
 FLEXIBLE_CELLS_X = 12
@@ -68,7 +69,8 @@ class FiniteFlexibleBearing:
     mesh : FilmMesh2D — the film's Q2 mesh (a half model by default)
     film : FilmProperties — μ (Pa·s), U (m/s), slip length φ (m)
     tilt, length, width : float — m, L and B (m)
-    pad : ElasticPad3D — the condensed 3-D pad (compliance, and a porous pad's leakage operator)
+    pad : PoroviscoelasticPad3D — the 3-D pad (its relaxed, steady compliance and a porous pad's leakage
+        operator condensed on the film's free DOFs; its time steps for the creep test)
     cavitation : str — "none" or "swift_stieber"
     permeability, slip_coefficient, pad_height : float — k (m²), α_BJ, H (m): for the rigid start
     """
@@ -78,7 +80,7 @@ class FiniteFlexibleBearing:
     tilt: float
     length: float
     width: float
-    pad: ElasticPad3D
+    pad: PoroviscoelasticPad3D
     cavitation: str = "none"
     permeability: float = 0.0
     slip_coefficient: float = 0.1
@@ -105,8 +107,8 @@ class FiniteFlexibleBearing:
         return P
 
 
-def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosity: float, speed: float,
-                            shear: float, bulk: float, permeability: float = 0.0, slip_coefficient: float = 0.1,
+def finite_flexible_bearing(*, length: float, width: float, tilt: float, speed: float, material: PadMaterial,
+                            slip_coefficient: float = 0.1,
                             pad_height: float = 6.25e-3, nx: int = FLEXIBLE_CELLS_X, nz: int | None = None,
                             ny: int = FLEXIBLE_CELLS_Y, half: bool = True, cavitation: str = "none",
                             first_cell: float = FIRST_CELL, first_dy: float | None = FIRST_CELL_Y) -> FiniteFlexibleBearing:
@@ -115,10 +117,9 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
     Parameters
     ----------
     length, width, tilt : float — L, B and m (m)
-    viscosity : float — μ (Pa·s)
     speed : float — U (m/s)
-    shear, bulk : float — the pad's relaxed moduli G∞, K∞ (Pa)
-    permeability : float — k (m²); 0 for the nonporous (incompressible) pad
+    material : PadMaterial — the pad's skeleton (E0, ν0, Prony series), k (m²; 0 for the nonporous,
+        incompressible pad) and μ (Pa·s), the lubricant's and the pore fluid's
     slip_coefficient : float — Beavers–Joseph α_BJ
     pad_height : float — H (m)
     nx, nz, ny : int — Q2 cells along x and across the modelled width, Hex2 cells through the depth
@@ -130,14 +131,13 @@ def finite_flexible_bearing(*, length: float, width: float, tilt: float, viscosi
     first_dy : float or None — the Hex2 cells at the surface, as a fraction of L
         (:func:`porolube.pad.elastic3d.surface_graded_depths`); None: a cosine map
     """
-    if permeability < 0:
-        raise UserInputError(f"pad.permeability must be ≥ 0 (m²), got {permeability!r}")
+    permeability, viscosity = material.permeability, material.viscosity
     if slip_coefficient <= 0:
         raise UserInputError(f"pad.slip_coefficient must be > 0, got {slip_coefficient!r}")
     nz = width_cells_z(nx, width / length) if nz is None else nz
     mesh = film_mesh_2d(length, width, nx, nz, half=half, x_nodes=wall_graded_nodes(nx, length, first_cell * length))
-    pad = elastic_pad_3d(mesh, pad_height, shear=shear, bulk=bulk, permeability=permeability,
-                         viscosity=viscosity, ny=ny, first_dy=None if first_dy is None else first_dy * length)
+    pad = PoroviscoelasticPad3D(mesh, pad_height, material, ny=ny,
+                                first_dy=None if first_dy is None else first_dy * length)
     slip = float(np.sqrt(permeability) / slip_coefficient) if permeability > 0 else 0.0
     return FiniteFlexibleBearing(mesh=mesh, film=FilmProperties(viscosity=viscosity, speed=speed, slip_length=slip),
                                  tilt=tilt, length=length, width=width, pad=pad, cavitation=cavitation,
@@ -183,7 +183,7 @@ def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None
 
     ``stiffening`` multiplies both moduli (a verification knob: the stiff-pad limit).
     """
-    from porolube.pad.records import PadMaterial
+    from dataclasses import replace
 
     g, num = case.geometry, case.numerics
     if g.width is None or case.pad.kind != "flexible":
@@ -195,11 +195,11 @@ def finite_flexible_bearing_from_case(case, *, half: bool = True, nx: int | None
     d_nx, d_nz, d_ny = flexible_cells(case)
     nx = d_nx if nx is None else nx
     nz = (d_nz if nx == d_nx else width_cells_z(nx, g.width / g.length)) if nz is None else nz
-    pr = material.prony
+    if stiffening != 1.0:
+        material = replace(material, youngs_modulus=stiffening * material.youngs_modulus)
     return finite_flexible_bearing(
-        length=g.length, width=g.width, tilt=g.tilt, viscosity=case.lubricant.viscosity, speed=case.operation.speed,
-        shear=stiffening * material.shear_modulus * pr.g_inf, bulk=stiffening * material.bulk_modulus * pr.k_inf,
-        permeability=material.permeability, slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
+        length=g.length, width=g.width, tilt=g.tilt, speed=case.operation.speed, material=material,
+        slip_coefficient=case.pad.slip_coefficient, pad_height=g.pad_height,
         nx=nx, nz=nz, ny=d_ny if ny is None else ny, half=half, cavitation=num.cavitation, first_cell=first_cell,
         first_dy=first_dy)
 
@@ -220,22 +220,46 @@ class _System:
     row_scale: np.ndarray  # the film rows' Fischer–Burmeister factor (1 without cavitation)
 
 
-def _system(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, W: float, scales, compliance: float) -> _System:
-    """F = [R(P, h_o)/r_s (or FB of it); W(P)/W − 1] and its exact Jacobian in (P/p_s, h_o/h_s)."""
+@dataclass(frozen=True, eq=False)
+class StepTerms:
+    """One time step's pad and squeeze terms (:mod:`porolube.coupled.flexible_width_creep`): the pad's
+    affine step map on the film's free DOFs, u_y = U P + u₀ and the leakage into the pad L = S P + l₀,
+    and the squeeze term M (h − ĥ)/Δ with M the film's consistent mass on its free rows (m²)."""
+
+    U: np.ndarray
+    u0: np.ndarray
+    S: np.ndarray
+    l0: np.ndarray
+    mass_rate: object   # M/Δ, sparse (free rows, every DOF)
+    h_base: np.ndarray  # ĥ at every film DOF (m)
+
+
+def _system(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, W: float, scales, compliance: float,
+            step: StepTerms | None = None) -> _System:
+    """F = [R(P, h_o)/r_s (or FB of it); W(P)/W − 1] and its exact Jacobian in (P/p_s, h_o/h_s): the
+    relaxed steady pad (its compliance scaled by ``compliance``), or one time step's ``step`` terms."""
     p_s, r_s, h_s = scales
     fm, f = b.mesh, b.film
     free = fm.free
-    h = b.thickness(P, h_o, compliance)
+    if step is None:
+        U, u0, S, l0 = compliance * b.pad.compliance, 0.0, b.pad.dtn, 0.0
+    else:
+        U, u0, S, l0 = step.U, step.u0, step.S, step.l0
+    u_y = np.zeros(fm.basis.N)
+    u_y[free] = U @ P + u0
+    h = h_o + b.tilt * (1.0 - fm.dof_x / b.length) - u_y
     if np.min(h) <= 0:
         raise UserInputError(f"film thickness must stay positive, min h = {np.min(h):.3e} m")
     forms = film_forms_nodal(fm, h, f.viscosity, f.speed, f.slip_length)
     A = forms.A[free][:, free].tocsr()
     D = thickness_jacobian(fm, h, b.full_pressure(P), f.viscosity, f.speed, f.slip_length)[free]
     R = A @ P - forms.b[free]
-    J_P = A.toarray() - compliance * (D[:, free] @ b.pad.compliance)
-    S = b.pad.dtn
+    if step is not None:  # the squeeze term M (h − ĥ)/Δ: ∂h/∂P = −U, ∂h/∂h_o = 1
+        D = (D + step.mass_rate).tocsr()
+        R = R + step.mass_rate @ (h - step.h_base)
+    J_P = A.toarray() - D[:, free] @ U
     if S is not None:
-        R = R + S @ P
+        R = R + S @ P + l0
         J_P = J_P + S
     J_h = np.asarray(D.sum(axis=1)).ravel()
     mass = forms.mass[free]
@@ -259,12 +283,12 @@ def _system(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, W: float, scale
     return _System(F=F, J=J, h=h, A=A, mass=mass, load=load, row_scale=row)
 
 
-def _newton(b, P, h_o, W, scales, compliance, *, tol, max_iter):
+def damped_newton(b, P, h_o, W, scales, compliance, *, tol, max_iter, step: StepTerms | None = None):
     """Damped Newton on the scaled system; returns (P, h_o, system, iterations, history, ok)."""
     p_s, _, h_s = scales
     history: list[float] = []
     try:
-        s = _system(b, P, h_o, W, scales, compliance)
+        s = _system(b, P, h_o, W, scales, compliance, step)
     except UserInputError:
         return P, h_o, None, 0, history, False
     for it in range(1, max_iter + 1):
@@ -284,7 +308,7 @@ def _newton(b, P, h_o, W, scales, compliance, *, tol, max_iter):
         f0 = float(np.linalg.norm(s.F))
         for _ in range(30):
             try:
-                trial = _system(b, P + t * dP, h_o + t * dh, W, scales, compliance)
+                trial = _system(b, P + t * dP, h_o + t * dh, W, scales, compliance, step)
             except UserInputError:
                 t *= 0.5
                 continue
@@ -361,10 +385,10 @@ def _result(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, s: _System, ite
 
 
 def rigid_counterpart(b: FiniteFlexibleBearing) -> FiniteRigidBearing:
-    """The finite rigid pad with the same film mesh and k, sharing the porous pad's condensed Darcy flow
-    (the Newton's start, and the stiff-pad limit)."""
+    """The finite rigid pad with the same film mesh and k, sharing the porous pad's condensed steady Darcy
+    flow (its leakage operator S: the Newton's start, and the stiff-pad limit)."""
     return FiniteRigidBearing(mesh=b.mesh, film=b.film, tilt=b.tilt, length=b.length, width=b.width,
-                              cavitation=b.cavitation, pad=b.pad.darcy)
+                              cavitation=b.cavitation, pad=b.pad if b.pad.drained else None)
 
 
 def solve_flexible_width_steady(b: FiniteFlexibleBearing, load: float, *, tol: float = 1e-10,
@@ -386,14 +410,14 @@ def solve_flexible_width_steady(b: FiniteFlexibleBearing, load: float, *, tol: f
     forms = film_forms_nodal(b.mesh, b.thickness(np.zeros_like(P0), h0, 0.0), b.film.viscosity, b.film.speed,
                              b.film.slip_length)
     scales = (max(float(np.max(np.abs(P0))), 1e-30), max(float(np.max(np.abs(forms.b))), 1e-300), h0)
-    P, h_o, s, it, history, ok = _newton(b, P0, h0, load, scales, 1.0, tol=tol, max_iter=max_iter)
+    P, h_o, s, it, history, ok = damped_newton(b, P0, h0, load, scales, 1.0, tol=tol, max_iter=max_iter)
     iterations, strategy = it, "direct"
     if not ok:
         strategy = "compliance continuation"
         P, h_o, c, dc = P0, h0, 0.0, 0.25
         while c < 1.0:
             c_try = min(1.0, c + dc)
-            P2, h2, s2, it, history, ok = _newton(b, P, h_o, load, scales, c_try, tol=tol,
+            P2, h2, s2, it, history, ok = damped_newton(b, P, h_o, load, scales, c_try, tol=tol,
                                                   max_iter=min(max_iter, CONTINUATION_ITERATIONS))
             iterations += it
             if ok:

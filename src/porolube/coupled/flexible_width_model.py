@@ -2,10 +2,11 @@
 
 :func:`porolube.coupled.models.model_for` returns a :class:`FiniteFlexibleModel` for a flexible
 case with ``geometry.width`` set.  It answers the relaxed steady state and the linear
-coefficients (totals for the pad: N, N/m, N·s/m; :mod:`porolube.coupled.flexible_width`) and owns
-one companion, the plane flexible pad at the same mean load W/B (``"plane"``).  The creep test,
-its fits and spectra, the direct impedance, the load curve and histories of a finite flexible pad
-are not available yet (:data:`porolube.coupled.width_model.NOT_YET`).
+coefficients (totals for the pad: N, N/m, N·s/m; :mod:`porolube.coupled.flexible_width`), the
+creep test (:mod:`porolube.coupled.flexible_width_creep`, C(t) in m/N, which the run fits and
+tabulates as for a plane pad) and owns one companion, the plane flexible pad at the same mean load
+W/B (``"plane"``).  The direct impedance, the load curve and histories of a finite flexible pad are
+not available yet (:data:`porolube.coupled.width_model.NOT_YET`).
 
 References
 ----------
@@ -18,6 +19,7 @@ from typing import ClassVar
 from porolube.coupled.flexible_width import (FiniteFlexibleBearing, FlexibleWidthSteadyResult,
                                              finite_flexible_bearing_from_case, flexible_width_linear,
                                              solve_flexible_width_steady)
+from porolube.coupled.flexible_width_creep import WidthCreepResult, flexible_width_creep
 from porolube.coupled.rigid_width import WidthLinear
 from porolube.coupled.width_model import NOT_YET
 from porolube.errors import UserInputError
@@ -30,6 +32,8 @@ class FiniteFlexibleModel:
 
     kind: ClassVar[str] = "flexible"
     finite_width: ClassVar[bool] = True
+    #: expected end of a creep test (s), for the progress bar only (the plane flexible pad's)
+    PROGRESS_SPAN_S: ClassVar[float] = 1e3
 
     def __init__(self, case, bearing: FiniteFlexibleBearing):
         if case.pad.kind != "flexible" or case.geometry.width is None:
@@ -64,10 +68,21 @@ class FiniteFlexibleModel:
         return {"plane": solve_flexible_steady(plane, steady.load / self.bearing.width, tol=n.newton_tol,
                                                max_iter=n.max_newton)}
 
+    def creep(self, steady: FlexibleWidthSteadyResult, progress=None, linear=None) -> WidthCreepResult:
+        """The creep test after the load step ΔW (N) from the steady state (docs/finite-width.md, "Creep test")."""
+        from porolube.io.ranges import FLEXIBLE_T_END
+
+        n = self.numerics
+        return flexible_width_creep(
+            self.bearing, steady, self.case.load_step, t_start=n.t_start,
+            t_end=n.t_end if n.t_end is not None else FLEXIBLE_T_END, time_tol=n.time_tolerance("flexible"),
+            newton_tol=n.newton_tol, max_newton=n.max_newton,
+            progress=None if progress is None else (lambda t: progress(t, self.PROGRESS_SPAN_S)))
+
     def _not_yet(self, *args, **kwargs):
         raise UserInputError(f"geometry.width: {NOT_YET}")
 
-    creep = linearise = modes = load_curve = _not_yet
+    linearise = modes = load_curve = _not_yet
 
     def __repr__(self) -> str:
         return f"FiniteFlexibleModel({self.case.name!r}, B = {self.bearing.width:g} m)"

@@ -24,8 +24,9 @@ from porolube.errors import UserInputError
 __all__ = ["FiniteRigidModel", "finite_analyses", "NOT_YET"]
 
 #: What a finite pad does not run yet, in one phrase for messages.
-NOT_YET = ("a finite pad (geometry.width set) runs the steady state and K, B in this version; the creep test, "
-           "its fits and spectra, the direct impedance, the load curve and histories are not available yet")
+NOT_YET = ("a finite pad (geometry.width set) runs the steady state and K, B in this version, and a flexible one "
+           "the creep test with its fits and spectra too; the direct impedance, the load curve and histories are not "
+           "available yet")
 
 
 def finite_analyses(analyses: tuple[str, ...]) -> tuple[str, ...]:

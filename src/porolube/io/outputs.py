@@ -54,31 +54,33 @@ def json_bytes(record: dict) -> bytes:
     return (json.dumps(record, indent=2, allow_nan=False) + "\n").encode("utf-8")
 
 
-def _spectra_table(sp, errors: dict | None = None, band=None) -> dict:
+def _spectra_table(sp, errors: dict | None = None, band=None, per_depth: bool = True) -> dict:
     """A spectra CSV: ω, storage, loss, damping and loss factor; with ``errors`` (part → array
     over ω) each part's relative error estimate beside it, with ``band`` (ω_low, ω_high) whether
-    each ω is pinned down by the creep record."""
+    each ω is pinned down by the creep record.  ``per_depth`` False: a finite pad's totals (N/m, N·s/m)."""
     import numpy as np
 
     from porolube.io.names import error_column
 
-    table = {"omega_rad_s": sp.omega, "storage_N_per_m2": sp.storage, "loss_N_per_m2": sp.loss,
-             "damping_Ns_per_m2": sp.damping, "loss_factor": sp.loss_tangent}
+    k, c = ("N_per_m2", "Ns_per_m2") if per_depth else ("N_per_m", "Ns_per_m")
+    table = {"omega_rad_s": sp.omega, f"storage_{k}": sp.storage, f"loss_{k}": sp.loss,
+             f"damping_{c}": sp.damping, "loss_factor": sp.loss_tangent}
     for part in ("storage", "loss"):
         values = (errors or {}).get(part)
         if values is not None and np.size(values) == np.size(sp.omega):
-            table[error_column(f"{part}_N_per_m2")] = np.asarray(values, dtype=float)
+            table[error_column(f"{part}_{k}")] = np.asarray(values, dtype=float)
     if band is not None:
         w = np.asarray(sp.omega)
         table["supported_by_creep"] = ((w >= band[0]) & (w <= band[1])).astype(int)
     return table
 
 
-def _errors(result, prefix: str) -> dict | None:
+def _errors(result, prefix: str, finite: bool = False) -> dict | None:
     acc = result.accuracy
     if acc is None:
         return None
-    return {part: acc.estimates.get(f"{prefix}.{part}_N_per_m2") for part in ("storage", "loss")}
+    unit = "N_per_m" if finite else "N_per_m2"
+    return {part: acc.estimates.get(f"{prefix}.{part}_{unit}") for part in ("storage", "loss")}
 
 
 def run_files(result, plots: bool | None = None, vtu: bool | None = None,
@@ -113,8 +115,10 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None,
             files["profiles_vs_rigid.csv"] = table_bytes({
                 "x_m": s.x, "h_m": s.h, "P_Pa": s.P, "u_y_m": s.u_y, "h_rigid_m": rigid.h, "P_rigid_Pa": rigid.P})
     c = result.creep
+    finite = getattr(result.model, "finite_width", False)
     if c is not None:
-        files["creep.csv"] = table_bytes({"time_s": c.t, "displacement_m": c.D, "compliance_m2_per_N": c.C})
+        files["creep.csv"] = table_bytes({"time_s": c.t, "displacement_m": c.D,
+                                          ("compliance_m_per_N" if finite else "compliance_m2_per_N"): c.C})
         if hasattr(c, "mass_imbalance"):
             files["creep_balances.csv"] = table_bytes({
                 "time_s": c.t[1:], "inlet_flow_m2_per_s": c.inlet_flow, "outlet_flow_m2_per_s": c.outlet_flow,
@@ -123,8 +127,8 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None,
                 "load_imbalance": c.load_imbalance, "newton_iterations": c.newton_per_step})
     h = result.harmonic
     if result.spectra is not None:
-        files["spectra.csv"] = table_bytes(_spectra_table(result.spectra, _errors(result, "spectra"),
-                                                          result.fitted_spectra_band))
+        files["spectra.csv"] = table_bytes(_spectra_table(result.spectra, _errors(result, "spectra", finite),
+                                                          result.fitted_spectra_band, per_depth=not finite))
     if h is not None:
         d = h.direct.spectra()
         files["spectra_direct.csv"] = table_bytes(_spectra_table(d, _errors(result, "harmonic.direct")))

@@ -118,7 +118,7 @@ class FrequencyPad:
         ops = pad.ops
         self._drained = pad.drained
         n_top = pad.n_top
-        self._sel = sp.csr_matrix((np.ones(n_top), (np.arange(n_top), ops.top_vertices)), shape=(n_top, pad.n_p))
+        self._sel = pad.top_select
         self._load_full = sp.vstack([ops.top_load, sp.csr_matrix((pad.n_p, n_top))]).tocsr()
         # the pad's reduction x_full = T z + D_P P (free DOFs, scaled pressure, film Dirichlet)
         dofs = pad.dof_map

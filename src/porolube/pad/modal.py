@@ -242,7 +242,7 @@ def modal_pieces(pad) -> ModalPieces:
     is_u = np.asarray((T[:n_u] != 0).sum(axis=0)).ravel() > 0
     Tu, Tp = T[:n_u][:, is_u].tocsr(), T[n_u:][:, ~is_u].tocsr()
     DPp = dofs.dirichlet_P[n_u:].tocsr()
-    sel = sp.csr_matrix((np.ones(pad.n_top), (np.arange(pad.n_top), ops.top_vertices)), shape=(pad.n_top, pad.n_p))
+    sel = pad.top_select
     K0 = m.shear_modulus * ops.deviatoric + m.bulk_modulus * ops.volumetric
     Kr = (Tu.T @ K0 @ Tu).tocsc()
     C = (Tu.T @ (-ops.coupling.T) @ Tp).tocsc()
@@ -254,13 +254,14 @@ def modal_pieces(pad) -> ModalPieces:
              @ Tu).tocsr()
     SB = (sel @ ops.coupling @ Tu).tocsr()
     SL = sel @ ops.laplacian
-    # K_r is symmetric positive definite and, with its DOFs sorted by x then y on the
-    # structured mesh, banded (width ~ 4 n_y + 2): a banded Cholesky with blocked BLAS-3
-    # sweeps does the products with K_r⁻¹ several times faster than SuperLU's solves
+    # K_r is symmetric positive definite and, with its DOFs sorted by x then y (then z, in 3-D)
+    # on the structured mesh, banded (width ~ 4 n_y + 2 in 2-D): a banded Cholesky with blocked
+    # BLAS-3 sweeps does the products with K_r⁻¹ several times faster than SuperLU's solves
     rows, cols = Tu.nonzero()
-    xy = np.empty((2, Kr.shape[0]))
-    xy[:, cols] = ops.basis_u.doflocs[:, rows]
-    chol = BandedCholesky(Kr, np.lexsort((np.arange(Kr.shape[0]), xy[1], xy[0])))
+    locs = ops.basis_u.doflocs
+    xy = np.empty((locs.shape[0], Kr.shape[0]))
+    xy[:, cols] = locs[:, rows]
+    chol = BandedCholesky(Kr, np.lexsort((np.arange(Kr.shape[0]),) + tuple(xy[::-1])))
     # one symmetric product gives every product with K_r⁻¹ (the solution itself is never
     # stored): Sᵀ K_r⁻¹ S with S = [C, F, Eᵀ, S_Bᵀ]
     n_pf, n_top = C.shape[1], pad.n_top
@@ -380,7 +381,7 @@ class ModalStepper:
         y0 = md.to_modal(md.C.T @ a - phi * g) / (md.theta + beta)
         disp = (md.top_u @ a - md.disp1 @ y0) / phi
         div_u = (md.SB @ a - md.div1 @ y0) / phi
-        flux = -((div_u - Bu[self.pad.ops.top_vertices]) / rule.flow_dt + md.lap1 @ y0)
+        flux = -((div_u - self.pad.top_select @ Bu) / rule.flow_dt + md.lap1 @ y0)
         return np.concatenate([disp, flux]), (a, y0)
 
     def advance(self, rule, P: np.ndarray, pieces: tuple) -> np.ndarray:

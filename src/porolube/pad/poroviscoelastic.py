@@ -171,8 +171,9 @@ class PoroviscoelasticPad:
         self.ops = operators
         self.n_u = self.ops.basis_u.N
         self.n_p = self.ops.basis_p.N
-        self.n_top = self.ops.top_vertices.size
+        self.n_top = self.ops.top_uy.size
         self._drained = material.saturated and material.mobility > 0
+        self._top_select: sp.csr_matrix | None = None
         self._build_dof_map()
         pr = material.prony
         equal = same_weights(material)
@@ -216,7 +217,6 @@ class PoroviscoelasticPad:
                 fixed_u.append(bu.get_dofs(side).all("u^1"))
         fixed_u.append(bu.get_dofs("bottom").all() if bc.bottom == "glued" else bu.get_dofs("bottom").all("u^2"))
         fixed = np.unique(np.concatenate(fixed_u))
-        n_full = self.n_u + self.n_p
         # pressure DOFs prescribed by the film (value P_j) and by drained walls (value 0)
         self._p_film = np.zeros(0, dtype=int)
         self._p_film_cols = np.zeros(0, dtype=int)
@@ -230,6 +230,18 @@ class PoroviscoelasticPad:
             elif bc.top_pore_pressure == "zero":
                 wall = np.union1d(wall, top)
             fixed = np.concatenate([fixed, self.n_u + np.union1d(wall, self._p_film)])
+        self._plate = bc.top == "rigid_plate"
+        cell = np.sqrt(self.pad_mesh.length * self.pad_mesh.height / self.pad_mesh.mesh.nelements)
+        self._reduce(fixed, cell)
+        if self._plate and self._drained and bc.top_pore_pressure == "film":
+            raise UserInputError("pad boundary 'top' = rigid_plate needs top_pore_pressure 'zero' or 'sealed'")
+
+    def _reduce(self, fixed: np.ndarray, cell: float) -> None:
+        """The reduction x_full = T z + D P from the fixed DOFs (indices into x_full), the film
+        Dirichlet pressures ``_p_film`` (p DOFs) at film columns ``_p_film_cols`` and a mean cell
+        size ``cell`` (m), which scales the pressure unknowns."""
+        bu = self.ops.basis_u
+        n_full = self.n_u + self.n_p
         self._fixed = np.unique(fixed)
         # the film-pressure Dirichlet values, per unit nodal P
         self._dirichlet_P = sp.csr_matrix(
@@ -238,7 +250,6 @@ class PoroviscoelasticPad:
         free = np.setdiff1d(np.arange(n_full), self._fixed)
         rows, cols = list(free), list(range(free.size))
         n_red = free.size
-        self._plate = bc.top == "rigid_plate"
         if self._plate:
             tied = bu.get_dofs("top").all("u^2")
             if np.isin(tied, self._fixed).any():
@@ -250,7 +261,6 @@ class PoroviscoelasticPad:
         # x_full = T z + x_D: T selects free DOFs, ties the plate DOFs to one master and scales
         # the pressure unknowns by G0/ℓ (ℓ the mean cell size) so that both blocks of the
         # saddle-point matrix have entries of one size, which keeps LU pivoting accurate
-        cell = np.sqrt(self.pad_mesh.length * self.pad_mesh.height / self.pad_mesh.mesh.nelements)
         self._p_scale = self.material.shear_modulus / cell
         values = np.where(np.asarray(rows) >= self.n_u, self._p_scale, 1.0)
         self._T = sp.csr_matrix((values, (rows, cols)), shape=(n_full, n_red))
@@ -262,8 +272,6 @@ class PoroviscoelasticPad:
         self._out_u = sp.csr_matrix(
             (np.ones(self.n_top), (np.arange(self.n_top), self.ops.top_uy)), shape=(self.n_top, n_full)
         )
-        if self._plate and self._drained and bc.top_pore_pressure == "film":
-            raise UserInputError("pad boundary 'top' = rigid_plate needs top_pore_pressure 'zero' or 'sealed'")
 
     def _moduli(self, kind: str, ctx: "_StepContext | None" = None) -> tuple[float, float]:
         """(shear, bulk) coefficients multiplying the deviatoric / volumetric operators (Pa)."""
@@ -496,6 +504,16 @@ class PoroviscoelasticPad:
         return self._stepper
 
     @property
+    def top_select(self) -> sp.csr_matrix:
+        """(n_top, n_p): the film nodes' rows of a pressure-space vector (a reaction or a divergence);
+        the top vertices of a plane pad, whose film nodes they are."""
+        if self._top_select is None:
+            top = self.ops.top_vertices
+            self._top_select = sp.csr_matrix((np.ones(top.size), (np.arange(top.size), top)),
+                                             shape=(self.n_top, self.n_p))
+        return self._top_select
+
+    @property
     def drained(self) -> bool:
         """Saturated with k > 0: pore flow is modelled and p has Dirichlet conditions."""
         return self._drained
@@ -532,7 +550,7 @@ class PoroviscoelasticPad:
         u, p = self.split(x)
         flux = np.zeros(self.n_top)
         if self._drained:
-            flux = -(self.material.mobility * (self.ops.laplacian @ p))[self.ops.top_vertices]
+            flux = -(self.top_select @ (self.material.mobility * (self.ops.laplacian @ p)))
         state = PadState(u, p, np.zeros((self.material.prony.n_terms, self.n_u)), t)
         return state, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], flux, t)
 
@@ -603,7 +621,7 @@ class PoroviscoelasticPad:
             return np.zeros(self.n_top)
         # reaction of the mass balance at the top pressure DOFs: ∮ψ_j w·n = −[B (u − û)/Δ + (k/μ) L p]_j
         rate = self.ops.coupling @ (new.u - base_u) / flow_dt + self.material.mobility * (self.ops.laplacian @ new.p)
-        return -rate[self.ops.top_vertices]
+        return -(self.top_select @ rate)
 
     def _output_matrix(self, kind: str, dt: float) -> sp.csr_matrix:
         """Rows of [u_y; flux] in terms of x_full (the û part is added separately); ``dt`` is
@@ -611,8 +629,7 @@ class PoroviscoelasticPad:
         zero = sp.csr_matrix((self.n_top, self.n_full))
         if not self._drained:
             return sp.vstack([self._out_u, zero]).tocsr()
-        sel = sp.csr_matrix((np.ones(self.n_top), (np.arange(self.n_top), self.ops.top_vertices)),
-                            shape=(self.n_top, self.n_p))
+        sel = self.top_select
         B, L, mob = self.ops.coupling, self.ops.laplacian, self.material.mobility
         if kind == "steady":
             rows = sp.hstack([sp.csr_matrix((self.n_top, self.n_u)), -mob * (sel @ L)])
@@ -693,8 +710,7 @@ class PoroviscoelasticPad:
         self._last_offset = (state, rule.key, x0)
         offset = self._output_rows(entry, "step", rule.flow_dt) @ x0
         if self._drained:
-            sel = self.ops.top_vertices
-            offset[self.n_top:] += (self.ops.coupling @ ctx.base_u)[sel] / rule.flow_dt
+            offset[self.n_top:] += (self.top_select @ (self.ops.coupling @ ctx.base_u)) / rule.flow_dt
         return InterfaceOperator(A, offset, rule.dt, "step")
 
     def steady_operator(self) -> InterfaceOperator:
@@ -736,7 +752,7 @@ class PoroviscoelasticPad:
         new = PadState(u, p, history, state.t)
         volume = np.zeros(self.n_top)
         if self._drained:
-            volume = -(self.ops.coupling @ (u - state.u))[self.ops.top_vertices]
+            volume = -(self.top_select @ (self.ops.coupling @ (u - state.u)))
         return new, SurfaceResponse(self.x_top.copy(), u[self.ops.top_uy], volume, state.t)
 
 

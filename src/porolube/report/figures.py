@@ -83,8 +83,14 @@ def _figure(figsize, layout=None):
     return Figure(figsize=figsize, layout=layout)
 
 
+def _per_depth(result) -> bool:
+    """A plane pad's numbers are per unit depth (C in m²/N); a finite pad's are totals (m/N)."""
+    return not getattr(result.model, "finite_width", False)
+
+
 def _creep_fit(result, caption):
-    """Creep data and fit, residuals; the axes labelled per unit depth (a bearing's C is in m²/N)."""
+    """Creep data and fit, residuals; the axes labelled per unit depth (a plane bearing's C is in m²/N,
+    a finite pad's in m/N)."""
     from porolube.io.names import label
 
     fig = _figure((6.5, 6))
@@ -92,7 +98,7 @@ def _creep_fit(result, caption):
     rp.plot_creep_fit(result.fit, a)
     rp.plot_residuals(result.fit, b)
     a.set_xlabel("")
-    a.set_ylabel(label("compliance_m2_per_N"))
+    a.set_ylabel(label("compliance_m2_per_N" if _per_depth(result) else "compliance_m_per_N"))
     b.set_xlabel(label("time_s"))
     return fig
 
@@ -104,7 +110,7 @@ def _storage_loss(result, caption):
     fig = _figure((6.5, 4.5))
     ax = fig.subplots()
     rp.plot_storage_loss(result.fit, ax=ax)
-    ax.set_ylabel(f"storage K′, loss K″ {name('storage_N_per_m2').unit_text}")
+    ax.set_ylabel(f"storage K′, loss K″ {name('storage_N_per_m2' if _per_depth(result) else 'storage_N_per_m').unit_text}")
     for line in ax.get_lines():  # the primes as on every other figure
         line.set_label(line.get_label().replace("K''", "K″").replace("K'", "K′"))
     ax.legend(loc="upper left", fontsize="small")
@@ -118,7 +124,7 @@ def _damping(result, caption):
     fig = _figure((6.5, 4.5))
     ax = fig.subplots()
     rp.plot_damping(result.fit, ax=ax)
-    ax.set_ylabel(label("damping_Ns_per_m2"))
+    ax.set_ylabel(label("damping_Ns_per_m2" if _per_depth(result) else "damping_Ns_per_m"))
     ax.set_xlabel(label("omega_rad_s"))
     return fig
 
@@ -165,7 +171,7 @@ def _creep(result, caption):
     c = result.creep
     ax.semilogx(c.t[1:], c.C[1:], "o-", ms=2)
     ax.set_xlabel("time t (s)")
-    ax.set_ylabel("compliance C (m²/N, per unit depth)")
+    ax.set_ylabel("compliance C (m²/N, per unit depth)" if _per_depth(result) else "compliance C (m/N)")
     reason = result.failure.message if result.failure is not None else ""
     ax.set_title(f"creep compliance; no chain fitted: {reason[:90]}", fontsize="small")
     return fig
@@ -225,8 +231,8 @@ def figure_stems(result) -> list[str]:
     stems = []
     s = result.steady
     if s is not None and hasattr(s, "P_dofs"):  # a finite-width pad (docs/finite-width.md)
-        return ["width_pressure"]
-    if s is not None:
+        stems.append("width_pressure")
+    elif s is not None:
         stems.append("profiles")
         if result.companions.get("rigid_pad") is not None:
             stems.append("film_vs_rigid")
