@@ -4,8 +4,10 @@
   (on a coarser mesh here) writes h_o, K (N/m) and B (N·s/m) with the outputs of a finite rigid pad,
   the plane flexible companion, the creep test (C in m/N), its fit and spectra (N/m) and the error
   estimates of them all; the numbers equal the in-process solve;
-* the creep test's siblings (harmonic, load curve, history) and --accuracy on a finite flexible
-  pad are one line naming the option or key, "not available yet", exit 2.
+* ``--method harmonic`` writes the direct impedance K*(ω) in N/m, starting at the static stiffness,
+  with its estimates;
+* the load curve, histories and --accuracy on a finite flexible pad are one line naming the option
+  or key, "not available yet", exit 2.
 """
 from __future__ import annotations
 
@@ -75,8 +77,23 @@ def test_numerics_nx_and_ny_refine_the_3d_pad_in_proportion():
     assert fine[0] == 2 * FLEXIBLE_CELLS_X and fine[2] == 2 * FLEXIBLE_CELLS_Y
 
 
+def test_the_direct_impedance_of_a_finite_flexible_pad(tmp_path):
+    out = tmp_path / "out"
+    done = porolube_cli("run", CASE, *FINITE, *COARSE, "--method", "harmonic", "--no-plots", "--out", out)
+    assert done.returncode == 0, done.stderr
+    record = json.loads((out / "result.json").read_text())
+    direct = record["harmonic"]["direct"]
+    # K*(ω → 0) is the static stiffness, in N/m (a finite pad's totals)
+    assert direct["static_storage_N_per_m"] == pytest.approx(record["linear"]["stiffness_N_per_m"], rel=1e-3)
+    assert "static_storage_N_per_m2" not in direct and record["spectra_route"] == "direct impedance"
+    estimates = record["accuracy"]["estimates"]
+    assert len(estimates["harmonic.direct.storage_N_per_m"]) == 201 == len(estimates["spectra.loss_N_per_m"])
+    header = (out / "spectra_direct.csv").read_text().splitlines()[0].split(",")
+    assert header[:4] == ["omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m"]
+
+
 @pytest.mark.parametrize("args, start", [
-    (("--method", "harmonic"), "geometry.width:"),
+    (("--method", "history"), "geometry.width:"),
     (("--load-curve",), "geometry.width:"),
     (("--accuracy", "1%"), "numerics.accuracy:"),
 ])

@@ -5,14 +5,19 @@
 * the creep settles on the steady branch: C(∞) equals the secant (h_o(W + ΔW) − h_o(W))/ΔW of the
   relaxed steady states, to the settle tolerance, porous and nonporous;
 * every step carries the load W + ΔW to round-off, and h_o moves monotonically;
-* a tenfold tighter time tolerance moves C(t) by a small fraction of itself (the step control works).
+* a tenfold tighter time tolerance moves C(t) by a small fraction of itself (the step control works);
+* the direct impedance K*(s) of the linearised film over the pad in the s-domain starts at the
+  static stiffness K (s → 0), porous and nonporous, and the creep at a small step is the inverse
+  Laplace transform of 1/(s K*(s)) (two independent routes: time steps against the frequency domain).
 """
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from porolube.coupled.flexible_width import finite_flexible_bearing, solve_flexible_width_steady
+from porolube.coupled.flexible_width import (finite_flexible_bearing, flexible_width_linear, flexible_width_linearise,
+                                             solve_flexible_width_steady)
+from porolube.coupled.harmonic import inverted_compliance
 from porolube.coupled.flexible_width_creep import flexible_width_creep
 from porolube.pad.poroviscoelastic3d import PoroviscoelasticPad3D
 from porolube.pad.records import PadMaterial
@@ -82,3 +87,28 @@ def test_a_tighter_time_tolerance_moves_the_curve_little(porous):
     ours, theirs = np.interp(t, c.t, c.C), np.interp(t, fine.t, fine.C)
     assert np.max(np.abs(ours / theirs - 1.0)) < 5e-3
     assert fine.steps > c.steps
+
+
+@pytest.mark.parametrize("k", [1e-15, 0.0])
+def test_the_direct_impedance_starts_at_the_static_stiffness(k):
+    b = bearing(k)
+    s = solve_flexible_width_steady(b, W)
+    system = flexible_width_linearise(b, s)
+    K = system.impedance(np.array([1e-9j, 1e-3j, 1.0j, 1e3j]))
+    assert K[0].real == pytest.approx(flexible_width_linear(b, s).stiffness, rel=1e-10)
+    # it dissipates at every frequency, and the unrelaxed skeleton is stiffer (the storage may dip by a
+    # few 1e-6 first: the squeeze film over the compliant pad, measured at k = 0)
+    assert np.all(K.imag > 0) and K[-1].real > K[-2].real > K[0].real
+
+
+@pytest.mark.slow
+def test_the_creep_is_the_inverse_laplace_transform_of_the_impedance():
+    b = bearing()
+    s = solve_flexible_width_steady(b, W)
+    small = DW / 10  # 0.2 % of W: the film's nonlinearity ~1e-3 of C (it is ~1 % at the default 2 %)
+    c = flexible_width_creep(b, s, small, t_start=1e-6, t_end=1e6, time_tol=1e-6)
+    late = np.flatnonzero(c.t > 1e-5)
+    late = late[np.linspace(0, late.size - 1, 12).round().astype(int)]
+    inverted = inverted_compliance(flexible_width_linearise(b, s).impedance, c.t[late])
+    # measured 1.3e-3 at most over 1e-5 ... 6e3 s (the first steps of the BDF start are less accurate)
+    assert np.max(np.abs(c.C[late] / inverted - 1.0)) < 3e-3

@@ -153,7 +153,7 @@ def run(
     if case.geometry.width is not None:  # a finite pad: the steady state and K, B (docs/finite-width.md)
         from porolube.coupled.width_model import finite_analyses
 
-        analyses = finite_analyses(analyses)
+        analyses = finite_analyses(analyses, flexible=case.pad.kind == "flexible")
         if accuracy is not None or case.numerics.accuracy is not None:
             raise UserInputError("numerics.accuracy: refining a finite pad (geometry.width set) to an accuracy is not "
                                  "available yet (its error estimates are reported); leave numerics.accuracy (and "

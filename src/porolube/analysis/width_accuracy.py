@@ -75,6 +75,12 @@ def width_estimate(result) -> AccuracyReport:
         c_creep = flexible_width_creep(coarse, c_steady, result.creep.delta_W, t_start=n.t_start,
                                        t_end=float(result.creep.t[-1]) * 10.0, time_tol=n.time_tolerance("flexible"),
                                        newton_tol=n.newton_tol, max_newton=n.max_newton)
+    c_impedance = None
+    harmonic = getattr(result, "harmonic", None)
+    if flexible and harmonic is not None:
+        from porolube.coupled.flexible_width import flexible_width_linearise
+
+        c_impedance = flexible_width_linearise(coarse, c_steady).impedance(1j * harmonic.direct.omega)
     seconds = time.perf_counter() - t0
     records = {"steady": (result.steady, c_steady), "linear": (result.linear, c_linear)}
     parts = {}
@@ -85,6 +91,8 @@ def width_estimate(result) -> AccuracyReport:
         parts[key] = {"mesh": SAFETY / (2.0**order - 1.0) * relative(ours, theirs)}
     if c_creep is not None and c_creep.success:
         parts |= _creep_parts(result, c_creep)
+    if c_impedance is not None:
+        parts |= _impedance_parts(result, c_impedance)
     estimates = {k: v["mesh"] for k, v in parts.items()}
     cells = {"kind": "finite width: Q2 film" + (", Hex2 pad" if b.pad is not None else ""), "nx": xs, "nz": zs,
              "film_nodes": int(b.mesh.basis.N)}
@@ -118,4 +126,20 @@ def _creep_parts(result, c_creep) -> dict:
             k = np.abs(np.asarray(sp.storage) + 1j * np.asarray(sp.loss))
             for key, ours, theirs in ((CREEP_KEYS[1], sp.storage, other.storage), (CREEP_KEYS[2], sp.loss, other.loss)):
                 parts[key] = {"mesh": factor * relative(np.asarray(ours), np.asarray(theirs), scale=k)}
+    return parts
+
+
+def _impedance_parts(result, c_impedance: np.ndarray) -> dict:
+    """The direct K*(ω)'s storage and loss from the companion's at the same ω (relative to |K*|, order 2),
+    and the reported spectra's where they are the direct ones."""
+    from porolube.analysis.results import ROUTE_DIRECT
+
+    factor = SAFETY / (2.0**FLEXIBLE_ORDER - 1.0)
+    k = np.asarray(result.harmonic.direct.impedance)
+    parts = {}
+    for part, take in (("storage", np.real), ("loss", np.imag)):
+        est = {"mesh": factor * relative(take(k), take(c_impedance), scale=np.abs(k))}
+        parts[f"harmonic.direct.{part}_N_per_m"] = est
+        if result.spectra_route == ROUTE_DIRECT:
+            parts[f"spectra.{part}_N_per_m"] = est
     return parts

@@ -45,7 +45,7 @@ from porolube.pad.records import PadMaterial
 
 __all__ = ["FiniteFlexibleBearing", "finite_flexible_bearing", "finite_flexible_bearing_from_case",
            "FlexibleWidthSteadyResult", "solve_flexible_width_steady", "flexible_width_linear", "FLEXIBLE_CELLS_X",
-           "FLEXIBLE_CELLS_Y", "StepTerms", "damped_newton"]
+           "FLEXIBLE_CELLS_Y", "StepTerms", "damped_newton", "flexible_width_linearise"]
 
 #: Q2 cells along x of a flexible finite pad's film at the default numerics.nx = 80 (in proportion to it).
 FLEXIBLE_CELLS_X = 12
@@ -458,3 +458,38 @@ def flexible_width_linear(b: FiniteFlexibleBearing, steady: FlexibleWidthSteadyR
         J_film, rhs = s.A.toarray(), s.mass
     damping = sym * float(s.mass @ la.solve(J_film, rhs, check_finite=False))
     return WidthLinear(stiffness=stiffness, damping=damping)
+
+
+def flexible_width_linearise(b: FiniteFlexibleBearing, steady: FlexibleWidthSteadyResult):
+    """The film's linearised mass balances about a finite flexible pad's steady state, the pad in the
+    s-domain (:class:`porolube.coupled.harmonic.FlexibleLinearSystem`): R_P = A(h), R_h = ∂R/∂h and
+    R_ḣ = M (the film's Q2 mass) on the film's free DOFs, where the pad's interface lives, R_L = I (the
+    leakage L enters each balance as itself), b(s) = (∂R/∂h + s M)·1 over every film DOF (δh_o moves the
+    ambient edges too) and v = the load weights 2∫φ_i dA, so that K*(s) = vᵀA(s)⁻¹b(s) in N/m.
+
+    Raises
+    ------
+    UserInputError — a cavitated Swift–Stieber film (its linearisation is not smooth)
+    """
+    from skfem import BilinearForm, asm
+
+    from porolube.coupled.harmonic import FlexibleLinearSystem
+    from porolube.pad.harmonic import FrequencyPad
+
+    @BilinearForm
+    def mass_form(u, v, _):
+        return u * v
+
+    fm, f = b.mesh, b.film
+    free = fm.free
+    if b.cavitation == "swift_stieber" and np.min(steady.P_dofs[free]) <= 0.0:
+        raise UserInputError("harmonic: the steady film has a cavitated zone (numerics.cavitation = swift_stieber); "
+                             "its linearisation is not smooth — use --method creep")
+    forms = film_forms_nodal(fm, steady.h_dofs, f.viscosity, f.speed, f.slip_length)
+    D = thickness_jacobian(fm, steady.h_dofs, steady.P_dofs, f.viscosity, f.speed, f.slip_length)[free].tocsc()
+    M = asm(mass_form, fm.basis).tocsr()[free].tocsc()
+    sums = tuple(np.asarray(X.sum(axis=1)).ravel() for X in (D, M))
+    return FlexibleLinearSystem(R_P=forms.A[free][:, free].toarray(), R_h=D[:, free].toarray(),
+                                R_hdot=M[:, free].toarray(), R_L=np.eye(free.size),
+                                v=fm.symmetry_factor * np.asarray(forms.mass[free]), pad=FrequencyPad(b.pad),
+                                columns=slice(None), b=sums)

@@ -4,9 +4,9 @@
 case with ``geometry.width`` set.  It answers the relaxed steady state and the linear
 coefficients (totals for the pad: N, N/m, N·s/m; :mod:`porolube.coupled.flexible_width`), the
 creep test (:mod:`porolube.coupled.flexible_width_creep`, C(t) in m/N, which the run fits and
-tabulates as for a plane pad) and owns one companion, the plane flexible pad at the same mean load
-W/B (``"plane"``).  The direct impedance, the load curve and histories of a finite flexible pad are
-not available yet (:data:`porolube.coupled.width_model.NOT_YET`).
+tabulates as for a plane pad), the direct impedance K*(ω) in N/m (:func:`linearise`) and owns one
+companion, the plane flexible pad at the same mean load W/B (``"plane"``).  The load curve and
+histories of a finite flexible pad are not available yet (:data:`porolube.coupled.width_model.NOT_YET`).
 
 References
 ----------
@@ -18,7 +18,7 @@ from typing import ClassVar
 
 from porolube.coupled.flexible_width import (FiniteFlexibleBearing, FlexibleWidthSteadyResult,
                                              finite_flexible_bearing_from_case, flexible_width_linear,
-                                             solve_flexible_width_steady)
+                                             flexible_width_linearise, solve_flexible_width_steady)
 from porolube.coupled.flexible_width_creep import WidthCreepResult, flexible_width_creep
 from porolube.coupled.rigid_width import WidthLinear
 from porolube.coupled.width_model import NOT_YET
@@ -79,10 +79,19 @@ class FiniteFlexibleModel:
             newton_tol=n.newton_tol, max_newton=n.max_newton,
             progress=None if progress is None else (lambda t: progress(t, self.PROGRESS_SPAN_S)))
 
+    def linearise(self, steady: FlexibleWidthSteadyResult):
+        """The linearised film over the pad in the s-domain, for the direct impedance K*(s) in N/m
+        (:func:`porolube.coupled.flexible_width.flexible_width_linearise`)."""
+        return flexible_width_linearise(self.bearing, steady)
+
+    def modes(self, system, direct_poles):
+        """The AAA modes of the sampled direct compliance (the pad has a continuum of them)."""
+        return direct_poles.modes
+
     def _not_yet(self, *args, **kwargs):
         raise UserInputError(f"geometry.width: {NOT_YET}")
 
-    linearise = modes = load_curve = _not_yet
+    load_curve = _not_yet
 
     def __repr__(self) -> str:
         return f"FiniteFlexibleModel({self.case.name!r}, B = {self.bearing.width:g} m)"

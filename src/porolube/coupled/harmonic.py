@@ -42,7 +42,7 @@ approximation", SIAM J. Sci. Comput. 40 (2018) A1494.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
@@ -211,6 +211,12 @@ class FlexibleLinearSystem:
     R_L: np.ndarray
     v: np.ndarray
     pad: object
+    #: the interface's columns that the film's unknowns are (the interior film nodes of a plane pad;
+    #: every column of a finite pad's, whose interface is on the film's free DOFs alone)
+    columns: object = field(default_factory=lambda: slice(1, -1))
+    #: b(s) = b0 + s b1 where the film's ambient nodes move with δh_o but carry no pad columns
+    #: (a finite pad); None: the row sums of R_h and R_ḣ
+    b: tuple | None = None
 
     def impedance(self, s: ArrayLike) -> np.ndarray:
         """K*(s) = vᵀA(s)⁻¹b(s) (N/m²) for complex ``s`` (1/s), any shape: one dense film solve
@@ -219,7 +225,7 @@ class FlexibleLinearSystem:
         s_arr = np.asarray(s, dtype=complex)
         flat = s_arr.ravel()
         ones = np.ones(self.R_h.shape[1])
-        b0, b1 = self.R_h @ ones, self.R_hdot @ ones  # b(s) = b0 + s b1
+        b0, b1 = (self.R_h @ ones, self.R_hdot @ ones) if self.b is None else self.b  # b(s) = b0 + s b1
         projection = self._projection
         if projection is not None:  # the modal pad, projected on the film rows once
             if np.any(flat == 0):
@@ -237,7 +243,7 @@ class FlexibleLinearSystem:
         for j, sj in enumerate(flat):
             iface = self.pad.interface(sj)
             Rh = self.R_h + sj * self.R_hdot
-            A = self.R_P - Rh @ iface.displacement[:, 1:-1] - self.R_L @ iface.flux[:, 1:-1]
+            A = self.R_P - Rh @ iface.displacement[:, self.columns] - self.R_L @ iface.flux[:, self.columns]
             out[j] = self.v @ la.lu_solve(la.lu_factor(A, check_finite=False), b0 + sj * b1, check_finite=False)
         return out.reshape(s_arr.shape)
 
@@ -247,7 +253,7 @@ class FlexibleLinearSystem:
         pads whose dense modal basis would cost more than that: more than
         :data:`SPARSE_ABOVE_VERTICES` vertices and not a "scaled" pad."""
         pad = getattr(self.pad, "pad", None)
-        if pad is None or getattr(self.pad, "method", None) == "scaled":
+        if pad is None or getattr(self.pad, "method", None) == "scaled" or getattr(pad, "pad_mesh", None) is None:
             return False
         return pad.pad_mesh.mesh.nvertices > SPARSE_ABOVE_VERTICES
 
@@ -283,7 +289,7 @@ class FlexibleLinearSystem:
         """The pad's modal interface projected on R_h, R_ḣ, R_L (built once), or None."""
         if getattr(self.pad, "method", None) != "modal" or self.sparse:
             return None
-        return self.pad.film_projection(self.R_h, self.R_hdot, self.R_L, slice(1, -1))
+        return self.pad.film_projection(self.R_h, self.R_hdot, self.R_L, self.columns)
 
 
 def linearise_flexible(bearing, steady) -> FlexibleLinearSystem:

@@ -131,16 +131,18 @@ def run_files(result, plots: bool | None = None, vtu: bool | None = None,
                                                           result.fitted_spectra_band, per_depth=not finite))
     if h is not None:
         d = h.direct.spectra()
-        files["spectra_direct.csv"] = table_bytes(_spectra_table(d, _errors(result, "harmonic.direct")))
+        files["spectra_direct.csv"] = table_bytes(_spectra_table(d, _errors(result, "harmonic.direct", finite),
+                                                                 per_depth=not finite))
         if h.fit is not None:
             from porolube.rheology.spectrum import spectra as tabulate
 
             f = tabulate(h.fit.chain, d.omega)
+            k, c = ("N_per_m", "Ns_per_m") if finite else ("N_per_m2", "Ns_per_m2")
             files["spectra_fitted_vs_direct.csv"] = table_bytes({
                 "omega_rad_s": d.omega,
-                "fitted_storage_N_per_m2": f.storage, "direct_storage_N_per_m2": d.storage,
-                "fitted_loss_N_per_m2": f.loss, "direct_loss_N_per_m2": d.loss,
-                "fitted_damping_Ns_per_m2": f.damping, "direct_damping_Ns_per_m2": d.damping})
+                f"fitted_storage_{k}": f.storage, f"direct_storage_{k}": d.storage,
+                f"fitted_loss_{k}": f.loss, f"direct_loss_{k}": d.loss,
+                f"fitted_damping_{c}": f.damping, f"direct_damping_{c}": d.damping})
             rows = [r.to_dict() for r in h.fit_table]
             files["fit_error.csv"] = table_bytes({k: [r[k] for r in rows] for k in rows[0]} if rows else {})
     lc = result.load_curve

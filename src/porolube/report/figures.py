@@ -179,13 +179,13 @@ def _creep(result, caption):
 
 def _spectra_direct(result, caption):
     fig = _figure((12, 3.8))
-    hp.plot_direct_spectra(result.harmonic, axes=fig.subplots(1, 3))
+    hp.plot_direct_spectra(result.harmonic, axes=fig.subplots(1, 3), per_depth=_per_depth(result))
     return fig
 
 
 def _harmonic_comparison(result, caption):
     fig = _figure((12, 3.8))
-    hp.plot_harmonic_comparison(result.harmonic, axes=fig.subplots(1, 3))
+    hp.plot_harmonic_comparison(result.harmonic, axes=fig.subplots(1, 3), per_depth=_per_depth(result))
     return fig
 
 

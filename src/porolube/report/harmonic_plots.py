@@ -61,7 +61,7 @@ def shade_outside_data(axes, time_s) -> None:
         ax.set_xlim(lo, hi)
 
 
-def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None = None):
+def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None = None, per_depth: bool = True):
     """Direct storage K′, loss K″, damping B and loss factor K″/K′ against ω (log axes).
 
     Parameters
@@ -69,6 +69,7 @@ def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None
     harmonic : HarmonicAnalysis
     axes : sequence of three Axes, optional — (storage and loss, damping, loss factor)
     band_hz : (f_low, f_high), optional — a frequency band (Hz) to mark, e.g. (0.5, 2)
+    per_depth : bool — a plane pad's units (N/m², per unit depth); False: a finite pad's totals (N/m)
 
     Returns
     -------
@@ -79,11 +80,12 @@ def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None
     w = d.omega
     signed_loglog(axes[0], w, d.storage, "C0", "storage K′")
     signed_loglog(axes[0], w, d.loss, "C3", "loss K″")
-    axes[0].set_ylabel(f"K′, K″ {name('storage_N_per_m2').unit_text}")
+    k_unit, c_unit = ("N_per_m2", "Ns_per_m2") if per_depth else ("N_per_m", "Ns_per_m")
+    axes[0].set_ylabel(f"K′, K″ {name('storage_' + k_unit).unit_text}")
     axes[0].legend(fontsize="small")
     signed_loglog(axes[1], w, d.damping, "C2", "damping B")
     _pad_flat(axes[1], np.abs(d.damping))
-    axes[1].set_ylabel(label("damping_Ns_per_m2"))
+    axes[1].set_ylabel(label("damping_" + c_unit))
     if np.any(d.damping < 0):
         axes[1].legend(fontsize="small")
     signed_loglog(axes[2], w, d.loss_tangent, "C4", "K″/K′")
@@ -97,7 +99,7 @@ def plot_direct_spectra(harmonic, axes=None, band_hz: tuple[float, float] | None
     return axes
 
 
-def plot_harmonic_comparison(harmonic, axes=None):
+def plot_harmonic_comparison(harmonic, axes=None, per_depth: bool = True):
     """Storage and loss (log–log) of the fitted chain against the direct K*(ω), and the errors.
 
     The third panel shows each error relative to its own direct value: |K′_fit − K′|/|K′|
@@ -108,6 +110,7 @@ def plot_harmonic_comparison(harmonic, axes=None):
     ----------
     harmonic : HarmonicAnalysis — with a fit
     axes : sequence of three Axes, optional
+    per_depth : bool — a plane pad's units (N/m²); False: a finite pad's totals (N/m)
 
     Returns
     -------
@@ -117,7 +120,8 @@ def plot_harmonic_comparison(harmonic, axes=None):
     w, k = harmonic.direct.omega, harmonic.direct.impedance
     fit = harmonic.fit
     kf = fit.chain.impedance(w) if fit is not None else None
-    for ax, part, key in ((axes[0], np.real, "storage_N_per_m2"), (axes[1], np.imag, "loss_N_per_m2")):
+    unit = "N_per_m2" if per_depth else "N_per_m"
+    for ax, part, key in ((axes[0], np.real, "storage_" + unit), (axes[1], np.imag, "loss_" + unit)):
         ax.loglog(w, np.abs(part(k)), "k-", lw=2, label="direct")
         if kf is not None:
             ax.loglog(w, np.abs(part(kf)), "C1--", label=f"fit ({fit.n_elements} el.)")
