@@ -167,6 +167,10 @@ def _vtu_files(result, prov: dict) -> dict[str, bytes]:
     from porolube.pad.vtu import fields_vtu_bytes, vtu_bytes
 
     s, bearing = result.steady, result.model.bearing
+    if getattr(s, "P_dofs", None) is not None:  # a finite pad: its 3-D pad and its film
+        from porolube.io.width_vtu import width_vtu_files
+
+        return width_vtu_files(result, prov)
     if getattr(s, "pad_state", None) is not None:
         from porolube.pad.fields import pad_fields
 

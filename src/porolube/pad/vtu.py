@@ -23,23 +23,26 @@ def _pad3(a: np.ndarray) -> np.ndarray:
 
 
 def vtu_bytes(points: np.ndarray, cells: np.ndarray, point_data: dict, field_data: dict | None = None,
-              record: dict | None = None) -> bytes:
-    """A VTU file of a quadrilateral mesh, as bytes, with ``record`` embedded as an XML comment.
+              record: dict | None = None, cell_type: str = "quad") -> bytes:
+    """A VTU file of a quadrilateral (or hexahedral) mesh, as bytes, with ``record`` embedded as an XML comment.
 
-    The one VTU writer of the package (pad fields, and a rigid pad's pore pressure).
+    The one VTU writer of the package (pad fields, a rigid pad's pore pressure, a finite pad's
+    3-D pad and its film).
 
     Parameters
     ----------
-    points : ndarray — (n_v, 2) vertex coordinates (m)
-    cells : ndarray — (n_c, 4) quadrilateral vertex indices
+    points : ndarray — (n_v, 2) vertex coordinates in the plane, or (n_v, 3) (m)
+    cells : ndarray — (n_c, 4) quadrilateral vertex indices, or (n_c, 8) hexahedra in VTK's order
     point_data : dict — name → (n_v,) or (n_v, k) array (SI)
     field_data : dict, optional — name → small array
     record : dict, optional — provenance, embedded after the XML declaration
+    cell_type : str — "quad" or "hexahedron"
     """
     import meshio
 
-    mesh = meshio.Mesh(_pad3(np.asarray(points)), [("quad", np.asarray(cells))], point_data=point_data,
-                       field_data=field_data or {})
+    points = np.asarray(points, dtype=float)
+    mesh = meshio.Mesh(points if points.shape[1] == 3 else _pad3(points), [(cell_type, np.asarray(cells))],
+                       point_data=point_data, field_data=field_data or {})
     # meshio writes to a named file, so render into a private temporary file first
     fd, tmp = tempfile.mkstemp(suffix=".vtu", prefix=".porolube-vtu-")
     os.close(fd)
@@ -90,3 +93,11 @@ def read_provenance(path: str | os.PathLike) -> dict:
     text = Path(path).read_text(encoding="utf-8")
     start = text.index("<!-- porolube provenance: ") + len("<!-- porolube provenance: ")
     return json.loads(text[start: text.index(" -->", start)])
+
+
+def hex_cells(mesh) -> np.ndarray:
+    """The (n_c, 8) vertex indices of a scikit-fem hexahedral mesh in VTK's order (scikit-fem's own
+    mapping, :mod:`skfem.io.meshio`)."""
+    from skfem.io.meshio import to_meshio
+
+    return to_meshio(mesh, encode_cell_data=False).cells_dict["hexahedron"]
