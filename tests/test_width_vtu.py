@@ -1,4 +1,4 @@
-"""VTU files of a finite pad (docs/finite-width.md, "What it writes"): ``pad_steady.vtu`` and ``film.vtu``.
+"""VTU files of a finite pad (docs/finite-width.md, "Running one"): ``pad_steady.vtu`` and ``film.vtu``.
 
 Read back with meshio, as ParaView would: the pad's hexahedra are in VTK's order (positive volume at
 every corner), its top face's displacement is the film's surface displacement and its pore pressure the

@@ -1,4 +1,4 @@
-"""VTU files of a finite pad (docs/finite-width.md, "What it writes"): the 3-D pad and the film.
+"""VTU files of a finite pad (docs/finite-width.md, "Running one"): the 3-D pad and the film.
 
 ``pad_steady.vtu`` — the pad's box (hexahedra, x along the sliding direction, y up, z across; the
 modelled half of the width for a symmetric case), with point data ``displacement`` (m, 3
