@@ -6,8 +6,8 @@
   estimates of them all; the numbers equal the in-process solve;
 * ``--method harmonic`` writes the direct impedance K*(ω) in N/m, starting at the static stiffness,
   with its estimates;
-* the load curve, histories and --accuracy on a finite flexible pad are one line naming the option
-  or key, "not available yet", exit 2.
+* the load curve, a table history and --accuracy on a finite flexible pad are one line naming the
+  option or key, exit 2.
 """
 from __future__ import annotations
 
@@ -93,7 +93,7 @@ def test_the_direct_impedance_of_a_finite_flexible_pad(tmp_path):
 
 
 @pytest.mark.parametrize("args, start", [
-    (("--method", "history"), "geometry.width:"),
+    (("--set", "history.kind=table", "--set", "history.file=h.csv"), "history.kind"),
     (("--load-curve",), "geometry.width:"),
     (("--accuracy", "1%"), "numerics.accuracy:"),
 ])
@@ -102,4 +102,4 @@ def test_what_a_finite_flexible_pad_does_not_have_is_refused(args, start, tmp_pa
     assert done.returncode == 2, done.stderr
     line = done.stderr.strip()
     assert "\n" not in line and start in line, line
-    assert "not available yet" in line and "Traceback" not in done.stderr
+    assert ("not available yet" in line or "in this version" in line) and "Traceback" not in done.stderr

@@ -26,6 +26,7 @@ from porolube.io.names import name
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
 VERBATIM = ("inputs", "provenance")
+FINITE_FLEXIBLE = ["geometry.width=25 mm", "operation.load=15 N", "numerics.nx=40", "numerics.ny=12"]
 
 
 def _keys(record, path=""):
@@ -52,6 +53,13 @@ def folders(tmp_path_factory):
         ("rigid_porous_k1e-14", ("history",), ["history.kind=step", "history.load=650 N/m", "history.duration=1 s",
                                                "history.time_tol=1e-4"]),
         ("rigid_nonporous", ("creep",), ["geometry.width=25 mm", "operation.load=15 N"]),  # a finite pad
+        # a finite flexible pad, on 8 x 4 x 3 cells: its totals' units in the creep test, the fit, the spectra,
+        # the direct impedance (a narrow band) and a short history (forces in N, flows in m³/s)
+        ("flexible_porous_k1e-15", ("creep",), FINITE_FLEXIBLE + ["output.vtu=true", "numerics.time_tol=1e-3"]),
+        ("flexible_porous_k1e-15", ("harmonic",), FINITE_FLEXIBLE + ["numerics.frequency_min=0.01 Hz",
+                                                                    "numerics.frequency_max=10 Hz"]),
+        ("flexible_porous_k1e-15", ("history",), FINITE_FLEXIBLE + ["history.kind=step", "history.load=15.3 N",
+                                                                   "history.duration=0.01 s", "history.time_tol=1e-3"]),
     ):
         folder = tmp_path_factory.mktemp(case)
         write_outputs(run(load_case(CASES / f"{case}.toml", settings), analyses), folder, plots=False)

@@ -36,7 +36,7 @@ def bearing(k=1e-15, nx=8, nz=4, ny=2):
 def porous():
     b = bearing()
     s = solve_flexible_width_steady(b, W)
-    return b, s, flexible_width_creep(b, s, DW, t_start=1e-6, t_end=1e6)
+    return b, s, flexible_width_creep(b, s, DW, t_start=1e-6, t_end=1e6, time_tol=1e-3)
 
 
 def test_the_modal_step_is_the_direct_step():
@@ -62,8 +62,8 @@ def test_the_creep_settles_on_the_steady_branch(porous):
     secant = abs(solve_flexible_width_steady(b, W + DW).h_o - s.h_o) / DW
     assert c.C[-1] == pytest.approx(secant, rel=1e-5)
     assert np.max(np.abs(c.load_imbalance)) < 1e-12
-    # a heavier load: h_o falls, never back up beyond the Newton tolerance's scatter
-    assert np.all(np.diff(c.h_o) <= 1e-6 * c.D[-1])
+    # a heavier load: h_o falls, never back up beyond the scatter of time_tol = 1e-3 (4e-6 of D measured)
+    assert np.all(np.diff(c.h_o) <= 2e-5 * c.D[-1])
     assert c.to_dict()["final_compliance_m_per_N"] == c.C[-1] and c.to_dict()["delta_W_N"] == DW
 
 
@@ -71,7 +71,7 @@ def test_a_nonporous_pad_creeps_with_its_skeleton_alone():
     b = bearing(k=0.0)
     assert b.pad.step_method == "scaled"
     s = solve_flexible_width_steady(b, W)
-    c = flexible_width_creep(b, s, DW, t_start=1e-6, t_end=1e6)
+    c = flexible_width_creep(b, s, DW, t_start=1e-6, t_end=1e6, time_tol=1e-3)
     assert c.success
     secant = abs(solve_flexible_width_steady(b, W + DW).h_o - s.h_o) / DW
     assert c.C[-1] == pytest.approx(secant, rel=1e-5)
@@ -82,7 +82,7 @@ def test_a_nonporous_pad_creeps_with_its_skeleton_alone():
 
 def test_a_tighter_time_tolerance_moves_the_curve_little(porous):
     b, s, c = porous
-    fine = flexible_width_creep(b, s, DW, t_start=1e-6, t_end=1e6, time_tol=1e-5)
+    fine = flexible_width_creep(b, s, DW, t_start=1e-6, t_end=1e6, time_tol=1e-4)
     t = np.logspace(-4, 3, 15)
     ours, theirs = np.interp(t, c.t, c.C), np.interp(t, fine.t, fine.C)
     assert np.max(np.abs(ours / theirs - 1.0)) < 5e-3

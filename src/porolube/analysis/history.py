@@ -32,6 +32,7 @@ from porolube.coupled.history import HistoryInterrupted, HistoryOptions, History
 from porolube.coupled import history_load as hl
 from porolube.coupled.history_steppers import FlexibleHistoryStepper, RigidHistoryStepper, StepState
 from porolube.errors import UserInputError
+from porolube.io.names import total_key, total_keys
 from porolube.pad.stepping import StepRule
 
 __all__ = ["HistoryAnalysis", "history_analysis", "load_history", "DEFAULT_HISTORY_TIME_TOL", "series_columns"]
@@ -89,8 +90,9 @@ def load_history(case, case_dir: str | Path | None = None) -> hl.LoadHistory:
     return hl.table_history(t, loads, speeds, source=h.file)
 
 
-def series_columns(r: HistoryResult) -> dict[str, np.ndarray]:
-    """history.csv's columns (names from :mod:`porolube.io.names`) of a history run."""
+def series_columns(r: HistoryResult, finite: bool = False) -> dict[str, np.ndarray]:
+    """history.csv's columns (names from :mod:`porolube.io.names`) of a history run; ``finite``: a finite
+    pad's, whose load and friction are forces (N) and whose flows are m³/s."""
     cols = {"t_s": r.t, "load_N_per_m": r.load, "speed_m_per_s": r.speed, "h_o_m": r.h_o, "min_film_m": r.min_film,
             "max_pressure_Pa": r.max_pressure, "friction_N_per_m": r.friction}
     if r.porous:
@@ -98,7 +100,8 @@ def series_columns(r: HistoryResult) -> dict[str, np.ndarray]:
         if r.pore_load_share is not None:
             cols["pore_load_share"] = r.pore_load_share
     cols |= {"inlet_flow_m2_per_s": r.inlet_flow, "outlet_flow_m2_per_s": r.outlet_flow}
-    return cols
+    return {total_key(k): v for k, v in cols.items()} if finite else cols
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,6 +127,8 @@ class HistoryAnalysis:
     snapshots: tuple[int, ...] = ()
     time_tol: float = 0.0
     start_state: Any = field(default=None, repr=False)
+    #: a finite pad's run: loads and friction in N, flows in m³/s, the profiles along the mid-width section
+    finite: bool = False
 
     @property
     def status(self) -> str:
@@ -131,7 +136,7 @@ class HistoryAnalysis:
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The series as arrays, keyed by history.csv's column names."""
-        return series_columns(self.result)
+        return series_columns(self.result, self.finite)
 
     def frame(self):
         """The series as a pandas DataFrame (pandas is optional: ImportError names it)."""
@@ -169,7 +174,7 @@ class HistoryAnalysis:
             d["last_cycle"] = self.last_cycle
         if self.harmonics is not None:
             d["harmonics"] = self.harmonics
-        return d
+        return total_keys(d) if self.finite else d
 
 
 def _as_start(bearing, steady, load, speed) -> StepState:
@@ -223,7 +228,13 @@ def history_analysis(model, case, *, steady=None, case_dir=None,
     tol = hc.time_tol if hc.time_tol is not None else DEFAULT_HISTORY_TIME_TOL[kind]
     bearing = model.bearing
     b0 = replace(bearing, film=replace(bearing.film, speed=U0))
-    if kind == "rigid":
+    finite = getattr(model, "finite_width", False)
+    if finite:  # a finite flexible pad (docs/finite-width.md, "Histories")
+        from porolube.coupled.flexible_width_history import finite_start
+
+        system, start = finite_start(model, case, W0, U0, W_max, U_max, steady)
+        max_order = 3
+    elif kind == "rigid":
         # the starting steady state on the history's own film nodes (graded to the outlet)
         h_guess = solve_steady(b0, W0, tol=num.newton_tol, max_iter=num.max_newton).h_o
         W_ref = max(W_max, W0)
@@ -253,7 +264,7 @@ def history_analysis(model, case, *, steady=None, case_dir=None,
         max_steps=hc.max_steps, max_step=history.period / hc.steps_per_cycle if history.periodic else np.inf,
         contact_film=hc.contact_film, settle_tol=1e-4, t_max=t_max, max_order=max_order)
     result = run_history(system, start, history, options, porous=bool(case.pad.porous), progress=progress)
-    return _analyse(model, case, history, result, tol, start)
+    return replace(_analyse(model, case, history, result, tol, start), finite=finite)
 
 
 def _cycles(result: HistoryResult, history, tol: float) -> tuple[int | None, dict | None]:
@@ -328,7 +339,12 @@ def _impedance_at_mean(model, case, history, omega: float) -> complex:
     p = history.parameters
     b = replace(model.bearing, film=replace(model.bearing.film, speed=p["speed_m_per_s"]))
     num = case.numerics
-    if case.pad.kind == "rigid":
+    if getattr(model, "finite_width", False):  # N/m, the pad's total
+        from porolube.coupled.flexible_width import flexible_width_linearise, solve_flexible_width_steady
+
+        st = solve_flexible_width_steady(b, p["mean_load_N_per_m"], tol=num.newton_tol, max_iter=num.max_newton)
+        system = flexible_width_linearise(b, st)
+    elif case.pad.kind == "rigid":
         from porolube.coupled.steady import solve_steady
 
         st = solve_steady(b, p["mean_load_N_per_m"], tol=num.newton_tol, max_iter=num.max_newton)

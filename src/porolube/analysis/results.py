@@ -304,8 +304,10 @@ class RunResult:
         if self.spectra_route is not None:
             record["spectra_route"] = self.spectra_route
         if self.harmonic is not None:
+            from porolube.io.names import total_keys
+
             harmonic = self.harmonic.to_dict()
-            record["harmonic"] = _totals(harmonic) if getattr(self.model, "finite_width", False) else harmonic
+            record["harmonic"] = total_keys(harmonic) if getattr(self.model, "finite_width", False) else harmonic
         if self.load_curve is not None:
             record["load_curve"] = self.load_curve.to_dict()
         if self.history is not None:
@@ -317,24 +319,3 @@ class RunResult:
         record["inputs"] = {**self.inputs, "resolved_case": self.case.to_dict()}
         record["provenance"] = provenance(input_hash=case_hash(self.case), input_kind="case")
         return json_ready(record)
-
-
-#: A plane pad's per-depth key suffixes and a finite pad's totals (docs/finite-width.md)
-_TOTALS = (("_N_per_m2", "_N_per_m"), ("_Ns_per_m2", "_Ns_per_m"), ("_m2_per_N", "_m_per_N"),
-           ("delta_W_N_per_m", "delta_W_N"))
-
-
-def _totals(record):
-    """A record whose keys name per-depth units, with a finite pad's units instead (recursively)."""
-    if isinstance(record, dict):
-        out = {}
-        for key, value in record.items():
-            for old, new in _TOTALS:
-                if key.endswith(old):
-                    key = key[: -len(old)] + new
-                    break
-            out[key] = _totals(value)
-        return out
-    if isinstance(record, list):
-        return [_totals(v) for v in record]
-    return record

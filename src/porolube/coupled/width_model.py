@@ -25,20 +25,20 @@ __all__ = ["FiniteRigidModel", "finite_analyses", "NOT_YET"]
 
 #: What a finite pad does not run yet, in one phrase for messages.
 NOT_YET = ("a finite pad (geometry.width set) runs the steady state and K, B in this version, and a flexible one "
-           "the creep test with its fits and spectra and the direct impedance too; the load curve and histories are "
-           "not available yet")
+           "the creep test with its fits and spectra, the direct impedance and histories too; the load curve, and "
+           "those on a finite rigid pad, are not available yet")
 
 
 def finite_analyses(analyses: tuple[str, ...], flexible: bool = False) -> tuple[str, ...]:
     """The analyses a finite pad accepts, unchanged: "creep" (the default), which on a finite rigid
     pad runs the steady state with K and B only (the run skips the creep test), and on a flexible pad
-    "harmonic" too (the direct impedance); any other is refused.
+    "harmonic" (the direct impedance) and "history" too; any other is refused.
 
     Raises
     ------
-    UserInputError — naming geometry.width, for "load_curve" or "history" (and "harmonic" on a rigid pad)
+    UserInputError — naming geometry.width, for "load_curve" (and "harmonic", "history" on a rigid pad)
     """
-    other = [a for a in analyses if a != "creep" and not (flexible and a == "harmonic")]
+    other = [a for a in analyses if a != "creep" and not (flexible and a in ("harmonic", "history"))]
     if other:
         raise UserInputError(f"geometry.width: {NOT_YET} (asked for: {', '.join(other)}); leave geometry.width out "
                              "for the plane model")

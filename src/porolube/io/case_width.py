@@ -50,8 +50,40 @@ def is_finite_width(geometry: Any) -> bool:
     return True
 
 
-def _error(reason: str) -> PydanticCustomError:
-    return PydanticCustomError("range", "{reason}", {"field": "operation.load", "reason": reason})
+def _error(reason: str, field: str = "operation.load") -> PydanticCustomError:
+    return PydanticCustomError("range", "{reason}", {"field": field, "reason": reason})
+
+
+#: The ``[history]`` loads of a finite pad, forces in N like operation.load (docs/finite-width.md, "Histories").
+HISTORY_LOADS = ("load", "mean_load", "amplitude", "peak_load")
+
+
+def _force(value: Any, key: str, shown: str) -> Any:
+    """A finite pad's load ``value`` (a string with its unit) as newtons; a bare number is kept (newtons)."""
+    if not isinstance(value, str):
+        return value
+    try:
+        return to_si(value, DIMENSIONS["force"])
+    except QuantityError:
+        try:
+            to_si(value, DIMENSIONS["load_per_depth"])
+        except QuantityError:
+            raise _error(f"expected a force (e.g. \"15 N\") on a finite pad (geometry.width = {shown}), got "
+                         f"{show_value(value)}", key) from None
+        raise _error(f"a finite pad (geometry.width = {shown}) carries a force in N (e.g. \"15 N\"), not a load "
+                     f"per unit depth, got {show_value(value)}", key) from None
+
+
+def _history_forces(history: Any, shown: str) -> Any:
+    """A finite pad's ``[history]`` with its loads as newtons; a table history is refused (its CSV's
+    loads are per unit depth)."""
+    if not isinstance(history, Mapping):
+        return history
+    if history.get("kind") == "table":
+        raise _error(f"a table history (t_s, load_N_per_m, speed_m_per_s) is per unit depth; a finite pad "
+                     f"(geometry.width = {shown}) takes step, ramp, sine, gait or start_stop in this version",
+                     "history.kind")
+    return {**history, **{k: _force(history[k], f"history.{k}", shown) for k in HISTORY_LOADS if k in history}}
 
 
 def finite_load(data: Any) -> Any:
@@ -81,4 +113,7 @@ def finite_load(data: Any) -> Any:
                          f"{show_value(load)}") from None
         raise _error(f"a finite pad (geometry.width = {shown}) carries a force in N (e.g. \"15 N\"), not a load "
                      f"per unit depth, got {show_value(load)}") from None
-    return {**data, "operation": {**operation, "load": force}}
+    out = {**data, "operation": {**operation, "load": force}}
+    if "history" in data:
+        out["history"] = _history_forces(data["history"], shown)
+    return out

@@ -35,7 +35,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-__all__ = ["Name", "NAMES", "RECORD_NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix",
+__all__ = ["Name", "NAMES", "RECORD_NAMES", "PREFIXES", "name", "label", "columns", "stiffness_suffix", "total_key",
+           "total_keys",
            "COMPLIANCE_UNITS", "fit_keys", "SWEEP_NAMES", "at_frequency", "case_key_column",
            "frequency_text", "error_column", "ERROR_SUFFIX"]
 
@@ -98,6 +99,7 @@ NAMES: dict[str, Name] = _table(
     Name("max_deflection_m", "largest surface deflection", "m"),
     Name("load_N_per_m", "load W", "N/m", per_depth=True),
     Name("delta_W_N_per_m", "load step ΔW", "N/m", per_depth=True),
+    Name("delta_W_N", "load step ΔW, the pad's total", "N"),
     Name("load_centre_m", "load centre", "m"),
     Name("inlet_flow_m2_per_s", "inlet flow", "m²/s", per_depth=True),
     Name("outlet_flow_m2_per_s", "outlet flow", "m²/s", per_depth=True),
@@ -128,11 +130,14 @@ NAMES: dict[str, Name] = _table(
     Name("static_stiffness_N_per_m2", "static stiffness K(0)", "N/m²", per_depth=True),
     Name("min_storage_N_per_m2", "smallest storage K′ over the band", "N/m²", per_depth=True),
     Name("static_storage_N_per_m2", "storage K′ at the lowest ω", "N/m²", per_depth=True),
+    Name("min_storage_N_per_m", "smallest storage K′ over the band, the pad's total", "N/m"),
+    Name("static_storage_N_per_m", "storage K′ at the lowest ω, the pad's total", "N/m"),
     # creep
     Name("displacement_m", "displacement D", "m"),
     Name("h_o_creep_m", "slider height h_o(t)", "m"),
     Name("compliance_m2_per_N", "compliance C", "m²/N", per_depth=True),
     Name("final_compliance_m2_per_N", "compliance at the end of the creep test", "m²/N", per_depth=True),
+    Name("final_compliance_m_per_N", "compliance at the end of the creep test, the pad's total", "m/N"),
     Name("mass_imbalance", "mass imbalance (relative to the inlet flow)"),
     Name("mass_tolerance", "mass imbalance its Newton tolerance admits"),
     Name("load_imbalance", "load imbalance (relative to W + ΔW)"),
@@ -213,6 +218,14 @@ NAMES: dict[str, Name] = _table(
     Name("impedance_storage_N_per_m2", "storage K′ of the direct impedance at the mean load", "N/m²",
          per_depth=True),
     Name("impedance_loss_N_per_m2", "loss K″ of the direct impedance at the mean load", "N/m²", per_depth=True),
+    # a finite pad's history (docs/finite-width.md, "Histories"): its totals
+    Name("friction_N", "friction force, the pad's total", "N"),
+    Name("max_friction_N", "largest friction force, the pad's total", "N"),
+    Name("mean_load_N", "mean load, the pad's total", "N"),
+    Name("amplitude_N", "load amplitude, the pad's total", "N"),
+    Name("peak_load_N", "peak load, the pad's total", "N"),
+    Name("impedance_storage_N_per_m", "storage K′ of the direct impedance at the mean load, the pad's total", "N/m"),
+    Name("impedance_loss_N_per_m", "loss K″ of the direct impedance at the mean load, the pad's total", "N/m"),
     # fits of what instruments measure (porolube fit): relaxation, oscillation, load histories
     Name("modulus_Pa", "relaxation modulus G", "Pa"),
     Name("stiffness_N_per_m", "stiffness K: a relaxation stiffness (a fit), or −dW/dh_o of a finite pad", "N/m"),
@@ -602,3 +615,26 @@ def _sweep_name(key: str) -> Name | None:
                 return Name(key, key[: -len(suffix) - 1], shown, per_depth=label_ == "N/m")
         return Name(key, key)
     return None
+
+
+#: A plane pad's per-depth key suffixes and a finite pad's totals (docs/finite-width.md), the first match applying
+TOTAL_SUFFIXES = (("_N_per_m2", "_N_per_m"), ("_Ns_per_m2", "_Ns_per_m"), ("_m2_per_N", "_m_per_N"),
+                  ("_m2_per_s", "_m3_per_s"), ("_N_per_m", "_N"))
+
+
+def total_key(key: str) -> str:
+    """A per-depth key's name for a finite pad's total: ``load_N_per_m`` → ``load_N``,
+    ``storage_N_per_m2`` → ``storage_N_per_m``, ``leakage_m2_per_s`` → ``leakage_m3_per_s``."""
+    for old, new in TOTAL_SUFFIXES:
+        if key.endswith(old):
+            return key[: -len(old)] + new
+    return key
+
+
+def total_keys(record):
+    """A record (dicts and lists, recursively) with every key renamed by :func:`total_key`."""
+    if isinstance(record, dict):
+        return {total_key(k): total_keys(v) for k, v in record.items()}
+    if isinstance(record, list):
+        return [total_keys(v) for v in record]
+    return record

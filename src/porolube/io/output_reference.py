@@ -61,6 +61,10 @@ _SPECTRA = ("omega_rad_s", "storage_N_per_m2", "loss_N_per_m2", "damping_Ns_per_
             "storage_N_per_m2_rel_error", "loss_N_per_m2_rel_error", "supported_by_creep")
 _FIT_SPECTRA = ("omega_rad_s", "storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m", "loss_factor")
 
+#: a finite pad's spectra columns: its totals (N/m, N·s/m)
+_TOTAL_SPECTRA = ("storage_N_per_m", "loss_N_per_m", "damping_Ns_per_m", "storage_N_per_m_rel_error",
+                  "loss_N_per_m_rel_error")
+
 #: Every file of every command.
 FILES: tuple[OutputFile, ...] = (
     OutputFile("result.json", "run", "always", "every scalar result, its error estimates, status, the failed "
@@ -73,20 +77,23 @@ FILES: tuple[OutputFile, ...] = (
                "the film mesh (docs/finite-width.md)", ("x_m", "z_m", "h_m", "P_Pa")),
     OutputFile("profiles_vs_rigid.csv", "run", "flexible pads", "the film beside the rigid pad's with the same k",
                ("x_m", "h_m", "P_Pa", "u_y_m", "h_rigid_m", "P_rigid_Pa")),
-    OutputFile("creep.csv", "run", "a creep test", "the creep test (`porolube fit` reads it as it is)",
-               ("time_s", "displacement_m", "compliance_m2_per_N")),
+    OutputFile("creep.csv", "run", "a creep test", "the creep test (`porolube fit` reads it as it is; a finite "
+               "pad's compliance in m/N)", ("time_s", "displacement_m", "compliance_m2_per_N", "compliance_m_per_N")),
     OutputFile("creep_balances.csv", "run", "flexible pads' creep", "mass and load balance at every step",
                ("time_s", "inlet_flow_m2_per_s", "outlet_flow_m2_per_s", "leakage_m2_per_s",
                 "film_volume_rate_m2_per_s", "mass_imbalance", "mass_tolerance", "load_imbalance",
                 "newton_iterations")),
     OutputFile("spectra.csv", "run", "a fit or a direct K*(ω)", "the headline spectra (`spectra_route` in "
                "result.json says from which route); error columns where estimated; `supported_by_creep` for the "
-               "fitted chain", _SPECTRA),
+               "fitted chain; a finite pad's in N/m and N·s/m", _SPECTRA + _TOTAL_SPECTRA),
     OutputFile("spectra_direct.csv", "run", "`--method harmonic` or `both`", "the direct K*(ω): one complex "
-               "linear solve per frequency", _SPECTRA[:7]),
+               "linear solve per frequency", _SPECTRA[:7] + _TOTAL_SPECTRA),
     OutputFile("spectra_fitted_vs_direct.csv", "run", "`--method both`", "the two routes side by side",
                ("omega_rad_s", "fitted_storage_N_per_m2", "direct_storage_N_per_m2", "fitted_loss_N_per_m2",
-                "direct_loss_N_per_m2", "fitted_damping_Ns_per_m2", "direct_damping_Ns_per_m2")),
+                "direct_loss_N_per_m2", "fitted_damping_Ns_per_m2", "direct_damping_Ns_per_m2")
+               + tuple(k[:-1] for k in ("fitted_storage_N_per_m2", "direct_storage_N_per_m2", "fitted_loss_N_per_m2",
+                                        "direct_loss_N_per_m2", "fitted_damping_Ns_per_m2",
+                                        "direct_damping_Ns_per_m2"))),
     OutputFile("fit_error.csv", "run", "`--method both`", "the fitted chain's error per decade of ω",
                ("omega_low_rad_s", "omega_high_rad_s", "max_relative_error", "max_storage_error_rel_to_storage",
                 "max_loss_error_rel_to_loss")),
@@ -95,11 +102,13 @@ FILES: tuple[OutputFile, ...] = (
     OutputFile("history.csv", "run", "a `[history]` case", "one row per state of a load or speed history "
                "(leakage and pore share: porous pads)",
                ("t_s", "load_N_per_m", "speed_m_per_s", "h_o_m", "min_film_m", "max_pressure_Pa", "friction_N_per_m",
-                "leakage_m2_per_s", "pore_load_share", "inlet_flow_m2_per_s", "outlet_flow_m2_per_s")),
+                "leakage_m2_per_s", "pore_load_share", "inlet_flow_m2_per_s", "outlet_flow_m2_per_s",
+                # a finite pad's totals
+                "load_N", "friction_N", "leakage_m3_per_s", "inlet_flow_m3_per_s", "outlet_flow_m3_per_s")),
     OutputFile("history_snapshots.csv", "run", "a `[history]` case", "film profiles at the snapshot times",
                ("t_s", "x_m", "P_Pa", "h_m", "u_y_m")),
     OutputFile("<field>.vtu, history_<i>.vtu", "run", "`output.vtu = true`", "pad fields (or a history's film) "
-               "for ParaView"),
+               "for ParaView; a finite pad: film.vtu and pad_steady.vtu (docs/finite-width.md)"),
     OutputFile("<figure>.png, <figure>.pdf", "run, fit, sweep, reproduce", "unless `--no-plots`",
                "the figures, provenance in their metadata"),
     OutputFile(".porolube-manifest.json", "every command", "always", "the files of the last run in the folder "
@@ -327,10 +336,13 @@ def _step(*numbers: str, required: tuple[str, ...] = ()) -> dict:
 
 
 def _fit_schema() -> dict:
+    # a plane bearing's stiffnesses are per unit depth (N/m²), a finite pad's totals (N/m)
     element = _numbers("K_f_N_per_m2", "nu_s", "alpha", "K_f_stderr_N_per_m2", "nu_stderr_s", "alpha_stderr",
-                       required=("K_f_N_per_m2", "nu_s", "alpha"))
+                       "K_f_N_per_m", "K_f_stderr_N_per_m", required=("nu_s", "alpha"))
+    element["anyOf"] = [{"required": ["K_f_N_per_m2"]}, {"required": ["K_f_N_per_m"]}]
     element["properties"] |= {"at_bound": {"type": "array"}, "fixed": {"type": "array"}}
-    schema = _step("rms_residual", "relative_rms", "static_stiffness_N_per_m2", required=("form", "elements"))
+    schema = _step("rms_residual", "relative_rms", "static_stiffness_N_per_m2", "static_stiffness_N_per_m",
+                   required=("form", "elements"))
     schema["properties"] |= {
         "form": {"type": "string", "enum": ["chain", "chain+spring", "chain+dashpot", "chain+spring+dashpot"],
                  "description": _describe("form")},
@@ -388,7 +400,9 @@ def result_schema() -> dict:
                              {"required": ["stiffness_N_per_m", "damping_Ns_per_m"]}],
                    "description": RESULT_BLOCKS["linear"]},
         "creep": {**_step("delta_W_N_per_m", "load_N_per_m", "t_end_s", "final_compliance_m2_per_N",
-                          "max_mass_imbalance", "max_load_imbalance", required=("delta_W_N_per_m", "settled")),
+                          "max_mass_imbalance", "max_load_imbalance", "delta_W_N", "load_N",
+                          "final_compliance_m_per_N", required=("settled",)),
+                  "anyOf": [{"required": ["delta_W_N_per_m"]}, {"required": ["delta_W_N"]}],  # plane, finite
                   "description": RESULT_BLOCKS["creep"]},
         "fit": {**_fit_schema(), "description": RESULT_BLOCKS["fit"]},
         "fit_one_element": {**_fit_schema(), "description": RESULT_BLOCKS["fit_one_element"]},

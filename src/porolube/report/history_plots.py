@@ -16,6 +16,11 @@ from porolube.io.names import label
 __all__ = ["plot_history_series", "plot_load_film_loop", "plot_snapshots"]
 
 
+def _load_key(analysis) -> str:
+    """The load's name: per unit depth (a plane pad), or the pad's total in N (a finite pad)."""
+    return "load_N" if getattr(analysis, "finite", False) else "load_N_per_m"
+
+
 def plot_history_series(analysis, axes):
     """Minimum film and h_o (top), load (and speed, right axis) (bottom) against time."""
     r = analysis.result
@@ -28,8 +33,8 @@ def plot_history_series(analysis, axes):
         a.axvline(r.contact_time, color="C3", lw=0.8, ls=":")
     a.set_ylabel("film (µm)")
     a.legend(fontsize="small")
-    b.plot(r.t, r.load, color="C2", label=label("load_N_per_m"))
-    b.set_ylabel(label("load_N_per_m"))
+    b.plot(r.t, r.load, color="C2", label=label(_load_key(analysis)))
+    b.set_ylabel(label(_load_key(analysis)))
     b.set_xlabel(label("t_s"))
     if np.ptp(r.speed) > 0:
         c = b.twinx()
@@ -47,7 +52,7 @@ def plot_load_film_loop(analysis, ax):
         ax.plot(r.min_film[sel] * 1e6, r.load[sel], lw=2 if c == n - 1 else 0.7,
                 alpha=1.0 if c == n - 1 else 0.5, label=f"cycle {c + 1}" if c in (0, n - 1) else None)
     ax.set_xlabel("minimum film (µm)")
-    ax.set_ylabel(label("load_N_per_m"))
+    ax.set_ylabel(label(_load_key(analysis)))
     ax.legend(fontsize="small")
     return ax
 
@@ -64,5 +69,5 @@ def plot_snapshots(analysis, axes):
     a.set_ylabel(label("P_Pa"))
     a.legend(fontsize="small")
     b.set_ylabel("surface deflection −u_y (µm)" if deflects else "film thickness h (µm)")
-    b.set_xlabel("position x (mm)")
+    b.set_xlabel("position x (mm)" + (", the mid-width section" if getattr(analysis, "finite", False) else ""))
     return axes
