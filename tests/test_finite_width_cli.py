@@ -134,8 +134,12 @@ def test_a_width_sweep_with_the_harmonic_method_is_refused_up_front(tmp_path):
     assert 'method: a finite pad (geometry.width set)' in done.stderr and not (tmp_path / "out").exists()
 
 
-def test_vtu_on_a_porous_finite_pad_is_named_as_ignored():
-    from porolube.errors import InputWarning
+def test_vtu_on_a_finite_pad_applies():
+    # a finite pad writes film.vtu (and a porous one pad_steady.vtu): output.vtu is not "ignored"
+    import warnings
 
-    with pytest.warns(InputWarning, match=r"output\.vtu: does not apply \(a finite pad writes no VTU files yet"):
-        load_case(SQUARE, ["pad.permeability=1e-14 m^2", "output.vtu=true"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for extra in ([], ["pad.permeability=1e-14 m^2"]):
+            load_case(SQUARE, extra + ["output.vtu=true"])
+    assert not [w for w in caught if "output.vtu" in str(w.message)]

@@ -33,7 +33,7 @@ def test_an_early_signal_says_one_line_and_leaves_no_empty_folder(tmp_path, sig,
     if frames and not any("porolube" in f for f in frames):
         # SIGINT while Python was still importing the entry script's first module, before any of
         # porolube's own code ran (and so before it could handle the signal): nothing was made
-        assert not (tmp_path / "new").exists()
+        assert not (tmp_path / "new").exists(), (proc.returncode, stdout, stderr)  # seen once under load
         return
     assert "Traceback" not in stdout + stderr, stderr
     if proc.returncode == 0:

@@ -460,11 +460,9 @@ def inapplicable_settings(case: Any) -> list[tuple[str, str]]:
         for field in ("ny", "first_dy"):
             if differs(num, Numerics, field):
                 out.append((f"numerics.{field}", "a rigid nonporous pad is not meshed through its depth"))
-        if differs(case.output, Output, "vtu"):
+        # a finite pad writes its film (film.vtu) whatever the pad (docs/finite-width.md)
+        if differs(case.output, Output, "vtu") and getattr(case.geometry, "width", None) is None:
             out.append(("output.vtu", "a rigid nonporous pad has no pad fields to write"))
-    if getattr(case.geometry, "width", None) is not None and (pad.porous or pad.kind == "flexible") \
-            and differs(case.output, Output, "vtu"):
-        out.append(("output.vtu", "a finite pad writes no VTU files yet, docs/finite-width.md"))
     if pad.kind == "rigid":
         for field in ("mesh", "corner_cell"):
             if differs(num, Numerics, field):
