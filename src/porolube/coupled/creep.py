@@ -37,10 +37,9 @@ from typing import Callable
 import numpy as np
 
 from porolube.coupled.bearing import bearing_scales
-from porolube.coupled.records import CreepResult, SteadyResult, settled
+from porolube.coupled.records import CreepResult, SteadyResult, checked_load_step, settled
 from porolube.coupled.rigid import BorderedLU, RigidBearing
 from porolube.coupled.steady import newton_step_system
-from porolube.errors import UserInputError
 
 _MAX_RATIO = 2.0
 _MIN_RATIO = 0.2
@@ -107,13 +106,7 @@ def creep(
     ----------
     docs/theory.md, "Creep test".
     """
-    if not (np.isfinite(delta_W) and delta_W != 0):
-        raise UserInputError(f"perturbation: the load step must be non-zero, got {delta_W!r} N/m")
-    if not (0 < t_start < t_end):
-        raise UserInputError(f"numerics: need 0 < t_start < t_end, got {t_start!r}, {t_end!r} s")
-    load = steady.load + delta_W
-    if load <= 0:
-        raise UserInputError(f"perturbation: W + ΔW must stay positive, got {load!r} N/m")
+    load = checked_load_step(delta_W, steady.load, t_start, t_end, "N/m")
     scales = bearing_scales(bearing, load, steady.h_o)
 
     # h_o is carried as its deviation d = h_o − h_o(t0): D is ~1 % of h_o, and the

@@ -288,13 +288,7 @@ def flexible_creep(
                        "(raise numerics.t_end, or leave it unset to run until C(t) settles)")
             break
         if bdf:
-            if n == 0:
-                dt_next = dt  # the BDF starts on two equal steps
-            elif n < rule.order:
-                dt_next = MAX_RATIO * dt  # not yet an error estimate: grow as fast as allowed
-            else:
-                growth = STEP_SAFETY * err ** (-1.0 / (rule.order + 1)) if err > 0 else MAX_RATIO
-                dt_next = dt * min(MAX_RATIO, max(MIN_RATIO, growth))
+            dt_next = next_bdf_step(dt, n, rule.order, err)
         elif err < ladder_ratio**-2:  # the LTE of backward Euler grows as Δt²
             rung += 1
     c1 = pad.counters
@@ -329,6 +323,18 @@ def flexible_creep(
         newton_per_step=arr["newton"].astype(int),
         integrator=integrator,
     )
+
+
+def next_bdf_step(dt: float, n: int, order: int, err: float) -> float:
+    """The step after an accepted BDF step ``dt`` (s), the ``n``-th of the run (from 0), of ``order``,
+    whose local error was ``err`` × the tolerance: two equal steps to start, then as fast as allowed
+    until an error estimate exists, then 0.9·err^(−1/(k+1)) times this one within [0.2, 2]."""
+    if n == 0:
+        return dt  # the BDF starts on two equal steps
+    if n < order:
+        return MAX_RATIO * dt  # not yet an error estimate: grow as fast as allowed
+    growth = STEP_SAFETY * err ** (-1.0 / (order + 1)) if err > 0 else MAX_RATIO
+    return dt * min(MAX_RATIO, max(MIN_RATIO, growth))
 
 
 def bdf_local_error(ts: list, ds: list, dt: float, d_new: float, rule) -> float:

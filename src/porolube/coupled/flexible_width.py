@@ -233,6 +233,14 @@ class StepTerms:
     mass_rate: object   # M/Δ, sparse (free rows, every DOF)
     h_base: np.ndarray  # ĥ at every film DOF (m)
 
+    @classmethod
+    def of_step(cls, op, rule, mass, h_base: np.ndarray) -> "StepTerms":
+        """The terms of a step from the pad's step map ``op`` ([u_y; flux] on the film's free DOFs, the
+        flux positive into the film), its ``rule`` and the film's mass on its free rows."""
+        n = op.matrix.shape[1]
+        return cls(U=op.matrix[:n], u0=op.offset[:n], S=-op.matrix[n:], l0=-op.offset[n:],
+                   mass_rate=mass / rule.flow_dt, h_base=h_base)
+
 
 def _system(b: FiniteFlexibleBearing, P: np.ndarray, h_o: float, W: float, scales, compliance: float,
             step: StepTerms | None = None) -> _System:
@@ -471,14 +479,9 @@ def flexible_width_linearise(b: FiniteFlexibleBearing, steady: FlexibleWidthStea
     ------
     UserInputError — a cavitated Swift–Stieber film (its linearisation is not smooth)
     """
-    from skfem import BilinearForm, asm
-
     from porolube.coupled.harmonic import FlexibleLinearSystem
+    from porolube.film.reynolds2d_field import film_mass
     from porolube.pad.harmonic import FrequencyPad
-
-    @BilinearForm
-    def mass_form(u, v, _):
-        return u * v
 
     fm, f = b.mesh, b.film
     free = fm.free
@@ -487,7 +490,7 @@ def flexible_width_linearise(b: FiniteFlexibleBearing, steady: FlexibleWidthStea
                              "its linearisation is not smooth — use --method creep")
     forms = film_forms_nodal(fm, steady.h_dofs, f.viscosity, f.speed, f.slip_length)
     D = thickness_jacobian(fm, steady.h_dofs, steady.P_dofs, f.viscosity, f.speed, f.slip_length)[free].tocsc()
-    M = asm(mass_form, fm.basis).tocsr()[free].tocsc()
+    M = film_mass(fm)[free].tocsc()
     sums = tuple(np.asarray(X.sum(axis=1)).ravel() for X in (D, M))
     return FlexibleLinearSystem(R_P=forms.A[free][:, free].toarray(), R_h=D[:, free].toarray(),
                                 R_hdot=M[:, free].toarray(), R_L=np.eye(free.size),

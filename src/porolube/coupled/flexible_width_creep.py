@@ -27,22 +27,15 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-from skfem import BilinearForm, asm
 
 from porolube.coupled import records
-from porolube.coupled.flexible_creep import MAX_RATIO, MIN_RATIO, STEP_SAFETY, bdf_local_error, predict_step
+from porolube.coupled.flexible_creep import MIN_RATIO, STEP_SAFETY, bdf_local_error, next_bdf_step, predict_step
 from porolube.coupled.flexible_width import FiniteFlexibleBearing, FlexibleWidthSteadyResult, StepTerms, damped_newton
 from porolube.coupled.records import CreepResult
-from porolube.errors import UserInputError
-from porolube.film.reynolds2d_field import film_forms_nodal
+from porolube.film.reynolds2d_field import film_forms_nodal, film_mass
 from porolube.pad.stepping import MAX_ORDER
 
 __all__ = ["WidthCreepResult", "flexible_width_creep"]
-
-
-@BilinearForm
-def _mass(u, v, _):
-    return u * v
 
 
 @dataclass(frozen=True, eq=False, kw_only=True, repr=False)
@@ -86,19 +79,12 @@ def flexible_width_creep(bearing: FiniteFlexibleBearing, steady: FlexibleWidthSt
     -------
     WidthCreepResult — ``success`` False, with the reason, where it did not settle or a step failed
     """
-    if not (np.isfinite(delta_W) and delta_W != 0):
-        raise UserInputError(f"perturbation: the load step must be non-zero, got {delta_W!r} N")
-    if not (0 < t_start < t_end):
-        raise UserInputError(f"numerics: need 0 < t_start < t_end, got {t_start!r}, {t_end!r} s")
-    load = steady.load + delta_W
-    if load <= 0:
-        raise UserInputError(f"perturbation: W + ΔW must stay positive, got {load!r} N")
+    load = records.checked_load_step(delta_W, steady.load, t_start, t_end, "N")
     b, fm, pad = bearing, bearing.mesh, bearing.pad
     free = fm.free
-    n = free.size
     P0 = steady.P_dofs[free].copy()
     stepper = pad.creep_stepper(pad.steady_state(P0)[0])
-    mass = asm(_mass, fm.basis).tocsr()[free]
+    mass = film_mass(fm)[free]
     forms = film_forms_nodal(fm, steady.h_dofs, b.film.viscosity, b.film.speed, b.film.slip_length)
     scales = (max(float(np.max(np.abs(P0))), 1e-30), max(float(np.max(np.abs(forms.b))), 1e-300), steady.h_o)
     # the squeeze term's round-off, ~ε h |M| Σ|c_j|/Δ relative to the residual scale, floors the tolerance
@@ -120,8 +106,7 @@ def flexible_width_creep(bearing: FiniteFlexibleBearing, steady: FlexibleWidthSt
                        "below what the round-off of h_o allows there")
             break
         op, rule = stepper.prepare(dt, min(MAX_ORDER, k + 1))
-        step = StepTerms(U=op.matrix[:n], u0=op.offset[:n], S=-op.matrix[n:], l0=-op.offset[n:],
-                         mass_rate=mass / rule.flow_dt, h_base=rule.base(*films[: rule.order]))
+        step = StepTerms.of_step(op, rule, mass, rule.base(*films[: rule.order]))
         d_pred, P_guess = predict_step(ts, ds, Ps, dt, quadratic=True)
         tol = max(newton_tol, 10.0 * eps_h_M * rule.weight_sum_abs / (rule.flow_dt * scales[1]))
         P_new, h_new, s, it, _, ok = damped_newton(b, P_guess, h0 + d_pred, load, scales, 1.0, tol=tol,
@@ -163,13 +148,7 @@ def flexible_width_creep(bearing: FiniteFlexibleBearing, steady: FlexibleWidthSt
             message = (f"creep: C(t) had not settled by t_end = {t_end:.3e} s "
                        "(raise numerics.t_end, or leave it unset to run until C(t) settles)")
             break
-        if k == 0:
-            dt_next = dt  # the BDF starts on two equal steps
-        elif k < rule.order:
-            dt_next = MAX_RATIO * dt
-        else:
-            growth = STEP_SAFETY * err ** (-1.0 / (rule.order + 1)) if err > 0 else MAX_RATIO
-            dt_next = dt * min(MAX_RATIO, max(MIN_RATIO, growth))
+        dt_next = next_bdf_step(dt, k, rule.order, err)
     D = np.abs(np.asarray(ds))
     return WidthCreepResult(
         success=settled, message=message, t=np.asarray(ts), h_o=h0 + np.asarray(ds), D=D, C=D / abs(delta_W),

@@ -21,22 +21,17 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from skfem import BilinearForm, Functional, asm
+from skfem import Functional
 
 from porolube.coupled.flexible_width import (FiniteFlexibleBearing, FlexibleWidthSteadyResult, StepTerms,
                                              damped_newton, solve_flexible_width_steady)
 from porolube.coupled.history_steppers import StepState
 from porolube.coupled.rigid_width import mid_section, probe_field
 from porolube.film.reynolds import FilmProperties
-from porolube.film.reynolds2d_field import film_forms_nodal
+from porolube.film.reynolds2d_field import film_forms_nodal, film_mass
 from porolube.pad.stepping import MAX_ORDER, StepRule
 
 __all__ = ["FiniteFlexibleHistoryStepper", "face_friction", "finite_start"]
-
-
-@BilinearForm
-def _mass(u, v, _):
-    return u * v
 
 
 def face_friction(b: FiniteFlexibleBearing, P_dofs: np.ndarray, h_dofs: np.ndarray) -> float:
@@ -100,8 +95,8 @@ class FiniteFlexibleHistoryStepper:
         self.bearing = bearing
         P0 = steady.P_dofs[fm.free].copy()
         self.stepper = bearing.pad.creep_stepper(bearing.pad.steady_state(P0)[0])
-        self.mass = asm(_mass, fm.basis).tocsr()[fm.free]
-        self._mass_all = asm(_mass, fm.basis).tocsr()
+        self._mass_all = film_mass(fm)
+        self.mass = self._mass_all[fm.free]
         forms = film_forms_nodal(fm, steady.h_dofs, bearing.film.viscosity, bearing.film.speed, bearing.film.slip_length)
         speed_ratio = speed_scale / bearing.film.speed if bearing.film.speed > 0 else 1.0
         self.scales = (max(float(np.max(np.abs(P0))) * max(load_scale / steady.load, 1.0), 1e-30),
@@ -131,10 +126,8 @@ class FiniteFlexibleHistoryStepper:
         """
         op, rule = self.stepper.prepare(dt, min(order, len(self.films)))
         self._prepared = (dt, rule.order)
-        n = self.P.size
         h_base = rule.base(*self.films[: rule.order])
-        step = StepTerms(U=op.matrix[:n], u0=op.offset[:n], S=-op.matrix[n:], l0=-op.offset[n:],
-                         mass_rate=self.mass / rule.flow_dt, h_base=h_base)
+        step = StepTerms.of_step(op, rule, self.mass, h_base)
         b = self._with_speed(speed)
         tol = max(self.tol, 10.0 * self._eps_h_M * rule.weight_sum_abs / (rule.flow_dt * self.scales[1]))
         P, h_o, s, it, _, ok = damped_newton(b, self.P.copy(), float(guess[2]), load, self.scales, 1.0, tol=tol,

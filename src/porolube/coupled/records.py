@@ -153,6 +153,24 @@ class CreepResult:
 OVERSHOOT_FRACTION = 0.01
 
 
+def checked_load_step(delta_W: float, load: float, t_start: float, t_end: float, unit: str) -> float:
+    """W + ΔW after checking a creep test's load step and times (``unit`` of the loads: "N/m" or "N").
+
+    Raises
+    ------
+    UserInputError — a zero or non-finite ΔW, not 0 < t_start < t_end, or W + ΔW ≤ 0
+    """
+    from porolube.errors import UserInputError
+
+    if not (np.isfinite(delta_W) and delta_W != 0):
+        raise UserInputError(f"perturbation: the load step must be non-zero, got {delta_W!r} {unit}")
+    if not (0 < t_start < t_end):
+        raise UserInputError(f"numerics: need 0 < t_start < t_end, got {t_start!r}, {t_end!r} s")
+    if load + delta_W <= 0:
+        raise UserInputError(f"perturbation: W + ΔW must stay positive, got {load + delta_W!r} {unit}")
+    return load + delta_W
+
+
 def settled(t: np.ndarray, D: np.ndarray, tol: float) -> bool:
     """Whether a creep response has settled at its last time.
 

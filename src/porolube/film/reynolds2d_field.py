@@ -28,7 +28,7 @@ import scipy.sparse as sp
 from porolube.errors import UserInputError
 from porolube.film.reynolds2d import FilmForms, FilmMesh2D, film_kernels
 
-__all__ = ["film_forms_nodal", "thickness_jacobian"]
+__all__ = ["film_forms_nodal", "thickness_jacobian", "film_mass"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,6 +100,13 @@ def film_forms_nodal(fm: FilmMesh2D, h_dofs: np.ndarray, viscosity: float, speed
                      dA=t.matrix(np.einsum("eijq,eq->eij", t.gg, dc3 * t.dx)),
                      db=t.vector(np.einsum("ieq,eq->ie", gx, speed * dc2 * t.dx)),
                      mass=t.vector(np.einsum("ieq,eq->ie", t.phi, t.dx)))
+
+
+def film_mass(fm: FilmMesh2D) -> sp.csr_matrix:
+    """The film's consistent Q2 mass matrix ∫ φ_i φ_j dA (m², every DOF): the squeeze term per unit
+    nodal ∂h/∂t over a deforming pad."""
+    t = _tensors(fm)
+    return t.matrix(np.einsum("ieq,jeq,eq->eij", t.phi, t.phi, t.dx))
 
 
 def thickness_jacobian(fm: FilmMesh2D, h_dofs: np.ndarray, P_dofs: np.ndarray, viscosity: float, speed: float,
